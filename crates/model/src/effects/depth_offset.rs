@@ -1,0 +1,34 @@
+//! `depth_offset = { dg_mm }`: every notch is cut dg deeper (EDM over-cut; negative:
+//! under-cut), `g_j → g_j + dg`.
+
+use super::{Effect, EffectEntry};
+use crate::error::Result;
+use crate::model::ModelSpec;
+
+/// Uniform change of every notch depth.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DepthOffset {
+    /// Depth added to every notch \[mm\].
+    pub dg_mm: f64,
+}
+
+pub(crate) const ENTRY: EffectEntry = EffectEntry {
+    name: "depth_offset",
+    summary: "every notch depth changed by dg_mm (EDM over- or under-cut)",
+    make: || Box::new(DepthOffset { dg_mm: 0.0 }),
+};
+
+impl Effect for DepthOffset {
+    fn name(&self) -> &'static str {
+        ENTRY.name
+    }
+    effect_params!(DepthOffset {
+        dg_mm: [-1.0, 1.0], fit [-0.12, 0.12], "depth added to every notch, mm"
+    });
+    fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
+        for n in &mut spec.notches {
+            n.depth_mm += self.dg_mm;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,31 @@
+//! `friction = { mu }`: capstan wire friction (Eqs. 35–43) with static coefficient μ.
+
+use super::{Effect, EffectEntry};
+use crate::error::Result;
+use crate::model::ModelSpec;
+
+/// Wire friction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Friction {
+    /// Static friction coefficient μ_s.
+    pub mu: f64,
+}
+
+pub(crate) const ENTRY: EffectEntry = EffectEntry {
+    name: "friction",
+    summary: "capstan friction of the wire on the teeth (static coefficient mu)",
+    make: || Box::new(Friction { mu: 0.2 }),
+};
+
+impl Effect for Friction {
+    fn name(&self) -> &'static str {
+        ENTRY.name
+    }
+    effect_params!(Friction {
+        mu: [0.0, 5.0], fit [0.0, 0.8], "static friction coefficient of the wire on the teeth, dimensionless"
+    });
+    fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
+        spec.wire.mu = self.mu;
+        Ok(())
+    }
+}

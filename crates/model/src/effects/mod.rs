@@ -1,0 +1,235 @@
+//! The effects library: physical effects beyond the paper's base model, each one file,
+//! behind one small extension point (the [`Effect`] trait).
+//!
+//! An effect edits the [`ModelSpec`] before the model is built — the section geometry
+//! (notch depths), the beam law (stress-free curvature, stiffness in parallel), the wire
+//! (friction, line of action) or the material's unloading — and exposes named parameters
+//! that `fit` and `diagnose` can vary. To add one: write `effects/<name>.rs` with a type
+//! implementing [`Effect`] and a `pub(crate) const ENTRY: EffectEntry`, then add `<name>`
+//! to the `registry!` line below (see `docs/effects.md`).
+
+use crate::error::{ModelError, Result};
+use crate::model::ModelSpec;
+
+/// A fittable parameter of an effect.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Param {
+    /// Key in the effect's TOML table, e.g. `mu`, `dg_mm`.
+    pub name: &'static str,
+    /// Current value (unit in the name).
+    pub value: f64,
+    /// Smallest allowed value.
+    pub min: f64,
+    /// Largest allowed value.
+    pub max: f64,
+    /// Range searched when the parameter is fitted, `(low, high)`.
+    pub fit_range: (f64, f64),
+    /// What it is, with its unit.
+    pub doc: &'static str,
+}
+
+/// A physical effect: named, parameterised, applied to the spec of a model.
+pub trait Effect: Send + Sync + std::fmt::Debug {
+    /// Its key in `[effects]`.
+    fn name(&self) -> &'static str;
+    /// Parameters with their current values.
+    fn params(&self) -> Vec<Param>;
+    /// Set one parameter (the value is checked against the parameter's range by the caller).
+    fn set_param(&mut self, name: &str, value: f64) -> bool;
+    /// Edit the spec of the model being built.
+    fn apply(&self, spec: &mut ModelSpec) -> Result<()>;
+    /// A boxed copy.
+    fn box_clone(&self) -> Box<dyn Effect>;
+}
+
+impl Clone for Box<dyn Effect> {
+    fn clone(&self) -> Self {
+        self.box_clone()
+    }
+}
+
+/// How an effect is found by name.
+#[derive(Debug, Clone, Copy)]
+pub struct EffectEntry {
+    /// Key in `[effects]`.
+    pub name: &'static str,
+    /// One line for listings.
+    pub summary: &'static str,
+    /// The effect with its default (starting) parameters.
+    pub make: fn() -> Box<dyn Effect>,
+}
+
+/// Implements the parameter plumbing of an effect with named `f64` fields.
+macro_rules! effect_params {
+    ($ty:ty { $($field:ident : [$min:expr, $max:expr], fit [$lo:expr, $hi:expr], $doc:expr);* $(;)? }) => {
+        fn params(&self) -> Vec<$crate::effects::Param> {
+            vec![$($crate::effects::Param {
+                name: stringify!($field),
+                value: self.$field,
+                min: $min,
+                max: $max,
+                fit_range: ($lo, $hi),
+                doc: $doc,
+            }),*]
+        }
+        #[allow(unused_variables)]
+        fn set_param(&mut self, name: &str, value: f64) -> bool {
+            match name {
+                $(stringify!($field) => { self.$field = value; true })*
+                _ => false,
+            }
+        }
+        fn box_clone(&self) -> Box<dyn $crate::effects::Effect> {
+            Box::new(self.clone())
+        }
+    };
+}
+
+macro_rules! registry {
+    ($($module:ident),* $(,)?) => {
+        $(mod $module;)*
+        /// Every effect of the library, in listing order.
+        pub static REGISTRY: &[EffectEntry] = &[$($module::ENTRY),*];
+    };
+}
+
+// One word per effect: the module name (= its key in `[effects]`).
+registry!(
+    friction,
+    hysteresis,
+    depth_offset,
+    initial_set,
+    insert_stiffness,
+    wire_offset
+);
+
+/// The registry entry of `name`.
+pub fn lookup(name: &str) -> Option<&'static EffectEntry> {
+    REGISTRY.iter().find(|e| e.name == name)
+}
+
+/// Names of every library effect.
+pub fn names() -> Vec<&'static str> {
+    REGISTRY.iter().map(|e| e.name).collect()
+}
+
+/// Build an effect from its TOML table; every parameter must be given, once, in range.
+pub fn from_toml(file: &str, name: &str, value: &toml::Value) -> Result<Box<dyn Effect>> {
+    let field = format!("effects.{name}");
+    let entry = lookup(name).ok_or_else(|| {
+        ModelError::config(
+            file,
+            &field,
+            format!("unknown effect; the library has {}", names().join(", ")),
+        )
+    })?;
+    let table = value.as_table().ok_or_else(|| {
+        ModelError::config(
+            file,
+            &field,
+            "must be a table, e.g. `{ mu = 0.3 }` (or `{}`)",
+        )
+    })?;
+    let mut effect = (entry.make)();
+    let params = effect.params();
+    for (key, v) in table {
+        let Some(p) = params.iter().find(|p| p.name == key) else {
+            let known: Vec<_> = params.iter().map(|p| p.name).collect();
+            return Err(ModelError::config(
+                file,
+                format!("{field}.{key}"),
+                if known.is_empty() {
+                    "unknown parameter; this effect has none".to_string()
+                } else {
+                    format!("unknown parameter; expected {}", known.join(", "))
+                },
+            ));
+        };
+        let x = match v {
+            toml::Value::Float(x) => *x,
+            toml::Value::Integer(i) => *i as f64,
+            other => {
+                return Err(ModelError::config(
+                    file,
+                    format!("{field}.{key}"),
+                    format!("must be a number, got {}", other.type_str()),
+                ));
+            }
+        };
+        check_param(file, name, p, x)?;
+        effect.set_param(key, x);
+    }
+    for p in &params {
+        if !table.contains_key(p.name) {
+            return Err(ModelError::config(
+                file,
+                format!("{field}.{}", p.name),
+                format!("missing ({})", p.doc),
+            ));
+        }
+    }
+    Ok(effect)
+}
+
+/// Check a value against a parameter's range.
+pub fn check_param(file: &str, effect: &str, p: &Param, x: f64) -> Result<()> {
+    if !x.is_finite() || x < p.min || x > p.max {
+        return Err(ModelError::config(
+            file,
+            format!("effects.{effect}.{}", p.name),
+            format!(
+                "{x} is outside the allowed range [{}, {}] ({})",
+                p.min, p.max, p.doc
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The effect's parameters as a TOML table.
+pub fn to_toml(effect: &dyn Effect) -> toml::Table {
+    effect
+        .params()
+        .into_iter()
+        .map(|p| (p.name.to_string(), toml::Value::Float(p.value)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_registered_effect_round_trips_its_parameters() {
+        for entry in REGISTRY {
+            let e = (entry.make)();
+            assert_eq!(e.name(), entry.name);
+            let table = toml::Value::Table(to_toml(e.as_ref()));
+            let back = from_toml("t.toml", entry.name, &table).unwrap();
+            assert_eq!(back.params(), e.params());
+        }
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let v: toml::Value =
+            toml::from_str::<toml::Table>("x = { mu = -0.1 }").unwrap()["x"].clone();
+        let e = from_toml("c.toml", "friction", &v).unwrap_err().to_string();
+        assert!(
+            e.starts_with("c.toml: effects.friction.mu: -0.1 is outside"),
+            "{e}"
+        );
+        let v: toml::Value =
+            toml::from_str::<toml::Table>("x = { muu = 0.1 }").unwrap()["x"].clone();
+        let e = from_toml("c.toml", "friction", &v).unwrap_err().to_string();
+        assert!(
+            e.contains("effects.friction.muu: unknown parameter; expected mu"),
+            "{e}"
+        );
+        let e = from_toml("c.toml", "magic", &v).unwrap_err().to_string();
+        assert!(e.contains("effects.magic: unknown effect"), "{e}");
+        let v: toml::Value = toml::from_str::<toml::Table>("x = {}").unwrap()["x"].clone();
+        let e = from_toml("c.toml", "friction", &v).unwrap_err().to_string();
+        assert!(e.contains("effects.friction.mu: missing"), "{e}");
+    }
+}

@@ -1,0 +1,148 @@
+//! Force queries on a traced path: the equilibrium at a given tension inside a monotone
+//! segment, by Newton on the natural system from a Hermite guess, with a bracketed
+//! root on arclength as the fallback.
+
+use crate::error::{ModelError, Result};
+use crate::roots::{Bracket, brent};
+
+use super::system::{Constraint, Continuation};
+use super::{Crossing, Path, PathState};
+
+impl Continuation<'_, '_> {
+    /// The equilibrium at tension `target` at a crossing of the path.
+    pub fn state_at(&mut self, path: &Path, c: Crossing, target: f64) -> Result<PathState> {
+        let n = self.n;
+        let dim = n + 1;
+        match c {
+            Crossing::Point(k) => Ok(PathState {
+                f_app1_n: path.points[k].f_app1,
+                theta: path.theta(k).to_vec(),
+                closed: path.closed_at(k),
+            }),
+            Crossing::Tail => {
+                let k = path.points.len() - 1;
+                let closed = path.closed_at(k);
+                let theta = path.theta(k).to_vec();
+                // Every notch closed: F_t = F_app1 E_n with fixed angles.
+                self.chain.eval(1.0, &theta, &mut self.ev);
+                let e_n = self.ev.capstan[n - 1];
+                Ok(PathState {
+                    f_app1_n: target / e_n,
+                    theta,
+                    closed,
+                })
+            }
+            Crossing::Segment(k) => {
+                let seg = path.segs[k];
+                self.set_closed(seg.closed);
+                let ta = &path.tan_a[k * dim..(k + 1) * dim];
+                let tb = &path.tan_b[k * dim..(k + 1) * dim];
+                let mut ya = vec![0.0; dim];
+                let mut yb = vec![0.0; dim];
+                ya[0] = path.points[k].f_app1 / self.f_scale;
+                ya[1..].copy_from_slice(path.theta(k));
+                yb[0] = path.points[k + 1].f_app1 / self.f_scale;
+                yb[1..].copy_from_slice(path.theta(k + 1));
+                let (fa, fb) = (path.points[k].f_t, path.points[k + 1].f_t);
+                let h = seg.h;
+                // Guess by cubic Hermite interpolation at σ from linear inverse interpolation.
+                let w = ((target - fa) / (fb - fa)).clamp(0.0, 1.0);
+                let mut y = vec![0.0; dim];
+                hermite(&ya, ta, &yb, tb, h, w, &mut y);
+                self.pin_closed(&mut y);
+                let mut natural = y.clone();
+                let good = match self.correct(&mut natural, Constraint::Tension { target }) {
+                    Ok(_) => {
+                        let sig: f64 = (0..dim).map(|i| ta[i] * (natural[i] - ya[i])).sum();
+                        let dist = (0..dim)
+                            .map(|i| (natural[i] - y[i]).powi(2))
+                            .sum::<f64>()
+                            .sqrt();
+                        sig >= -1e-9 * h.max(1e-9)
+                            && sig <= h * (1.0 + 1e-9)
+                            && dist <= 0.5 * h.max(1e-12) + 1e-12
+                    }
+                    Err(_) => false,
+                };
+                if good {
+                    y = natural;
+                } else {
+                    // Bracketed root of F_t(σ) − target on the monotone segment.
+                    let mut yy = vec![0.0; dim];
+                    let sigma = brent(
+                        |sig| {
+                            let w = sig / h;
+                            hermite(&ya, ta, &yb, tb, h, w, &mut yy);
+                            self.pin_closed(&mut yy);
+                            self.correct(
+                                &mut yy,
+                                Constraint::Arc {
+                                    t: ta,
+                                    y0: &ya,
+                                    sigma: sig,
+                                },
+                            )?;
+                            self.load(&yy);
+                            Ok::<f64, ModelError>(self.ev.tension() - target)
+                        },
+                        Bracket::new(0.0, fa - target, h, fb - target),
+                        1e-15 * h.max(1e-9),
+                        200,
+                    )?;
+                    hermite(&ya, ta, &yb, tb, h, sigma / h, &mut y);
+                    self.pin_closed(&mut y);
+                    self.correct(
+                        &mut y,
+                        Constraint::Arc {
+                            t: ta,
+                            y0: &ya,
+                            sigma,
+                        },
+                    )?;
+                    // Polish the tension with the natural system from there.
+                    let mut polished = y.clone();
+                    if self
+                        .correct(&mut polished, Constraint::Tension { target })
+                        .is_ok()
+                    {
+                        let dist = (0..dim)
+                            .map(|i| (polished[i] - y[i]).powi(2))
+                            .sum::<f64>()
+                            .sqrt();
+                        if dist < 1e-6 {
+                            y = polished;
+                        }
+                    }
+                }
+                Ok(PathState {
+                    f_app1_n: y[0] * self.f_scale,
+                    theta: y[1..].to_vec(),
+                    closed: seg.closed,
+                })
+            }
+        }
+    }
+}
+
+/// Cubic Hermite interpolation of the segment at `w = σ/h ∈ [0, 1]`, with end slopes
+/// `dy/dσ = t_a` at a and `t_b / (t_a · t_b)` at b.
+pub(super) fn hermite(
+    ya: &[f64],
+    ta: &[f64],
+    yb: &[f64],
+    tb: &[f64],
+    h: f64,
+    w: f64,
+    out: &mut [f64],
+) {
+    let dot: f64 = ta.iter().zip(tb).map(|(a, b)| a * b).sum();
+    let scale_b = if dot.abs() > 1e-3 { 1.0 / dot } else { 0.0 };
+    let (w2, w3) = (w * w, w * w * w);
+    let h00 = 2.0 * w3 - 3.0 * w2 + 1.0;
+    let h10 = w3 - 2.0 * w2 + w;
+    let h01 = -2.0 * w3 + 3.0 * w2;
+    let h11 = w3 - w2;
+    for i in 0..ya.len() {
+        out[i] = h00 * ya[i] + h10 * h * ta[i] + h01 * yb[i] + h11 * h * tb[i] * scale_b;
+    }
+}

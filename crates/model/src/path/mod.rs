@@ -1,0 +1,350 @@
+//! The quasi-static equilibrium path: pseudo-arclength continuation from rest through
+//! folds, with notches closing and reopening as events (spec/model.md §5, Decision
+//! "Which equilibrium").
+//!
+//! Unknowns `y = (F_app1 / F_ref, θ_1, …, θ_n)`; the closed notches' angles are held at
+//! θ_max and drop out of the system. For every open notch the residual is
+//! `R_j = M_beam,j(θ_j) − M_j(F_app1, θ_1..θ_j)`, whose Jacobian in θ is lower triangular;
+//! the continuation solves the bordered `(m+1) × (m+1)` systems densely.
+//!
+//! The traced path is stored as points joined by segments along which the tension `F_t`
+//! is monotone: folds (extrema of `F_t`) and contact events are points of their own. A
+//! force query is then a search over the points and one bracketed solve in a segment.
+//!
+//! ## References
+//! H. B. Keller, "Numerical solution of bifurcation and nonlinear eigenvalue problems",
+//! in *Applications of Bifurcation Theory*, Academic Press, 1977, pp. 359–384.
+//! E. L. Allgower, K. Georg, *Introduction to Numerical Continuation Methods*, SIAM, 2003.
+
+use serde::Serialize;
+
+mod locate;
+mod system;
+mod trace;
+
+pub use system::Continuation;
+
+/// Settings of the continuation (defaults documented on each field).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathSettings {
+    /// First arclength step (scaled units: F/F_ref and rad). Default 0.02.
+    pub step_initial: f64,
+    /// Largest step. Default 0.15.
+    pub step_max: f64,
+    /// Smallest step before giving up. Default 1e-9.
+    pub step_min: f64,
+    /// Largest turn of the tangent per step \[rad\]. Default 0.2.
+    pub max_turn_rad: f64,
+    /// Newton iterations per corrector. Default 10.
+    pub newton_max_iter: usize,
+    /// Moment residual the corrector reaches \[N·mm\]. Default 1e-11.
+    pub tol_moment_nmm: f64,
+    /// Tension residual of a force query \[N\]. Default 1e-11.
+    pub tol_force_n: f64,
+    /// Steps before the trace is declared runaway. Default 50 000.
+    pub max_steps: usize,
+    /// Tension above which the trace stops even if notches are still open \[N\]. Default 1e4.
+    pub force_ceiling_n: f64,
+}
+
+impl Default for PathSettings {
+    fn default() -> Self {
+        PathSettings {
+            step_initial: 0.02,
+            step_max: 0.5,
+            step_min: 1e-9,
+            max_turn_rad: 0.4,
+            newton_max_iter: 10,
+            tol_moment_nmm: 1e-11,
+            tol_force_n: 1e-11,
+            max_steps: 50_000,
+            force_ceiling_n: 1e4,
+        }
+    }
+}
+
+/// What happens at a stored point of the path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", content = "notch", rename_all = "snake_case")]
+pub enum PointKind {
+    /// Zero force.
+    Rest,
+    /// A regular continuation step.
+    Step,
+    /// Notch j (0-based) closes here.
+    Closure(usize),
+    /// Notch j (0-based) reopens here.
+    Reopen(usize),
+    /// Local maximum of the tension (a limit point: snap-through under force control).
+    FoldMax,
+    /// Local minimum of the tension.
+    FoldMin,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct PointData {
+    f_app1: f64,
+    f_t: f64,
+    kind: PointKind,
+    /// Closed notches leaving the point (bit j).
+    closed: u64,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct SegData {
+    /// Closed notches along the segment (bit j).
+    closed: u64,
+    /// Arclength parameter range `σ ∈ [0, h]`, `σ = t_a · (y − y_a)`.
+    h: f64,
+}
+
+/// A traced equilibrium path of one chain (phase and material law).
+#[derive(Debug, Clone)]
+pub struct Path {
+    n: usize,
+    points: Vec<PointData>,
+    thetas: Vec<f64>,
+    segs: Vec<SegData>,
+    tan_a: Vec<f64>,
+    tan_b: Vec<f64>,
+    runmax: Vec<f64>,
+    sufmin: Vec<f64>,
+    complete: bool,
+    steps: usize,
+    evaluations: usize,
+}
+
+/// Where the tension first reaches a target along the path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Crossing {
+    /// At stored point k.
+    Point(usize),
+    /// Inside segment k (between points k and k+1).
+    Segment(usize),
+    /// Beyond the last point, on the all-closed tail.
+    Tail,
+}
+
+/// A located equilibrium: `F_app1`, every θ_j and the closed set.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PathState {
+    /// Tension at the tip \[N\].
+    pub f_app1_n: f64,
+    /// Angles θ_j \[rad\].
+    pub theta: Vec<f64>,
+    /// Closed notches (bit j).
+    pub closed: u64,
+}
+
+/// A limit point of the tension along the path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Fold {
+    /// Tension at the fold \[N\].
+    pub force_n: f64,
+    /// Total angle there \[rad\].
+    pub theta_rad: f64,
+    /// Maximum (snap-through ahead under rising force) or minimum.
+    pub maximum: bool,
+    /// Index of the stored point.
+    pub point: usize,
+}
+
+impl Path {
+    fn with_capacity(n: usize, points: usize) -> Path {
+        Path {
+            n,
+            points: Vec::with_capacity(points),
+            thetas: Vec::with_capacity(points * n),
+            segs: Vec::with_capacity(points),
+            tan_a: Vec::with_capacity(points * (n + 1)),
+            tan_b: Vec::with_capacity(points * (n + 1)),
+            runmax: Vec::new(),
+            sufmin: Vec::new(),
+            complete: false,
+            steps: 0,
+            evaluations: 0,
+        }
+    }
+
+    /// Running maximum and suffix minimum of the tension over the points.
+    fn finish(&mut self) {
+        let np = self.points.len();
+        self.runmax = Vec::with_capacity(np);
+        let mut m = f64::NEG_INFINITY;
+        for p in &self.points {
+            m = m.max(p.f_t);
+            self.runmax.push(m);
+        }
+        self.sufmin = vec![0.0; np];
+        let mut m = f64::INFINITY;
+        for k in (0..np).rev() {
+            m = m.min(self.points[k].f_t);
+            self.sufmin[k] = m;
+        }
+    }
+
+    /// Number of stored points.
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Never empty: the rest point is always stored.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Chain evaluations the trace needed.
+    pub fn evaluations(&self) -> usize {
+        self.evaluations
+    }
+
+    /// Continuation steps taken.
+    pub fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// True when traced up to the all-closed tail (every later tension is reached once).
+    pub fn is_complete(&self) -> bool {
+        self.complete
+    }
+
+    /// Tension at point k \[N\].
+    pub fn tension(&self, k: usize) -> f64 {
+        self.points[k].f_t
+    }
+
+    /// `F_app1` at point k \[N\].
+    pub fn f_app1(&self, k: usize) -> f64 {
+        self.points[k].f_app1
+    }
+
+    /// Kind of point k.
+    pub fn kind(&self, k: usize) -> PointKind {
+        self.points[k].kind
+    }
+
+    /// Angles at point k.
+    pub fn theta(&self, k: usize) -> &[f64] {
+        &self.thetas[k * self.n..(k + 1) * self.n]
+    }
+
+    /// Closed set leaving point k (that of segment k).
+    pub fn closed_after(&self, k: usize) -> u64 {
+        self.points[k].closed
+    }
+
+    /// Closed set at point k itself: a closure point already counts its notch as closed.
+    pub fn closed_at(&self, k: usize) -> u64 {
+        match self.points[k].kind {
+            PointKind::Reopen(j) => self.closed_after(k) | 1 << j,
+            _ => self.closed_after(k),
+        }
+    }
+
+    /// Every limit point of the tension, in path order: the stored local extrema of F_t
+    /// (smooth folds and corners at contact events alike; segments are monotone).
+    pub fn folds(&self) -> Vec<Fold> {
+        let np = self.points.len();
+        (1..np)
+            .filter_map(|k| {
+                let f = self.points[k].f_t;
+                let before = self.points[k - 1].f_t;
+                let after = if k + 1 < np {
+                    self.points[k + 1].f_t
+                } else if self.complete {
+                    f64::INFINITY
+                } else {
+                    return None;
+                };
+                let maximum = f > before && f > after;
+                let minimum = f < before && f < after;
+                (maximum || minimum).then(|| Fold {
+                    force_n: f,
+                    theta_rad: self.theta(k).iter().sum(),
+                    maximum,
+                    point: k,
+                })
+            })
+            .collect()
+    }
+
+    /// Largest tension at the points before point k \[N\].
+    pub fn max_tension_before(&self, k: usize) -> f64 {
+        if k == 0 {
+            f64::NEG_INFINITY
+        } else {
+            self.runmax[k - 1]
+        }
+    }
+
+    /// Largest tension on the traced part \[N\].
+    pub fn max_tension(&self) -> f64 {
+        *self.runmax.last().unwrap_or(&0.0)
+    }
+
+    /// First up-crossing of `target` along the path from rest (force control).
+    pub fn first_crossing(&self, target: f64) -> Option<Crossing> {
+        if target <= self.points[0].f_t {
+            return Some(Crossing::Point(0));
+        }
+        // runmax is non-decreasing: the first point at or above the target.
+        let k = self.runmax.partition_point(|&m| m < target);
+        if k >= self.points.len() {
+            return if self.complete {
+                Some(Crossing::Tail)
+            } else {
+                None
+            };
+        }
+        if self.points[k].f_t == target {
+            Some(Crossing::Point(k))
+        } else {
+            Some(Crossing::Segment(k - 1))
+        }
+    }
+
+    /// True when the tension returns below `target` after the crossing (several equilibria).
+    pub fn crosses_again_after(&self, c: Crossing, target: f64) -> bool {
+        let next = match c {
+            Crossing::Point(k) => k + 1,
+            Crossing::Segment(k) => k + 1,
+            Crossing::Tail => return false,
+        };
+        next < self.sufmin.len() && self.sufmin[next] < target
+    }
+
+    /// Going back from a state in segment/point `from` towards rest, the last crossing of
+    /// `target`: the largest point index k ≤ `from_point` with `F_t ≤ target`
+    /// and the crossing right after it (unloading, spec §5).
+    pub fn last_crossing_before(&self, from: Crossing, target: f64) -> Option<Crossing> {
+        let start = match from {
+            Crossing::Point(k) => k,
+            Crossing::Segment(k) => k,
+            Crossing::Tail => self.points.len() - 1,
+        };
+        for k in (0..=start).rev() {
+            let f = self.points[k].f_t;
+            if f <= target {
+                if f == target {
+                    return Some(Crossing::Point(k));
+                }
+                if k + 1 == self.points.len() {
+                    // Between the last point and a peak on the all-closed tail.
+                    return Some(Crossing::Tail);
+                }
+                return Some(Crossing::Segment(k));
+            }
+        }
+        None
+    }
+
+    /// True when the tension rises above `target` somewhere before point k (another
+    /// equilibrium earlier on the path).
+    pub fn exceeds_before(&self, c: Crossing, target: f64) -> bool {
+        let k = match c {
+            Crossing::Point(k) | Crossing::Segment(k) => k,
+            Crossing::Tail => self.points.len(),
+        };
+        k > 0 && self.runmax[k - 1] > target
+    }
+}

@@ -1,0 +1,486 @@
+//! Tracing the path: predictor–corrector steps on arclength with step control, contact
+//! events (a notch closes or reopens) and folds located inside the steps.
+
+use crate::error::{ModelError, Result};
+use crate::roots::{Bracket, brent};
+
+use super::system::{Constraint, Continuation};
+use super::{Path, PointData, PointKind, SegData};
+
+/// Steps at or below this (scaled arclength) cross a corner of the path whatever its
+/// turn: a kink of a beam law (a strain crossing ε_bu, a wrap angle leaving zero).
+const CORNER_STEP: f64 = 1e-6;
+
+/// Contact moments below this are numerical noise at an event point \[N·mm\].
+const CONTACT_NOISE_NMM: f64 = 1e-10;
+
+/// Two events closer than this fraction of the step are the same point.
+const COINCIDENT: f64 = 1e-7;
+
+/// One trial step: from `ya` (tangent `ta`) to `yb` (tangent `tb`) at arclength `h`.
+#[derive(Clone, Copy)]
+pub(super) struct Step<'a> {
+    pub ya: &'a [f64],
+    pub ta: &'a [f64],
+    pub yb: &'a [f64],
+    pub tb: &'a [f64],
+    pub h: f64,
+}
+
+/// What the tracer knows at a point (from the evaluation there).
+struct Here {
+    /// Tension \[N\].
+    f_t: f64,
+    /// dF_t/ds along the outgoing tangent.
+    rate: f64,
+    /// Contact moment λ_j of every notch (0 for open ones) \[N·mm\].
+    lam: Vec<f64>,
+}
+
+impl Continuation<'_, '_> {
+    fn here(&self, t: &[f64]) -> Here {
+        Here {
+            f_t: self.ev.tension(),
+            rate: self.tension_rate(t),
+            lam: (0..self.n)
+                .map(|j| {
+                    if self.closed >> j & 1 == 1 {
+                        self.contact(j)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// Trace the path from rest to full closure (or to the force ceiling).
+    pub fn trace(&mut self) -> Result<Path> {
+        let n = self.n;
+        let dim = n + 1;
+        let s = self.settings;
+        let chain = self.chain;
+        let theta_max: Vec<f64> = chain.model.notches.iter().map(|nm| nm.theta_max).collect();
+        let mut path = Path::with_capacity(n, 128);
+        self.set_closed(0);
+        let mut y = vec![0.0; dim];
+        for j in 0..n {
+            y[1 + j] = chain.model.notches[j].theta_rest;
+        }
+        let mut e0 = vec![0.0; dim];
+        e0[0] = 1.0;
+        let mut t = vec![0.0; dim];
+        self.tangent(&y, &e0, &mut t)?;
+        let mut here = self.here(&t);
+        self.push_point(&mut path, &y, here.f_t, PointKind::Rest);
+        let mut h = s.step_initial;
+        let mut y_new = vec![0.0; dim];
+        let mut t_new = vec![0.0; dim];
+        let mut y_ev = vec![0.0; dim];
+        let mut t_ev = vec![0.0; dim];
+        let mut y_best = vec![0.0; dim];
+        let mut after_fold: Option<f64> = None;
+        let mut t_prev = vec![0.0; dim];
+        let mut h_prev: Option<f64> = None;
+        let mut zero_events = 0usize;
+        // Invariant at the top of the loop: when `fresh`, the chain is evaluated at y.
+        let mut fresh = true;
+        loop {
+            if path.steps >= s.max_steps {
+                return Err(self.fail(
+                    &format!("no full closure after {} continuation steps", s.max_steps),
+                    &y,
+                ));
+            }
+            if !fresh {
+                self.load(&y);
+                fresh = true;
+            }
+            // All closed and every contact moment growing with the force: done.
+            if self.open.is_empty() && (0..n).all(|j| self.ev.lever[j] > 0.0) {
+                path.complete = true;
+                break;
+            }
+            // Events at the current point itself (coincident with the previous event).
+            if let Some(kind) = self.immediate_event(&y, &t, &theta_max) {
+                zero_events += 1;
+                if zero_events > 4 * n + 4 {
+                    return Err(self.fail("notches chatter between open and closed", &y));
+                }
+                let last = path.points.len() - 1;
+                if path.points[last].kind == PointKind::Step {
+                    path.points[last].kind = kind;
+                }
+                self.switch(kind, &y, &mut t)?;
+                path.points[last].closed = self.closed;
+                here = self.here(&t);
+                h_prev = None;
+                continue;
+            }
+            path.steps += 1;
+            // Predictor (second order from the turn of the tangent over the last step) and corrector.
+            for i in 0..dim {
+                let bend = h_prev.map_or(0.0, |hp| 0.5 * h * h * (t[i] - t_prev[i]) / hp);
+                y_new[i] = y[i] + h * t[i] + bend;
+            }
+            let corrected = self.correct(
+                &mut y_new,
+                Constraint::Arc {
+                    t: &t,
+                    y0: &y,
+                    sigma: h,
+                },
+            );
+            let ok = corrected.is_ok() && self.tangent_here(&t, &mut t_new, &y_new).is_ok();
+            let turn = if ok {
+                let dot: f64 = t.iter().zip(&t_new).map(|(a, b)| a * b).sum();
+                dot.clamp(-1.0, 1.0).acos()
+            } else {
+                f64::INFINITY
+            };
+            let corner = ok && h <= CORNER_STEP;
+            fresh = false;
+            if !ok || (turn > s.max_turn_rad && !corner) {
+                h *= 0.5;
+                if h < s.step_min {
+                    return Err(match corrected {
+                        Err(e) => e,
+                        Ok(_) => self.fail("step size underflow", &y),
+                    });
+                }
+                continue;
+            }
+            // The chain is evaluated at y_new: tension, its rate, contact moments there.
+            let next = self.here(&t_new);
+            let rate_a = match after_fold {
+                Some(sign) => sign * f64::MIN_POSITIVE,
+                None => here.rate,
+            };
+            if rate_a * next.rate > 0.0
+                && (next.f_t - here.f_t) * rate_a < 0.0
+                && h > 4.0 * s.step_min
+            {
+                // Two folds inside one step: refine.
+                h *= 0.5;
+                continue;
+            }
+            let lam_new: Vec<(usize, f64)> = (0..n)
+                .filter(|j| self.closed >> j & 1 == 1)
+                .map(|j| (j, self.contact(j)))
+                .collect();
+            // Candidate events on this step.
+            let mut best: Option<(f64, PointKind)> = None;
+            let mut best_is_contact = false;
+            let mut offer = |sigma: f64,
+                             kind: PointKind,
+                             contact: bool,
+                             y_cand: &[f64],
+                             y_best: &mut Vec<f64>| {
+                let better = match best {
+                    None => true,
+                    Some((b, _)) => {
+                        if contact && !best_is_contact {
+                            sigma < b + COINCIDENT * h
+                        } else if !contact && best_is_contact {
+                            sigma < b - COINCIDENT * h
+                        } else {
+                            sigma < b
+                        }
+                    }
+                };
+                if better {
+                    best = Some((sigma, kind));
+                    best_is_contact = contact;
+                    y_best.copy_from_slice(y_cand);
+                }
+            };
+            for &j in &self.open.clone() {
+                let ea = y[1 + j] - theta_max[j];
+                let eb = y_new[1 + j] - theta_max[j];
+                if ea < 0.0 && eb > 0.0 {
+                    let sig = self.locate_contact(
+                        Step {
+                            ya: &y,
+                            ta: &t,
+                            yb: &y_new,
+                            tb: &t_new,
+                            h,
+                        },
+                        j,
+                        ea,
+                        eb,
+                        &mut y_ev,
+                    )?;
+                    offer(sig, PointKind::Closure(j), true, &y_ev, &mut y_best);
+                }
+            }
+            if !lam_new.is_empty() {
+                for &(j, lb) in &lam_new {
+                    let la = here.lam[j];
+                    if la > CONTACT_NOISE_NMM && lb < 0.0 {
+                        let sig = self.locate_contact(
+                            Step {
+                                ya: &y,
+                                ta: &t,
+                                yb: &y_new,
+                                tb: &t_new,
+                                h,
+                            },
+                            j,
+                            la,
+                            lb,
+                            &mut y_ev,
+                        )?;
+                        offer(sig, PointKind::Reopen(j), true, &y_ev, &mut y_best);
+                    }
+                }
+            }
+            if rate_a * next.rate < 0.0 {
+                let kind = if rate_a > 0.0 {
+                    PointKind::FoldMax
+                } else {
+                    PointKind::FoldMin
+                };
+                let sig = self.locate_fold(
+                    Step {
+                        ya: &y,
+                        ta: &t,
+                        yb: &y_new,
+                        tb: &t_new,
+                        h,
+                    },
+                    rate_a,
+                    next.rate,
+                    &mut y_ev,
+                )?;
+                offer(sig, kind, false, &y_ev, &mut y_best);
+            }
+            after_fold = None;
+            zero_events = 0;
+            match best {
+                None => {
+                    // The chain is still evaluated at y_new, the new current point.
+                    fresh = true;
+                    self.push_segment(&mut path, h, &t, &t_new);
+                    self.push_point(&mut path, &y_new, next.f_t, PointKind::Step);
+                    std::mem::swap(&mut y, &mut y_new);
+                    t_prev.copy_from_slice(&t);
+                    h_prev = Some(h);
+                    std::mem::swap(&mut t, &mut t_new);
+                    here = next;
+                    if turn < 0.5 * s.max_turn_rad {
+                        h = (1.5 * h).min(s.step_max);
+                    }
+                }
+                Some((_, kind)) => {
+                    h_prev = None;
+                    // Incoming tangent at the event, in the current system.
+                    self.tangent(&y_best, &t, &mut t_ev)?;
+                    let h_ev: f64 = (0..dim).map(|i| t[i] * (y_best[i] - y[i])).sum();
+                    let f_t = self.ev.tension();
+                    self.push_segment(&mut path, h_ev.max(0.0), &t, &t_ev);
+                    self.push_point(&mut path, &y_best, f_t, kind);
+                    y.copy_from_slice(&y_best);
+                    match kind {
+                        PointKind::Closure(_) | PointKind::Reopen(_) => {
+                            self.switch(kind, &y, &mut t_ev)?;
+                            let last = path.points.len() - 1;
+                            path.points[last].closed = self.closed;
+                        }
+                        _ => {
+                            after_fold = Some(if kind == PointKind::FoldMax {
+                                -1.0
+                            } else {
+                                1.0
+                            });
+                        }
+                    }
+                    std::mem::swap(&mut t, &mut t_ev);
+                    // Evaluated at y by the tangent (fold) or by the switch (contact).
+                    fresh = true;
+                    here = self.here(&t);
+                }
+            }
+            let last = &path.points[path.points.len() - 1];
+            if last.f_app1 < 0.0 || last.f_t > s.force_ceiling_n {
+                // Leaves the physical domain, or beyond any force of interest.
+                break;
+            }
+        }
+        path.evaluations = self.ev.evaluations;
+        path.finish();
+        Ok(path)
+    }
+
+    /// An event due at the current point: an open notch at θ_max moving up, or a closed
+    /// one without contact moment moving down.
+    fn immediate_event(&self, y: &[f64], t: &[f64], theta_max: &[f64]) -> Option<PointKind> {
+        for &j in &self.open {
+            if y[1 + j] >= theta_max[j] && t[1 + j] > 0.0 {
+                return Some(PointKind::Closure(j));
+            }
+        }
+        for j in 0..self.n {
+            if self.closed >> j & 1 == 1
+                && self.contact(j) <= CONTACT_NOISE_NMM
+                && self.contact_rate(j, t) < 0.0
+            {
+                return Some(PointKind::Reopen(j));
+            }
+        }
+        None
+    }
+
+    /// Switch the active set at a contact event and orient the new tangent: a closing
+    /// notch's contact moment must grow, a reopening notch's angle must decrease
+    /// (the only feasible continuation of the complementarity path).
+    fn switch(&mut self, kind: PointKind, y: &[f64], t: &mut [f64]) -> Result<()> {
+        let prev = t.to_vec();
+        match kind {
+            PointKind::Closure(j) => {
+                self.set_closed(self.closed | 1 << j);
+                let mut proj = prev.clone();
+                proj[1 + j] = 0.0;
+                if proj.iter().all(|v| *v == 0.0) {
+                    proj[0] = 1.0;
+                }
+                self.tangent(y, &proj, t)?;
+                if self.contact_rate(j, t) < 0.0 {
+                    t.iter_mut().for_each(|v| *v = -*v);
+                }
+            }
+            PointKind::Reopen(j) => {
+                self.set_closed(self.closed & !(1u64 << j));
+                let mut guide = prev.clone();
+                guide[1 + j] = -1.0;
+                self.tangent(y, &guide, t)?;
+                if t[1 + j] > 0.0 {
+                    t.iter_mut().for_each(|v| *v = -*v);
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Locate a contact event of notch j on the step: directly by Newton on
+    /// `R = 0, θ_j = θ_max` from the linear estimate, by Brent's method on σ if that fails.
+    /// Returns σ and the event state in `out`.
+    fn locate_contact(
+        &mut self,
+        st: Step<'_>,
+        j: usize,
+        ea: f64,
+        eb: f64,
+        out: &mut [f64],
+    ) -> Result<f64> {
+        let dim = self.n + 1;
+        let (ya, ta, h) = (st.ya, st.ta, st.h);
+        let theta_max = self.chain.model.notches[j].theta_max;
+        let w = ea / (ea - eb);
+        super::locate::hermite(ya, ta, st.yb, st.tb, h, w, out);
+        self.pin_closed(out);
+        let guess = out.to_vec();
+        if self.snap(j, out).is_ok() {
+            let sigma: f64 = (0..dim).map(|i| ta[i] * (out[i] - ya[i])).sum();
+            let dist = (0..dim)
+                .map(|i| (out[i] - guess[i]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if sigma >= -1e-9 * h && sigma <= h * (1.0 + 1e-9) && dist <= h {
+                return Ok(sigma.clamp(0.0, h));
+            }
+        }
+        // Fallback: bracketed root of the event function along the step, then snap.
+        let closing = self.closed >> j & 1 == 0;
+        let mut yy = vec![0.0; dim];
+        let sigma = brent(
+            |sig| {
+                self.point_at(st, sig, &mut yy)?;
+                Ok::<f64, ModelError>(if closing {
+                    yy[1 + j] - theta_max
+                } else {
+                    self.contact(j)
+                })
+            },
+            Bracket::new(0.0, ea, h, eb),
+            1e-13 * h,
+            100,
+        )?;
+        self.point_at(st, sigma, out)?;
+        self.snap(j, out)?;
+        Ok(sigma)
+    }
+
+    /// Put notch j exactly at θ_max with its beam in equilibrium (R = 0 with j open).
+    fn snap(&mut self, j: usize, y: &mut [f64]) -> Result<()> {
+        let saved = self.closed;
+        self.set_closed(saved & !(1u64 << j));
+        y[1 + j] = self.chain.model.notches[j].theta_max;
+        let value = y[1 + j];
+        let r = self.correct(y, Constraint::Theta { j, value });
+        self.set_closed(saved);
+        r.map(|_| ())
+    }
+
+    /// Fold: root of dF_t/ds along the step (Brent's method on σ). The state in `out`.
+    ///
+    /// The fold is located to 1e-4 of the step: the tension there is then within
+    /// ~1e-8·|F''|·h² of the true extremum, far below the force resolution.
+    fn locate_fold(&mut self, st: Step<'_>, ra: f64, rb: f64, out: &mut [f64]) -> Result<f64> {
+        let dim = self.n + 1;
+        let h = st.h;
+        let mut yy = vec![0.0; dim];
+        let mut tt = vec![0.0; dim];
+        let mut rate = |this: &mut Self, sig: f64| -> Result<f64> {
+            this.point_at(st, sig, &mut yy)?;
+            this.tangent_here(st.ta, &mut tt, st.ya)?;
+            Ok(this.tension_rate(&tt))
+        };
+        // First guess: the rate interpolated linearly between the ends, then bracket.
+        let guess = (h * ra / (ra - rb)).clamp(0.05 * h, 0.95 * h);
+        let rg = rate(self, guess)?;
+        let bracket = if (rg > 0.0) == (ra > 0.0) {
+            Bracket::new(guess, rg, h, rb)
+        } else {
+            Bracket::new(0.0, ra, guess, rg)
+        };
+        let sigma = brent(|sig| rate(self, sig), bracket, 1e-4 * h, 100)?;
+        self.point_at(st, sigma, out)?;
+        Ok(sigma)
+    }
+
+    /// The corrected point at arclength σ of a step, guessed by Hermite interpolation.
+    pub(super) fn point_at(&mut self, st: Step<'_>, sigma: f64, out: &mut [f64]) -> Result<()> {
+        super::locate::hermite(st.ya, st.ta, st.yb, st.tb, st.h, sigma / st.h, out);
+        self.pin_closed(out);
+        self.correct(
+            out,
+            Constraint::Arc {
+                t: st.ta,
+                y0: st.ya,
+                sigma,
+            },
+        )?;
+        Ok(())
+    }
+
+    fn push_point(&self, path: &mut Path, y: &[f64], f_t: f64, kind: PointKind) {
+        path.points.push(PointData {
+            f_app1: y[0] * self.f_scale,
+            f_t,
+            kind,
+            closed: self.closed,
+        });
+        path.thetas.extend_from_slice(&y[1..=self.n]);
+    }
+
+    fn push_segment(&self, path: &mut Path, h: f64, ta: &[f64], tb: &[f64]) {
+        path.segs.push(SegData {
+            closed: self.closed,
+            h,
+        });
+        path.tan_a.extend_from_slice(ta);
+        path.tan_b.extend_from_slice(tb);
+    }
+}

@@ -1,0 +1,405 @@
+//! Solving a model at wire tensions: loading, unloading from a peak with reversed
+//! friction, hysteresis and the static-friction stick rule, and whole load histories
+//! (spec/model.md §5). Traced paths are cached per phase and material law.
+
+use serde::Serialize;
+
+use crate::chain::{Chain, ChainEval, Law};
+use crate::error::{ModelError, Result};
+use crate::friction::Phase;
+use crate::model::{Model, SolverKind};
+use crate::path::{Continuation, Crossing, Fold, Path, PathSettings, PathState};
+use crate::sequential::{self, SequentialOutcome};
+use crate::state::State;
+
+/// One force of a load history and what the solver found there.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LoadPoint {
+    /// Loading or unloading.
+    pub phase: Phase,
+    /// Wire tension F_t \[N\].
+    pub force_n: f64,
+    /// The equilibrium; `None` only for the sequential solver where it has no solution.
+    pub state: Option<State>,
+    /// Why there is no state.
+    pub note: Option<String>,
+}
+
+/// A snap-through under force control: a limit point of the loading path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SnapThrough {
+    /// Tension at the limit point \[N\].
+    pub force_n: f64,
+    /// Θ just before the jump \[rad\].
+    pub theta_before_rad: f64,
+    /// Θ just after the jump \[rad\].
+    pub theta_after_rad: f64,
+}
+
+struct Curve<'m> {
+    chain: Chain<'m>,
+    path: Option<Path>,
+}
+
+/// Solves one model at any sequence of tensions, reusing traced paths.
+pub struct Solver<'m> {
+    model: &'m Model,
+    settings: PathSettings,
+    load: Curve<'m>,
+    unload: Vec<Curve<'m>>,
+}
+
+fn check_force(f: f64) -> Result<()> {
+    if !f.is_finite() || f < 0.0 {
+        return Err(ModelError::request(
+            "force",
+            format!("{f} N: a wire tension must be a finite number ≥ 0"),
+        ));
+    }
+    Ok(())
+}
+
+impl<'m> Solver<'m> {
+    /// Solver of `model` with default path settings.
+    pub fn new(model: &'m Model) -> Self {
+        Self::with_settings(model, PathSettings::default())
+    }
+
+    /// Solver with explicit continuation settings.
+    pub fn with_settings(model: &'m Model, settings: PathSettings) -> Self {
+        Solver {
+            model,
+            settings,
+            load: Curve {
+                chain: Chain::new(model, Phase::Load, Law::Loading),
+                path: None,
+            },
+            unload: Vec::new(),
+        }
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    /// The loading path, traced on first use.
+    pub fn loading_path(&mut self) -> Result<&Path> {
+        if self.load.path.is_none() {
+            let p = Continuation::new(&self.load.chain, self.settings).trace()?;
+            self.load.path = Some(p);
+        }
+        Ok(self.load.path.as_ref().expect("traced above"))
+    }
+
+    fn unload_curve(&mut self, law: Law) -> Result<usize> {
+        if let Some(i) = self.unload.iter().position(|c| c.chain.law == law) {
+            return Ok(i);
+        }
+        let chain = Chain::new(self.model, Phase::Unload, law);
+        let path = Continuation::new(&chain, self.settings).trace()?;
+        self.unload.push(Curve {
+            chain,
+            path: Some(path),
+        });
+        Ok(self.unload.len() - 1)
+    }
+
+    /// Equilibrium on a curve at a crossing, as a checked state.
+    fn finish(
+        chain: &Chain<'_>,
+        settings: PathSettings,
+        path: &Path,
+        c: Crossing,
+        target: f64,
+    ) -> Result<State> {
+        let ps: PathState = Continuation::new(chain, settings).state_at(path, c, target)?;
+        let mut ev = ChainEval::new(chain.len());
+        let mut s = chain.state(ps.f_app1_n, &ps.theta, ps.closed, &mut ev);
+        s.residuals.force_n = (s.force_n - target).abs();
+        s.force_n = target;
+        if !s.residuals.ok() {
+            return Err(ModelError::NonConvergence {
+                context: format!(
+                    "state at F_t = {target} N ({} phase) misses the residual bounds: |ΔF_t| = {:.2e} N, |ΔM| = {:.2e} N·mm, contact = {:.2e} N·mm",
+                    chain.phase.as_str(),
+                    s.residuals.force_n,
+                    s.residuals.moment_nmm,
+                    s.residuals.contact_nmm
+                ),
+            });
+        }
+        Ok(s)
+    }
+
+    /// Loading state at tension `force` (first up-crossing of the path from rest).
+    pub fn loading(&mut self, force: f64) -> Result<State> {
+        check_force(force)?;
+        if self.model.spec.options.solver == SolverKind::Sequential {
+            return match self.sequential(Phase::Load, Law::Loading, force)? {
+                Some(s) => Ok(s),
+                None => Err(ModelError::NonConvergence {
+                    context: format!("the sequential algorithm has no solution at F_t = {force} N"),
+                }),
+            };
+        }
+        self.loading_path()?;
+        let path = self.load.path.as_ref().expect("traced");
+        let c = path
+            .first_crossing(force)
+            .ok_or_else(|| too_high(path, force))?;
+        let mut s = Self::finish(&self.load.chain, self.settings, path, c, force)?;
+        s.multiple_equilibria = path.crosses_again_after(c, force);
+        Ok(s)
+    }
+
+    /// Loading states at every tension of `forces` (any order; one traced path).
+    pub fn loading_curve(&mut self, forces: &[f64]) -> Result<Vec<State>> {
+        forces.iter().map(|&f| self.loading(f)).collect()
+    }
+
+    /// The limit points of the loading path that force control jumps over: local maxima
+    /// of the tension that exceed every tension before them.
+    pub fn snap_throughs(&mut self) -> Result<Vec<SnapThrough>> {
+        let folds: Vec<Fold> = self.loading_path()?.folds();
+        let path = self.load.path.as_ref().expect("traced");
+        let mut out = Vec::new();
+        for fold in folds.iter().filter(|f| f.maximum) {
+            let k = fold.point;
+            if k > 0 && path.max_tension_before(k) > fold.force_n {
+                continue;
+            }
+            // After the jump: the next crossing of the same tension.
+            let Some(i) = (k + 1..path.len()).find(|&i| path.tension(i) >= fold.force_n) else {
+                continue;
+            };
+            let after = Self::finish(
+                &self.load.chain,
+                self.settings,
+                path,
+                Crossing::Segment(i - 1),
+                fold.force_n,
+            )?;
+            out.push(SnapThrough {
+                force_n: fold.force_n,
+                theta_before_rad: fold.theta_rad,
+                theta_after_rad: after.theta_rad,
+            });
+        }
+        Ok(out)
+    }
+
+    /// Largest strain each notch reached on the way up to `peak` under force control:
+    /// the strains of the path points visited (those at a record tension) and of the peak.
+    pub fn strains_before_unloading(&mut self, peak: f64) -> Result<Vec<f64>> {
+        let peak_state = self.loading(peak)?;
+        let path = self.load.path.as_ref().expect("traced by loading()");
+        let model = self.model;
+        let mut eps: Vec<f64> = peak_state.notches.iter().map(|n| n.strain).collect();
+        let last = match path.first_crossing(peak) {
+            Some(Crossing::Point(k)) | Some(Crossing::Segment(k)) => k,
+            _ => path.len() - 1,
+        };
+        let mut record = f64::NEG_INFINITY;
+        for k in 0..=last {
+            let f = path.tension(k);
+            if f >= record {
+                record = f;
+                for (j, th) in path.theta(k).iter().enumerate() {
+                    eps[j] = eps[j].max(model.notches[j].law.strain(*th));
+                }
+            }
+        }
+        Ok(eps)
+    }
+
+    fn unloading_law(&mut self, eps_bu: Vec<f64>) -> Law {
+        if self.model.spec.hysteresis {
+            Law::Unloading(eps_bu)
+        } else {
+            Law::Loading
+        }
+    }
+
+    /// Unloading state at `force` after the wire was pulled to `peak` from rest.
+    pub fn unloading(&mut self, peak: f64, force: f64) -> Result<State> {
+        check_force(peak)?;
+        check_force(force)?;
+        if force > peak {
+            return Err(ModelError::request(
+                "force",
+                format!("{force} N is above the peak {peak} N it unloads from"),
+            ));
+        }
+        let peak_state = self.loading(peak)?;
+        let eps = if self.model.spec.hysteresis {
+            self.strains_before_unloading(peak)?
+        } else {
+            Vec::new()
+        };
+        self.unload_from(peak, &peak_state, force, eps)?
+            .ok_or_else(|| ModelError::NonConvergence {
+                context: format!(
+                    "the sequential algorithm has no unloading solution at F_t = {force} N"
+                ),
+            })
+    }
+
+    /// Unloading on the s = −1 curve of law(eps_bu) from `peak` (state `peak_state`).
+    fn unload_from(
+        &mut self,
+        peak: f64,
+        peak_state: &State,
+        force: f64,
+        eps_bu: Vec<f64>,
+    ) -> Result<Option<State>> {
+        let law = self.unloading_law(eps_bu);
+        let mut state = if self.model.spec.options.solver == SolverKind::Sequential {
+            match self.sequential(Phase::Unload, law, force)? {
+                Some(s) => s,
+                None => return Ok(None),
+            }
+        } else {
+            let i = self.unload_curve(law)?;
+            let curve = &self.unload[i];
+            let path = curve.path.as_ref().expect("traced");
+            let c_pk = path
+                .first_crossing(peak)
+                .ok_or_else(|| too_high(path, peak))?;
+            let c = path.last_crossing_before(c_pk, force).ok_or_else(|| {
+                ModelError::NonConvergence {
+                    context: format!(
+                        "unloading path has no tension ≤ {force} N before the peak {peak} N"
+                    ),
+                }
+            })?;
+            let mut s = Self::finish(&curve.chain, self.settings, path, c, force)?;
+            s.multiple_equilibria = path.exceeds_before(c, force);
+            s
+        };
+        // Static friction: the wire sticks while the released state would bend more.
+        if state.theta_rad > peak_state.theta_rad {
+            state = peak_state.clone();
+            state.phase = Phase::Unload;
+            state.force_n = force;
+            state.stuck = true;
+            state.residuals.force_n = 0.0;
+            state.multiple_equilibria = false;
+        }
+        Ok(Some(state))
+    }
+
+    fn sequential(&mut self, phase: Phase, law: Law, force: f64) -> Result<Option<State>> {
+        let chain = Chain::new(self.model, phase, law);
+        match sequential::solve(&chain, force, self.model.spec.options.contact_moment)? {
+            SequentialOutcome::Solved {
+                f_app1_n,
+                chain: ch,
+            } => {
+                let mut ev = ChainEval::new(chain.len());
+                let mut s = chain.state(f_app1_n, &ch.theta, ch.closed, &mut ev);
+                s.residuals.force_n = (s.force_n - force).abs();
+                s.force_n = force;
+                Ok(Some(s))
+            }
+            SequentialOutcome::NoSolution { .. } => Ok(None),
+        }
+    }
+
+    /// A load history solved in order (e.g. 0 → 2 N → 0): rising tensions load (reloading
+    /// sticks at the last reversal until the loading state bends more), falling tensions
+    /// unload from the last peak with the strains reached so far.
+    pub fn history(&mut self, forces: &[f64]) -> Result<Vec<LoadPoint>> {
+        let mut out: Vec<LoadPoint> = Vec::with_capacity(forces.len());
+        let mut prev = 0.0f64;
+        let mut rising = true;
+        let mut f_max = 0.0f64;
+        let mut peak = 0.0f64;
+        let mut reversal: Option<State> = None;
+        let mut last: Option<State> = None;
+        let mut seq_eps: Vec<f64> = vec![f64::NEG_INFINITY; self.model.len()];
+        for (i, &f) in forces.iter().enumerate() {
+            check_force(f)?;
+            let up = i == 0 || f >= prev;
+            let point = if up {
+                if !rising {
+                    reversal = last.clone();
+                    rising = true;
+                }
+                let solved = if self.model.spec.options.solver == SolverKind::Sequential {
+                    self.sequential(Phase::Load, Law::Loading, f)?
+                } else {
+                    Some(self.loading(f)?)
+                };
+                let solved = solved.map(|mut s| {
+                    if let Some(rev) = reversal.as_ref().filter(|r| r.phase == Phase::Unload) {
+                        if s.theta_rad < rev.theta_rad {
+                            s = rev.clone();
+                            s.phase = Phase::Load;
+                            s.force_n = f;
+                            s.stuck = true;
+                            s.residuals.force_n = 0.0;
+                        }
+                    }
+                    s
+                });
+                f_max = f_max.max(f);
+                if let Some(s) = &solved {
+                    for (j, n) in s.notches.iter().enumerate() {
+                        seq_eps[j] = seq_eps[j].max(n.strain);
+                    }
+                }
+                LoadPoint {
+                    phase: Phase::Load,
+                    force_n: f,
+                    note: solved.is_none().then(|| no_solution_note(f)),
+                    state: solved,
+                }
+            } else {
+                if rising {
+                    peak = prev;
+                    reversal = last.clone();
+                    rising = false;
+                }
+                let peak_state = match reversal.clone() {
+                    Some(s) => s,
+                    None => self.loading(peak)?,
+                };
+                let eps = if !self.model.spec.hysteresis {
+                    Vec::new()
+                } else if self.model.spec.options.solver == SolverKind::Sequential {
+                    seq_eps.iter().map(|e| e.max(0.0)).collect()
+                } else {
+                    self.strains_before_unloading(f_max)?
+                };
+                let solved = self.unload_from(peak, &peak_state, f, eps)?;
+                LoadPoint {
+                    phase: Phase::Unload,
+                    force_n: f,
+                    note: solved.is_none().then(|| no_solution_note(f)),
+                    state: solved,
+                }
+            };
+            if point.state.is_some() {
+                last = point.state.clone();
+            }
+            out.push(point);
+            prev = f;
+        }
+        Ok(out)
+    }
+}
+
+fn no_solution_note(f: f64) -> String {
+    format!("sequential algorithm: F_t(F_app1) jumps over {f} N (no solution)")
+}
+
+fn too_high(path: &Path, force: f64) -> ModelError {
+    ModelError::request(
+        "force",
+        format!(
+            "{force} N is beyond the traced equilibrium path (it stops at {:.6} N before every notch is closed)",
+            path.max_tension()
+        ),
+    )
+}
