@@ -124,6 +124,11 @@ impl<'m> Chain<'m> {
         self.model.notches.len()
     }
 
+    /// Never true: a model has at least one notch.
+    pub fn is_empty(&self) -> bool {
+        self.model.notches.is_empty()
+    }
+
     /// `s μ`.
     #[inline]
     pub fn sign_mu(&self) -> f64 {

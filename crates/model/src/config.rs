@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use serde::{Deserialize, Serialize};
 
 use crate::effects::{self, Effect};
-use crate::error::{ModelError, Result};
+use crate::error::{ModelError, Result, short};
 use crate::friction::BetaMode;
 use crate::material::{self, CurveData, Material};
 use crate::model::{
@@ -286,9 +286,9 @@ fn toml_message(e: &toml::de::Error) -> String {
 impl Instrument {
     /// Read and validate a config file.
     pub fn load(path: &Path) -> Result<Instrument> {
-        let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+        let text = std::fs::read_to_string(path).map_err(|cause| ModelError::Io {
             path: path.to_path_buf(),
-            source,
+            cause,
         })?;
         let base = path.parent().unwrap_or(Path::new("."));
         let stem = path
@@ -409,7 +409,14 @@ impl Instrument {
                         }
                         (None, Some(c)) => {
                             let resolved = base_dir.join(c);
-                            let data = material::read_curve_csv(&resolved)?;
+                            let data =
+                                material::read_curve_csv(&resolved).map_err(|e| match e {
+                                    ModelError::Io { path, cause } => bad(
+                                        "material.curve_csv",
+                                        format!("cannot read {}: {cause}", path.display()),
+                                    ),
+                                    other => other,
+                                })?;
                             MaterialChoice::Curve {
                                 path: c.clone(),
                                 resolved,
@@ -500,10 +507,11 @@ impl Instrument {
                         &self.source,
                         "effects.depth_offset.dg_mm",
                         format!(
-                            "moves notch {} to a depth of {:.4} mm, outside ({wall}, {}) mm",
+                            "moves notch {} to a depth of {} mm, outside ({}, {}) mm",
                             j + 1,
-                            n.depth_mm,
-                            2.0 * spec.outer_radius_mm
+                            short(n.depth_mm),
+                            short(wall),
+                            short(2.0 * spec.outer_radius_mm)
                         ),
                     ));
                 }

@@ -32,12 +32,12 @@ pub enum ModelError {
         message: String,
     },
     /// A file could not be read.
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {cause}", path.display())]
     Io {
         /// The file.
         path: PathBuf,
         /// The OS error.
-        source: std::io::Error,
+        cause: std::io::Error,
     },
     /// A request to the solver is out of its domain (e.g. a negative force).
     #[error("{what}: {message}")]
@@ -75,6 +75,13 @@ impl ModelError {
             message: message.into(),
         }
     }
+}
+
+/// A length, angle or force for messages: at most 6 decimals, trailing zeros trimmed.
+pub(crate) fn short(x: f64) -> String {
+    let s = format!("{x:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
 }
 
 /// Result alias of the model crate.

@@ -18,6 +18,11 @@
 //!
 //! Units inside: mm, N, MPa, N·mm, rad.
 
+// Numerical kernels index several per-notch arrays with one j, as the equations do.
+#![allow(clippy::needless_range_loop)]
+// `!(x > 0.0)` is meant: it refuses NaN together with the out-of-range values.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod beam;
 pub mod chain;
 pub mod config;

@@ -2,7 +2,7 @@
 //! once and shared by every solve.
 
 use crate::beam::BeamLaw;
-use crate::error::{ModelError, Result};
+use crate::error::{ModelError, Result, short};
 use crate::friction::{BetaMode, WrapGeometry};
 use crate::material::{Material, MaterialKind};
 use crate::roots::{Bracket, brent};
@@ -166,9 +166,10 @@ impl Model {
                 return Err(bad(
                     f("depth_mm"),
                     format!(
-                        "{} must lie strictly between the wall thickness {wall} mm (the cut must open the lumen) and the outer diameter {} mm (the cut would sever the tube)",
+                        "{} must lie strictly between the wall thickness {} mm (the cut must open the lumen) and the outer diameter {} mm (the cut would sever the tube)",
                         nt.depth_mm,
-                        2.0 * r_o
+                        short(wall),
+                        short(2.0 * r_o)
                     ),
                 ));
             }

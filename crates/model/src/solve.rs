@@ -47,6 +47,8 @@ pub struct Solver<'m> {
     settings: PathSettings,
     load: Curve<'m>,
     unload: Vec<Curve<'m>>,
+    /// Strains before unloading of the last peak asked for (bits of the peak, ε_bu).
+    eps_cache: Option<(u64, Vec<f64>)>,
 }
 
 fn check_force(f: f64) -> Result<()> {
@@ -75,6 +77,7 @@ impl<'m> Solver<'m> {
                 path: None,
             },
             unload: Vec::new(),
+            eps_cache: None,
         }
     }
 
@@ -113,9 +116,22 @@ impl<'m> Solver<'m> {
         c: Crossing,
         target: f64,
     ) -> Result<State> {
-        let ps: PathState = Continuation::new(chain, settings).state_at(path, c, target)?;
+        let mut cont = Continuation::new(chain, settings);
         let mut ev = ChainEval::new(chain.len());
-        let mut s = chain.state(ps.f_app1_n, &ps.theta, ps.closed, &mut ev);
+        Self::finish_with(chain, &mut cont, &mut ev, path, c, target)
+    }
+
+    /// [`Solver::finish`] with a workspace reused across queries.
+    fn finish_with(
+        chain: &Chain<'_>,
+        cont: &mut Continuation<'_, '_>,
+        ev: &mut ChainEval,
+        path: &Path,
+        c: Crossing,
+        target: f64,
+    ) -> Result<State> {
+        let ps: PathState = cont.state_at(path, c, target)?;
+        let mut s = chain.state(ps.f_app1_n, &ps.theta, ps.closed, ev);
         s.residuals.force_n = (s.force_n - target).abs();
         s.force_n = target;
         if !s.residuals.ok() {
@@ -153,9 +169,29 @@ impl<'m> Solver<'m> {
         Ok(s)
     }
 
-    /// Loading states at every tension of `forces` (any order; one traced path).
+    /// Loading states at every tension of `forces` (any order; one traced path, one
+    /// workspace for every query).
     pub fn loading_curve(&mut self, forces: &[f64]) -> Result<Vec<State>> {
-        forces.iter().map(|&f| self.loading(f)).collect()
+        if self.model.spec.options.solver == SolverKind::Sequential {
+            return forces.iter().map(|&f| self.loading(f)).collect();
+        }
+        for &f in forces {
+            check_force(f)?;
+        }
+        self.loading_path()?;
+        let path = self.load.path.as_ref().expect("traced");
+        let chain = &self.load.chain;
+        let mut cont = Continuation::new(chain, self.settings);
+        let mut ev = ChainEval::new(chain.len());
+        forces
+            .iter()
+            .map(|&f| {
+                let c = path.first_crossing(f).ok_or_else(|| too_high(path, f))?;
+                let mut s = Self::finish_with(chain, &mut cont, &mut ev, path, c, f)?;
+                s.multiple_equilibria = path.crosses_again_after(c, f);
+                Ok(s)
+            })
+            .collect()
     }
 
     /// The limit points of the loading path that force control jumps over: local maxima
@@ -192,6 +228,17 @@ impl<'m> Solver<'m> {
     /// Largest strain each notch reached on the way up to `peak` under force control:
     /// the strains of the path points visited (those at a record tension) and of the peak.
     pub fn strains_before_unloading(&mut self, peak: f64) -> Result<Vec<f64>> {
+        if let Some((p, eps)) = &self.eps_cache {
+            if *p == peak.to_bits() {
+                return Ok(eps.clone());
+            }
+        }
+        let eps = self.strains_uncached(peak)?;
+        self.eps_cache = Some((peak.to_bits(), eps.clone()));
+        Ok(eps)
+    }
+
+    fn strains_uncached(&mut self, peak: f64) -> Result<Vec<f64>> {
         let peak_state = self.loading(peak)?;
         let path = self.load.path.as_ref().expect("traced by loading()");
         let model = self.model;
@@ -279,12 +326,7 @@ impl<'m> Solver<'m> {
         };
         // Static friction: the wire sticks while the released state would bend more.
         if state.theta_rad > peak_state.theta_rad {
-            state = peak_state.clone();
-            state.phase = Phase::Unload;
-            state.force_n = force;
-            state.stuck = true;
-            state.residuals.force_n = 0.0;
-            state.multiple_equilibria = false;
+            state = stuck_at(peak_state, Phase::Unload, force);
         }
         Ok(Some(state))
     }
@@ -306,88 +348,129 @@ impl<'m> Solver<'m> {
         }
     }
 
-    /// A load history solved in order (e.g. 0 → 2 N → 0): rising tensions load (reloading
-    /// sticks at the last reversal until the loading state bends more), falling tensions
-    /// unload from the last peak with the strains reached so far.
+    /// A load history solved in order (e.g. 0 → 2 N → 0): rising tensions load, falling
+    /// ones unload; a repeated tension keeps the current phase. See [`Solver::history_phased`].
     pub fn history(&mut self, forces: &[f64]) -> Result<Vec<LoadPoint>> {
-        let mut out: Vec<LoadPoint> = Vec::with_capacity(forces.len());
-        let mut prev = 0.0f64;
-        let mut rising = true;
+        let mut phased = Vec::with_capacity(forces.len());
+        let mut phase = Phase::Load;
+        for (i, &f) in forces.iter().enumerate() {
+            if i > 0 {
+                let prev = forces[i - 1];
+                if f > prev {
+                    phase = Phase::Load;
+                } else if f < prev {
+                    phase = Phase::Unload;
+                }
+            }
+            phased.push((phase, f));
+        }
+        self.history_phased(&phased)
+    }
+
+    /// A load history with the phase of every tension given: `Load` tensions must not
+    /// fall, `Unload` tensions must not rise (an `Unload` at the same tension as the last
+    /// `Load` starts unloading there). Loading states lie on the loading path; reloading
+    /// after an unloading sticks at the reversal state until the loading state bends more.
+    /// Unloading states lie on the s = −1 curve with the strains reached so far, going back
+    /// from the last peak, and stick at the peak while the released state would bend more.
+    pub fn history_phased(&mut self, points: &[(Phase, f64)]) -> Result<Vec<LoadPoint>> {
+        let mut out: Vec<LoadPoint> = Vec::with_capacity(points.len());
+        let mut prev: Option<(Phase, f64)> = None;
         let mut f_max = 0.0f64;
         let mut peak = 0.0f64;
         let mut reversal: Option<State> = None;
         let mut last: Option<State> = None;
         let mut seq_eps: Vec<f64> = vec![f64::NEG_INFINITY; self.model.len()];
-        for (i, &f) in forces.iter().enumerate() {
+        let sequential = self.model.spec.options.solver == SolverKind::Sequential;
+        for &(phase, f) in points {
             check_force(f)?;
-            let up = i == 0 || f >= prev;
-            let point = if up {
-                if !rising {
-                    reversal = last.clone();
-                    rising = true;
-                }
-                let solved = if self.model.spec.options.solver == SolverKind::Sequential {
-                    self.sequential(Phase::Load, Law::Loading, f)?
-                } else {
-                    Some(self.loading(f)?)
+            if let Some((pp, pf)) = prev {
+                let wrong = match phase {
+                    Phase::Load => f < pf,
+                    Phase::Unload => f > pf,
                 };
-                let solved = solved.map(|mut s| {
-                    if let Some(rev) = reversal.as_ref().filter(|r| r.phase == Phase::Unload) {
-                        if s.theta_rad < rev.theta_rad {
-                            s = rev.clone();
-                            s.phase = Phase::Load;
-                            s.force_n = f;
-                            s.stuck = true;
-                            s.residuals.force_n = 0.0;
+                if wrong {
+                    return Err(ModelError::request(
+                        "force",
+                        format!(
+                            "{} at {f} N after {pf} N: a {} series must not {}",
+                            phase.as_str(),
+                            phase.as_str(),
+                            if phase == Phase::Load { "fall" } else { "rise" }
+                        ),
+                    ));
+                }
+                if pp != phase {
+                    reversal = last.clone();
+                    if phase == Phase::Unload {
+                        peak = pf;
+                    }
+                }
+            }
+            let solved = match phase {
+                Phase::Load => {
+                    let solved = if sequential {
+                        self.sequential(Phase::Load, Law::Loading, f)?
+                    } else {
+                        Some(self.loading(f)?)
+                    };
+                    f_max = f_max.max(f);
+                    solved.map(|mut s| {
+                        if let Some(rev) = reversal
+                            .as_ref()
+                            .filter(|r| r.phase == Phase::Unload && s.theta_rad < r.theta_rad)
+                        {
+                            s = stuck_at(rev, Phase::Load, f);
                         }
+                        for (j, n) in s.notches.iter().enumerate() {
+                            seq_eps[j] = seq_eps[j].max(n.strain);
+                        }
+                        s
+                    })
+                }
+                Phase::Unload => {
+                    if prev.is_none() {
+                        peak = f;
                     }
-                    s
-                });
-                f_max = f_max.max(f);
-                if let Some(s) = &solved {
-                    for (j, n) in s.notches.iter().enumerate() {
-                        seq_eps[j] = seq_eps[j].max(n.strain);
-                    }
+                    let peak_state = match reversal.clone().or_else(|| last.clone()) {
+                        Some(s) => s,
+                        None => self.loading(peak)?,
+                    };
+                    let eps = if !self.model.spec.hysteresis {
+                        Vec::new()
+                    } else if sequential {
+                        seq_eps.iter().map(|e| e.max(0.0)).collect()
+                    } else {
+                        self.strains_before_unloading(f_max.max(peak))?
+                    };
+                    self.unload_from(peak, &peak_state, f, eps)?
                 }
-                LoadPoint {
-                    phase: Phase::Load,
-                    force_n: f,
-                    note: solved.is_none().then(|| no_solution_note(f)),
-                    state: solved,
-                }
-            } else {
-                if rising {
-                    peak = prev;
-                    reversal = last.clone();
-                    rising = false;
-                }
-                let peak_state = match reversal.clone() {
-                    Some(s) => s,
-                    None => self.loading(peak)?,
-                };
-                let eps = if !self.model.spec.hysteresis {
-                    Vec::new()
-                } else if self.model.spec.options.solver == SolverKind::Sequential {
-                    seq_eps.iter().map(|e| e.max(0.0)).collect()
-                } else {
-                    self.strains_before_unloading(f_max)?
-                };
-                let solved = self.unload_from(peak, &peak_state, f, eps)?;
-                LoadPoint {
-                    phase: Phase::Unload,
-                    force_n: f,
-                    note: solved.is_none().then(|| no_solution_note(f)),
-                    state: solved,
-                }
+            };
+            let point = LoadPoint {
+                phase,
+                force_n: f,
+                note: solved.is_none().then(|| no_solution_note(f)),
+                state: solved,
             };
             if point.state.is_some() {
                 last = point.state.clone();
             }
             out.push(point);
-            prev = f;
+            prev = Some((phase, f));
         }
         Ok(out)
     }
+}
+
+/// The state `s` held by static friction at tension `f` in `phase`.
+fn stuck_at(s: &State, phase: Phase, f: f64) -> State {
+    let mut s = s.clone();
+    s.phase = phase;
+    s.force_n = f;
+    s.stuck = true;
+    s.multiple_equilibria = false;
+    s.residuals.force_n = 0.0;
+    s
 }
 
 fn no_solution_note(f: f64) -> String {

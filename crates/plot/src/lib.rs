@@ -1,1 +1,485 @@
-pub fn x() {}
+//! # sidenotch-plot
+//!
+//! Figures of side-notched tube instruments, written as SVG and PNG with an embedded
+//! font (DejaVu Sans) so that they render the same on a bare machine:
+//! - tube shapes (outline polygons, tooth corners) at several wire tensions, drawn to
+//!   scale, beside a curve panel such as Θ(F) ([`shapes_and_curve`]);
+//! - line/marker charts with error bars ([`chart`]).
+//!
+//! The crate knows nothing of the model: callers pass plain geometry in mm and series.
+
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+/// What can go wrong while drawing or writing a figure.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The drawing backend failed (message from plotters).
+    #[error("plot {path}: {message}")]
+    Draw {
+        /// The file being written.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
+}
+
+type Result<T> = std::result::Result<T, PlotError>;
+
+static FONT: Once = Once::new();
+
+fn register_font() {
+    FONT.call_once(|| {
+        // The embedded font is valid; a failure here would only lose text, not the plot.
+        let _ = plotters::style::register_font(
+            "sans-serif",
+            FontStyle::Normal,
+            dejavu::sans::regular(),
+        );
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+/// A colour from a perceptually ordered palette (viridis anchors), `x ∈ [0, 1]`.
+pub fn palette(x: f64) -> RGBColor {
+    const ANCHORS: [(u8, u8, u8); 6] = [
+        (68, 1, 84),
+        (65, 68, 135),
+        (42, 120, 142),
+        (34, 168, 132),
+        (122, 209, 81),
+        (220, 200, 30),
+    ];
+    let x = if x.is_finite() {
+        x.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let f = x * (ANCHORS.len() - 1) as f64;
+    let i = (f.floor() as usize).min(ANCHORS.len() - 2);
+    let w = f - i as f64;
+    let (a, b) = (ANCHORS[i], ANCHORS[i + 1]);
+    let mix = |p: u8, q: u8| (p as f64 + w * (q as f64 - p as f64)).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
+/// Distinct colours for series (loading, unloading, model, measured, …).
+pub fn series_color(k: usize) -> RGBColor {
+    const C: [RGBColor; 6] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(255, 127, 14),
+        RGBColor(148, 103, 189),
+        RGBColor(90, 90, 90),
+    ];
+    C[k % C.len()]
+}
+
+/// A tube shape at one load.
+#[derive(Debug, Clone, Default)]
+pub struct Shape {
+    /// Legend text, e.g. `1.20 N`.
+    pub label: String,
+    /// Position in the palette, 0..1 (e.g. force / max force).
+    pub shade: f64,
+    /// Closed outline polygons \[mm\].
+    pub polygons: Vec<Vec<[f64; 2]>>,
+    /// Marked points (tooth corners) \[mm\].
+    pub points: Vec<[f64; 2]>,
+    /// Points drawn as hollow markers (e.g. measurements) \[mm\].
+    pub hollow_points: Vec<[f64; 2]>,
+    /// Dashed outline instead of a filled one.
+    pub dashed: bool,
+}
+
+/// How a series is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Style {
+    /// A line through the points.
+    #[default]
+    Line,
+    /// Markers only.
+    Markers,
+    /// Both.
+    LineMarkers,
+}
+
+/// One series of a chart.
+#[derive(Debug, Clone, Default)]
+pub struct Series {
+    /// Legend text.
+    pub label: String,
+    /// Points (x, y).
+    pub points: Vec<(f64, f64)>,
+    /// Half-width of a vertical error bar at every point (same length as `points`), if any.
+    pub error: Option<Vec<f64>>,
+    /// Drawing style.
+    pub style: Style,
+    /// Colour index ([`series_color`]).
+    pub color: usize,
+}
+
+/// A chart: axes and series.
+#[derive(Debug, Clone, Default)]
+pub struct Chart {
+    /// Caption.
+    pub title: String,
+    /// X axis label.
+    pub x_label: String,
+    /// Y axis label.
+    pub y_label: String,
+    /// Series.
+    pub series: Vec<Series>,
+    /// Vertical marker lines (e.g. snap-through forces) with their labels.
+    pub vlines: Vec<(f64, String)>,
+}
+
+/// The files of a figure written under `base` (`base.svg`, `base.png`).
+fn outputs(base: &Path) -> (PathBuf, PathBuf) {
+    (base.with_extension("svg"), base.with_extension("png"))
+}
+
+fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
+    move |e| PlotError::Draw {
+        path: path.to_path_buf(),
+        message: format!("{e:?}"),
+    }
+}
+
+/// Tube shapes drawn to scale (left) beside a chart (right), as SVG and PNG.
+/// Returns the files written.
+pub fn shapes_and_curve(
+    base: &Path,
+    title: &str,
+    shapes: &[Shape],
+    chart: &Chart,
+) -> Result<Vec<PathBuf>> {
+    register_font();
+    let (svg, png) = outputs(base);
+    let size = (1500, 700);
+    {
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        draw_shapes_and_curve(&root, title, shapes, chart).map_err(draw_err(&svg))?;
+        root.present().map_err(draw_err(&svg))?;
+    }
+    {
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        draw_shapes_and_curve(&root, title, shapes, chart).map_err(draw_err(&png))?;
+        root.present().map_err(draw_err(&png))?;
+    }
+    Ok(vec![svg, png])
+}
+
+/// A single chart, as SVG and PNG. Returns the files written.
+pub fn chart(base: &Path, chart: &Chart) -> Result<Vec<PathBuf>> {
+    register_font();
+    let (svg, png) = outputs(base);
+    let size = (900, 600);
+    {
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(&svg))?;
+        draw_chart(&root, chart).map_err(draw_err(&svg))?;
+        root.present().map_err(draw_err(&svg))?;
+    }
+    {
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(&png))?;
+        draw_chart(&root, chart).map_err(draw_err(&png))?;
+        root.present().map_err(draw_err(&png))?;
+    }
+    Ok(vec![svg, png])
+}
+
+type DrawResult<DB> =
+    std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+fn draw_shapes_and_curve<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    shapes: &[Shape],
+    chart: &Chart,
+) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 26))?;
+    let (left, right) = root.split_horizontally(root.dim_in_pixel().0 * 55 / 100);
+    draw_shapes(&left, shapes)?;
+    draw_chart(&right, chart)
+}
+
+/// Bounds of every drawn point, padded.
+fn shape_bounds(shapes: &[Shape]) -> ([f64; 2], [f64; 2]) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    let all = shapes.iter().flat_map(|s| {
+        s.polygons
+            .iter()
+            .flatten()
+            .chain(s.points.iter())
+            .chain(s.hollow_points.iter())
+    });
+    for p in all {
+        if p[0].is_finite() && p[1].is_finite() {
+            for k in 0..2 {
+                lo[k] = lo[k].min(p[k]);
+                hi[k] = hi[k].max(p[k]);
+            }
+        }
+    }
+    if !lo[0].is_finite() {
+        return ([-1.0, -1.0], [1.0, 1.0]);
+    }
+    (lo, hi)
+}
+
+fn draw_shapes<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    shapes: &[Shape],
+) -> DrawResult<DB> {
+    let (mut lo, mut hi) = shape_bounds(shapes);
+    // Equal scale on both axes: widen the shorter span to the panel's aspect.
+    let (w, h) = area.dim_in_pixel();
+    let (plot_w, plot_h) = (w as f64 - 90.0, h as f64 - 110.0);
+    let pad = 0.06 * (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1.0);
+    for k in 0..2 {
+        lo[k] -= pad;
+        hi[k] += pad;
+    }
+    // Room above the shapes for the legend.
+    if shapes.iter().any(|s| !s.label.is_empty()) {
+        hi[1] += 0.05 * (hi[1] - lo[1]) * shapes.len().min(12) as f64;
+    }
+    let (sx, sy) = (hi[0] - lo[0], hi[1] - lo[1]);
+    if sx / plot_w > sy / plot_h {
+        let extra = sx / plot_w * plot_h - sy;
+        lo[1] -= extra / 2.0;
+        hi[1] += extra / 2.0;
+    } else {
+        let extra = sy / plot_h * plot_w - sx;
+        lo[0] -= extra / 2.0;
+        hi[0] += extra / 2.0;
+    }
+    let mut chart = ChartBuilder::on(area)
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(55)
+        .build_cartesian_2d(lo[0]..hi[0], lo[1]..hi[1])?;
+    chart
+        .configure_mesh()
+        .x_desc("x [mm] (base frame)")
+        .y_desc("y [mm]")
+        .light_line_style(WHITE.mix(0.0))
+        .label_style(("sans-serif", 16))
+        .draw()?;
+    for s in shapes {
+        let color = palette(s.shade);
+        let mut first = true;
+        for poly in &s.polygons {
+            let mut pts: Vec<(f64, f64)> = poly.iter().map(|p| (p[0], p[1])).collect();
+            if let Some(p0) = pts.first().copied() {
+                pts.push(p0);
+            }
+            if s.dashed {
+                chart.draw_series(std::iter::once(PathElement::new(
+                    pts,
+                    color.stroke_width(1),
+                )))?;
+            } else {
+                chart.draw_series(std::iter::once(Polygon::new(
+                    pts.clone(),
+                    color.mix(0.25).filled(),
+                )))?;
+                let series = chart.draw_series(std::iter::once(PathElement::new(
+                    pts,
+                    color.stroke_width(1),
+                )))?;
+                if first && !s.label.is_empty() {
+                    series.label(s.label.clone()).legend(move |(x, y)| {
+                        Rectangle::new([(x, y - 5), (x + 16, y + 5)], color.mix(0.6).filled())
+                    });
+                    first = false;
+                }
+            }
+        }
+        chart.draw_series(
+            s.points
+                .iter()
+                .map(|p| Circle::new((p[0], p[1]), 3, color.filled())),
+        )?;
+        chart.draw_series(
+            s.hollow_points
+                .iter()
+                .map(|p| Circle::new((p[0], p[1]), 5, BLACK.stroke_width(1))),
+        )?;
+    }
+    if shapes.iter().any(|s| !s.label.is_empty()) {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(("sans-serif", 15))
+            .draw()?;
+    }
+    Ok(())
+}
+
+fn series_range(chart: &Chart) -> ((f64, f64), (f64, f64)) {
+    let mut x = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut y = (f64::INFINITY, f64::NEG_INFINITY);
+    for s in &chart.series {
+        for (i, &(px, py)) in s.points.iter().enumerate() {
+            if !(px.is_finite() && py.is_finite()) {
+                continue;
+            }
+            let e = s
+                .error
+                .as_ref()
+                .and_then(|e| e.get(i))
+                .copied()
+                .unwrap_or(0.0);
+            x = (x.0.min(px), x.1.max(px));
+            y = (y.0.min(py - e), y.1.max(py + e));
+        }
+    }
+    if !x.0.is_finite() {
+        return ((0.0, 1.0), (0.0, 1.0));
+    }
+    let pad = |r: (f64, f64)| {
+        let span = (r.1 - r.0).abs().max(1e-9);
+        (r.0 - 0.04 * span, r.1 + 0.06 * span)
+    };
+    (pad(x), pad(y))
+}
+
+fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart) -> DrawResult<DB> {
+    let ((x0, x1), (y0, y1)) = series_range(c);
+    let mut chart = ChartBuilder::on(area)
+        .caption(&c.title, ("sans-serif", 20))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(60)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    chart
+        .configure_mesh()
+        .x_desc(c.x_label.as_str())
+        .y_desc(c.y_label.as_str())
+        .label_style(("sans-serif", 16))
+        .draw()?;
+    for (x, label) in &c.vlines {
+        let style = BLACK.mix(0.35).stroke_width(1);
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(*x, y0), (*x, y1)],
+            style,
+        )))?;
+        if !label.is_empty() {
+            chart.draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (*x, y1 - 0.03 * (y1 - y0)),
+                ("sans-serif", 13).into_font().color(&BLACK.mix(0.6)),
+            )))?;
+        }
+    }
+    for s in &c.series {
+        let color = series_color(s.color);
+        let pts: Vec<(f64, f64)> = s
+            .points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect();
+        if let Some(err) = &s.error {
+            chart.draw_series(
+                s.points
+                    .iter()
+                    .zip(err)
+                    .filter(|(p, e)| p.1.is_finite() && e.is_finite())
+                    .map(|(&(x, y), &e)| {
+                        ErrorBar::new_vertical(x, y - e, y, y + e, color.stroke_width(1), 6)
+                    }),
+            )?;
+        }
+        let mut legend_done = false;
+        if matches!(s.style, Style::Line | Style::LineMarkers) {
+            let series = chart.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))?;
+            if !s.label.is_empty() {
+                series.label(s.label.clone()).legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+                });
+                legend_done = true;
+            }
+        }
+        if matches!(s.style, Style::Markers | Style::LineMarkers) {
+            let series = chart.draw_series(
+                pts.iter()
+                    .map(|&(x, y)| Circle::new((x, y), 4, color.filled())),
+            )?;
+            if !legend_done && !s.label.is_empty() {
+                series
+                    .label(s.label.clone())
+                    .legend(move |(x, y)| Circle::new((x + 8, y), 4, color.filled()));
+            }
+        }
+    }
+    if c.series.iter().any(|s| !s.label.is_empty()) {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font(("sans-serif", 15))
+            .draw()?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn palette_runs_from_dark_to_light() {
+        let (a, b) = (palette(0.0), palette(1.0));
+        assert_eq!((a.0, a.1, a.2), (68, 1, 84));
+        assert_eq!((b.0, b.1, b.2), (220, 200, 30));
+        let m = palette(f64::NAN);
+        assert_eq!((m.0, m.1, m.2), (68, 1, 84));
+    }
+
+    #[test]
+    fn writes_svg_and_png_with_text() {
+        let dir = std::env::temp_dir().join(format!("sidenotch-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let shapes = vec![Shape {
+            label: "1.0 N".into(),
+            shade: 0.5,
+            polygons: vec![vec![[0.0, 0.0], [1.0, 0.0], [1.0, 2.3], [0.0, 2.3]]],
+            points: vec![[1.0, 2.3]],
+            ..Shape::default()
+        }];
+        let chart = Chart {
+            title: "Θ(F)".into(),
+            x_label: "F_t [N]".into(),
+            y_label: "Θ [deg]".into(),
+            series: vec![Series {
+                label: "load".into(),
+                points: vec![(0.0, 0.0), (1.0, 90.0)],
+                error: Some(vec![1.0, 2.0]),
+                style: Style::LineMarkers,
+                color: 0,
+            }],
+            vlines: vec![(0.5, "snap".into())],
+        };
+        let files = shapes_and_curve(&dir.join("fig"), "test figure", &shapes, &chart).unwrap();
+        assert_eq!(files.len(), 2);
+        let svg = std::fs::read_to_string(&files[0]).unwrap();
+        assert!(svg.contains("test figure") && svg.contains("load"));
+        let png = std::fs::read(&files[1]).unwrap();
+        assert_eq!(&png[1..4], b"PNG");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

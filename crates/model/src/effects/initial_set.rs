@@ -24,7 +24,7 @@ impl Effect for InitialSet {
         ENTRY.name
     }
     effect_params!(InitialSet {
-        theta0_deg: [-30.0, 30.0], fit [-4.0, 6.0], "stress-free bend of each beam, degrees"
+        theta0_deg: [-90.0, 90.0], fit [-4.0, 6.0], "stress-free bend of each beam, degrees"
     });
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
         let theta0 = self.theta0_deg.to_radians();

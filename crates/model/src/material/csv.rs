@@ -31,9 +31,9 @@ enum Branch {
 
 /// Read and validate a stress–strain CSV file.
 pub fn read_curve_csv(path: &Path) -> Result<CurveData> {
-    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
+    let text = std::fs::read_to_string(path).map_err(|cause| ModelError::Io {
         path: path.to_path_buf(),
-        source,
+        cause,
     })?;
     parse_curve_csv(&path.display().to_string(), &text)
 }

@@ -1,0 +1,173 @@
+//! Arguments shared by the commands: configs, force series, units.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use sidenotch_model::{Instrument, samples};
+
+use crate::error::input;
+
+/// The instrument of `--config`, or the embedded sample 1 when none is given.
+pub fn load_instrument(config: Option<&Path>) -> Result<Instrument> {
+    match config {
+        Some(path) => Ok(Instrument::load(path)?),
+        None => Ok(samples::instrument("sample-1").expect("embedded sample")),
+    }
+}
+
+/// A number with an optional unit suffix among `units` (`("N", 1.0)`, `("mN", 1e-3)`, …),
+/// e.g. `2`, `2N`, `500mN`.
+pub fn parse_quantity(text: &str, units: &[(&str, f64)], what: &str) -> Result<f64> {
+    let t = text.trim();
+    let (num, factor) = units
+        .iter()
+        .filter(|(u, _)| !u.is_empty() && t.ends_with(u))
+        .max_by_key(|(u, _)| u.len())
+        .map(|(u, f)| (&t[..t.len() - u.len()], *f))
+        .unwrap_or((t, 1.0));
+    let v: f64 = num.trim().parse().map_err(|_| {
+        let known: Vec<&str> = units.iter().map(|u| u.0).collect();
+        input(format!(
+            "{what}: `{text}` is not a number (units: {})",
+            known.join(", ")
+        ))
+    })?;
+    if !v.is_finite() {
+        return Err(input(format!("{what}: `{text}` is not a finite number")));
+    }
+    Ok(v * factor)
+}
+
+const FORCE_UNITS: &[(&str, f64)] = &[("N", 1.0), ("mN", 1e-3)];
+
+/// Most forces one series may have.
+const MAX_FORCES: usize = 1_000_000;
+
+/// `A:B:STEP` (B included; a last shorter step if STEP does not divide B − A) or a
+/// comma-separated list, in N (`N`/`mN` suffixes accepted).
+pub fn parse_forces(text: &str) -> Result<Vec<f64>> {
+    let what = "--forces";
+    let forces = if text.contains(':') {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() != 3 {
+            return Err(input(format!(
+                "{what}: `{text}` must be A:B:STEP (e.g. 0:2:0.05) or a list 0,0.5,1"
+            )));
+        }
+        let a = parse_quantity(parts[0], FORCE_UNITS, what)?;
+        let b = parse_quantity(parts[1], FORCE_UNITS, what)?;
+        let step = parse_quantity(parts[2], FORCE_UNITS, what)?;
+        if a < 0.0 {
+            return Err(input(format!("{what}: A = {a} N must be ≥ 0")));
+        }
+        if b < a {
+            return Err(input(format!("{what}: B = {b} N must be ≥ A = {a} N")));
+        }
+        if step <= 0.0 {
+            return Err(input(format!("{what}: STEP = {step} N must be > 0")));
+        }
+        let n = ((b - a) / step * (1.0 + 1e-12)).floor();
+        if n > MAX_FORCES as f64 {
+            return Err(input(format!("{what}: {n} forces; at most {MAX_FORCES}")));
+        }
+        let n = n as usize;
+        let mut v: Vec<f64> = (0..=n).map(|k| a + k as f64 * step).collect();
+        // B itself is included exactly.
+        if let Some(last) = v.last_mut() {
+            if (b - *last).abs() <= 1e-9 * step {
+                *last = b;
+            } else {
+                v.push(b);
+            }
+        }
+        v
+    } else {
+        let v = text
+            .split(',')
+            .map(|p| parse_quantity(p, FORCE_UNITS, what))
+            .collect::<Result<Vec<f64>>>()?;
+        if v.iter().any(|f| *f < 0.0) {
+            return Err(input(format!("{what}: `{text}`: forces must be ≥ 0")));
+        }
+        v
+    };
+    if forces.is_empty() {
+        return Err(input(format!("{what}: `{text}` gives no force")));
+    }
+    Ok(forces)
+}
+
+/// The output folder: the given one, or `out/<command>-<name>/`.
+pub fn output_dir(out: Option<&Path>, command: &str, name: &str) -> PathBuf {
+    match out {
+        Some(p) => p.to_path_buf(),
+        None => PathBuf::from("out").join(format!("{command}-{}", sanitize(name))),
+    }
+}
+
+fn sanitize(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Create a folder for outputs, with a message naming it on failure.
+pub fn create_dir(dir: &Path) -> Result<()> {
+    std::fs::create_dir_all(dir).map_err(|e| {
+        input(format!(
+            "{}: cannot create the output folder: {e}",
+            dir.display()
+        ))
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn force_ranges_include_the_end() {
+        assert_eq!(
+            parse_forces("0:2:0.5").unwrap(),
+            vec![0.0, 0.5, 1.0, 1.5, 2.0]
+        );
+        assert_eq!(parse_forces("0:1:0.3").unwrap().last(), Some(&1.0));
+        assert_eq!(parse_forces("0:1:0.3").unwrap().len(), 5);
+        let v = parse_forces("0:2:0.05").unwrap();
+        assert_eq!(v.len(), 41);
+        assert_eq!(v[40], 2.0);
+        assert_eq!(
+            parse_forces("0N:500mN:250mN").unwrap(),
+            vec![0.0, 0.25, 0.5]
+        );
+        assert_eq!(parse_forces("0.1, 0.4,1").unwrap(), vec![0.1, 0.4, 1.0]);
+        assert_eq!(parse_forces("1:1:0.1").unwrap(), vec![1.0]);
+    }
+
+    #[test]
+    fn bad_force_ranges_say_why() {
+        for (text, needle) in [
+            ("0:2", "A:B:STEP"),
+            ("0:2:0", "STEP"),
+            ("0:2:-1", "STEP"),
+            ("2:1:0.1", "B = 1"),
+            ("-1:1:0.1", "A = -1"),
+            ("0:x:1", "not a number"),
+            ("0:nan:1", "finite"),
+            ("0:1e9:1e-6", "at most"),
+            ("1,-2", "≥ 0"),
+        ] {
+            let e = parse_forces(text).unwrap_err().to_string();
+            assert!(
+                e.contains(needle) && e.starts_with("--forces"),
+                "{text}: {e}"
+            );
+        }
+    }
+}

@@ -1,0 +1,191 @@
+//! `sidenotch simulate`: the forward model at a series of wire tensions.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::{Args, ValueEnum};
+use sidenotch_model::{Phase, Solver};
+
+use crate::args::{create_dir, load_instrument, output_dir, parse_forces};
+use crate::error::input;
+use crate::{figures, output};
+
+/// Table layouts of `simulate`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// One row per force: Θ, every θ_j, every point O0–O3, F_app1, closed notches.
+    Table,
+    /// The measurement CSV of interfaces.md §2 (trial 1), readable by `compare`.
+    Measurements,
+}
+
+/// Arguments of `simulate`.
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// Instrument config (TOML). Default: the paper's sample 1, embedded.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Wire tensions: A:B:STEP (B included) or a list 0,0.5,1; `N`/`mN` accepted.
+    /// Default: from 0 to the tension that closes every notch, 40 steps.
+    #[arg(long, value_name = "A:B:STEP", allow_hyphen_values = true)]
+    pub forces: Option<String>,
+    /// Append the unloading series from B back to A (after the loading series).
+    #[arg(long)]
+    pub unload: bool,
+    /// Print JSON instead of CSV.
+    #[arg(long, conflicts_with = "format")]
+    pub json: bool,
+    /// Table layout.
+    #[arg(long, value_enum, default_value_t = Format::Table)]
+    pub format: Format,
+    /// Folder for the table file and the plots. Default: out/simulate-<name>/.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Do not draw the plots.
+    #[arg(long)]
+    pub no_plot: bool,
+}
+
+pub fn run(a: SimulateArgs) -> Result<()> {
+    let inst = load_instrument(a.config.as_deref())?;
+    let model = inst.model()?;
+    let mut solver = Solver::new(&model);
+    let load_forces = match &a.forces {
+        Some(text) => parse_forces(text)?,
+        None => default_forces(&mut solver)?,
+    };
+    let mut series: Vec<(Phase, f64)> = load_forces.iter().map(|&f| (Phase::Load, f)).collect();
+    if a.unload {
+        if load_forces.windows(2).any(|w| w[1] < w[0]) {
+            return Err(input(
+                "--unload needs an increasing --forces series (A:B:STEP)",
+            ));
+        }
+        series.extend(load_forces.iter().rev().map(|&f| (Phase::Unload, f)));
+    }
+    let points = if a.unload {
+        solver.history_phased(&series)
+    } else {
+        solver.history(&load_forces)
+    }
+    .with_context(|| format!("{}: solving", inst.source))?;
+    let snaps = solver.snap_throughs().unwrap_or_default();
+    let source = a
+        .config
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "<embedded sample-1>".into());
+    let (text, file) = if a.json {
+        (
+            output::table_json(&model, &source, &snaps, &points),
+            "table.json",
+        )
+    } else {
+        match a.format {
+            Format::Table => (output::table_csv(&model, &points), "table.csv"),
+            Format::Measurements => (output::measurements_csv(&points), "measurements.csv"),
+        }
+    };
+    let dir = output_dir(a.out.as_deref(), "simulate", &model.spec.name);
+    create_dir(&dir)?;
+    let table_path = dir.join(file);
+    std::fs::write(&table_path, &text)
+        .with_context(|| format!("{}: cannot write", table_path.display()))?;
+    let mut written = vec![table_path];
+    if !a.no_plot {
+        written.extend(figures::simulate_figure(
+            &dir.join("shapes"),
+            &model,
+            &mut solver,
+            &points,
+        )?);
+    }
+    let mut stdout = std::io::stdout().lock();
+    // A closed pipe (e.g. `| head`) is not an error.
+    let _ = stdout.write_all(text.as_bytes());
+    summary(&model, &points, &snaps, &written);
+    Ok(())
+}
+
+/// 0 → the tension that closes every notch (rounded up), 40 steps.
+fn default_forces(solver: &mut Solver) -> Result<Vec<f64>> {
+    let path = solver.loading_path()?;
+    let top = (0..path.len()).map(|k| path.tension(k)).fold(0.0, f64::max);
+    let nice = nice_ceiling(top * 1.05);
+    Ok((0..=40).map(|k| nice * k as f64 / 40.0).collect())
+}
+
+/// The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 × 10^k at or above x.
+fn nice_ceiling(x: f64) -> f64 {
+    if x.is_nan() || x <= 0.0 {
+        return 1.0;
+    }
+    let e = 10f64.powf(x.log10().floor());
+    for m in [1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
+        if m * e >= x * (1.0 - 1e-12) {
+            return m * e;
+        }
+    }
+    10.0 * e
+}
+
+fn summary(
+    model: &sidenotch_model::Model,
+    points: &[sidenotch_model::LoadPoint],
+    snaps: &[sidenotch_model::SnapThrough],
+    written: &[PathBuf],
+) {
+    let name = &model.spec.name;
+    let peak = points
+        .iter()
+        .filter(|p| p.phase == Phase::Load)
+        .filter_map(|p| p.state.as_ref().map(|s| (p.force_n, s.theta_deg())))
+        .fold((0.0, 0.0), |a, b| if b.0 >= a.0 { b } else { a });
+    eprintln!(
+        "{name}: Θ_max = {:.1}°; Θ = {:.1}° at {:.3} N",
+        model.theta_max_total().to_degrees(),
+        peak.1,
+        peak.0
+    );
+    if !snaps.is_empty() {
+        let s: Vec<String> = snaps
+            .iter()
+            .map(|s| {
+                format!(
+                    "{:.3} N ({:.1}° → {:.1}°)",
+                    s.force_n,
+                    s.theta_before_rad.to_degrees(),
+                    s.theta_after_rad.to_degrees()
+                )
+            })
+            .collect();
+        eprintln!(
+            "{name}: snap-through under force control at {}",
+            s.join(", ")
+        );
+    }
+    let missing = points.iter().filter(|p| p.state.is_none()).count();
+    if missing > 0 {
+        eprintln!(
+            "{name}: the sequential algorithm has no solution at {missing} of {} forces (status = no_solution)",
+            points.len()
+        );
+    }
+    let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    eprintln!("wrote {}", files.join(", "));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::nice_ceiling;
+
+    #[test]
+    fn nice_ceilings() {
+        assert_eq!(nice_ceiling(2.72 * 1.05), 3.0);
+        assert_eq!(nice_ceiling(0.9), 1.0);
+        assert_eq!(nice_ceiling(4.4), 5.0);
+        assert_eq!(nice_ceiling(11.0), 12.0);
+        assert_eq!(nice_ceiling(0.0), 1.0);
+    }
+}
