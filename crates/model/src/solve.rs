@@ -228,10 +228,12 @@ impl<'m> Solver<'m> {
     /// Largest strain each notch reached on the way up to `peak` under force control:
     /// the strains of the path points visited (those at a record tension) and of the peak.
     pub fn strains_before_unloading(&mut self, peak: f64) -> Result<Vec<f64>> {
-        if let Some((p, eps)) = &self.eps_cache {
-            if *p == peak.to_bits() {
-                return Ok(eps.clone());
-            }
+        if let Some((_, eps)) = self
+            .eps_cache
+            .as_ref()
+            .filter(|(p, _)| *p == peak.to_bits())
+        {
+            return Ok(eps.clone());
         }
         let eps = self.strains_uncached(peak)?;
         self.eps_cache = Some((peak.to_bits(), eps.clone()));

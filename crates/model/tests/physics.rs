@@ -460,3 +460,38 @@ fn linear_material_states_report_the_constant_modulus() {
         }
     }
 }
+
+/// A measured curve holding exactly the preset's points (loading branch and, as the
+/// unloading branch, the reverse-plateau line) gives the preset's states, loading and
+/// unloading: the CSV path, the branch handling and the fibre-wise unloading agree.
+#[test]
+fn measured_curve_with_the_preset_points_reproduces_the_preset() {
+    let dir = tempfile::tempdir().unwrap();
+    let k = (230.0 - 180.0) / (0.060 - 0.0052941);
+    let top = 0.2;
+    let csv = format!(
+        "strain,stress_mpa,branch\n0,0,load\n0.012353,420,load\n0.065,470,load\n{top},{},load\n0.0052941,180,unload\n0.060,230,unload\n{top},{},unload\n",
+        470.0 + 10_000.0 * (top - 0.065),
+        230.0 + k * (top - 0.060)
+    );
+    std::fs::write(dir.path().join("niti.csv"), csv).unwrap();
+    let text = samples::SAMPLE_2.replace("preset = \"niti-annealed\"", "curve_csv = \"niti.csv\"");
+    let measured = Instrument::from_toml_str(&text, "m.toml", dir.path(), "m")
+        .unwrap()
+        .model()
+        .unwrap();
+    let preset = samples::instrument("sample-2").unwrap().model().unwrap();
+    let up = grid(1.2, 24);
+    let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
+    let a = Solver::new(&measured).history(&forces).unwrap();
+    let b = Solver::new(&preset).history(&forces).unwrap();
+    for (x, y) in a.iter().zip(&b) {
+        let (sx, sy) = (x.state.as_ref().unwrap(), y.state.as_ref().unwrap());
+        assert!(
+            (sx.theta_rad - sy.theta_rad).abs() < 1e-9,
+            "{:?} {} N",
+            x.phase,
+            x.force_n
+        );
+    }
+}
