@@ -219,6 +219,13 @@ impl<'m> Chain<'m> {
         ev.dbeta[i] * (self.lever_sum[i] * ev.capstan[i] + self.sign_mu * (ev.wsum[j] - w_before))
     }
 
+    /// `∂m_j/∂θ_i` (i ≤ j) given `W_j`: the same as [`Chain::dlever`], without the lookup of `W_j`.
+    #[inline]
+    pub fn dlever_parts(&self, ev: &ChainEval, i: usize, w_j: f64) -> f64 {
+        let w_before = if i == 0 { 0.0 } else { ev.wsum[i - 1] };
+        ev.dbeta[i] * (self.lever_sum[i] * ev.capstan[i] + self.sign_mu * (w_j - w_before))
+    }
+
     /// `∂F_t/∂θ_i = F_app1 E_n s μ β'_i`.
     #[inline]
     pub fn dtension_dtheta(&self, ev: &ChainEval, i: usize) -> f64 {

@@ -81,16 +81,19 @@ pub fn wrap_angle(g: &WrapGeometry, theta: f64, mode: BetaMode) -> (f64, f64) {
     let dq = [da[0] + db[0], da[1] + db[1]];
     let cross = a[0] * b[1] - a[1] * b[0];
     let dcross = da[0] * b[1] + a[0] * db[1] - da[1] * b[0] - a[1] * db[0];
-    let na = (a[0] * a[0] + a[1] * a[1]).sqrt();
-    let nq = (q[0] * q[0] + q[1] * q[1]).sqrt();
-    if na == 0.0 || nq == 0.0 {
+    let na2 = a[0] * a[0] + a[1] * a[1];
+    let nq2 = q[0] * q[0] + q[1] * q[1];
+    let prod2 = na2 * nq2;
+    if prod2 == 0.0 {
         return (0.0, 0.0);
     }
-    let dna = (a[0] * da[0] + a[1] * da[1]) / na;
-    let dnq = (q[0] * dq[0] + q[1] * dq[1]) / nq;
-    // β_raw = h κ_s = 2 cross / (|a| |q|)
-    let raw = 2.0 * cross / (na * nq);
-    let draw = 2.0 * dcross / (na * nq) - raw * (dna / na + dnq / nq);
+    // One square root and one division: inv = 1 / (|a| |q|), inv² = 1 / (|a|² |q|²).
+    let inv = 1.0 / prod2.sqrt();
+    let inv2 = inv * inv;
+    // β_raw = h κ_s = 2 cross / (|a| |q|);  d ln(|a||q|) = a·da/|a|² + q·dq/|q|²
+    let raw = 2.0 * cross * inv;
+    let dlog = ((a[0] * da[0] + a[1] * da[1]) * nq2 + (q[0] * dq[0] + q[1] * dq[1]) * na2) * inv2;
+    let draw = 2.0 * dcross * inv - raw * dlog;
     match mode {
         BetaMode::Signed => {
             if raw > 0.0 || (raw == 0.0 && draw > 0.0) {

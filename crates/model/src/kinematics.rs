@@ -36,14 +36,15 @@ impl Bend {
             }
         } else {
             let one_minus_cos = if c > 0.0 { s * s / (1.0 + c) } else { 1.0 - c };
-            let t2 = theta * theta;
+            let inv = 1.0 / theta;
+            let inv2 = inv * inv;
             Bend {
                 sin: s,
                 cos: c,
-                sinc: s / theta,
-                dsinc: (theta * c - s) / t2,
-                versinc: one_minus_cos / theta,
-                dversinc: (theta * s - one_minus_cos) / t2,
+                sinc: s * inv,
+                dsinc: (theta * c - s) * inv2,
+                versinc: one_minus_cos * inv,
+                dversinc: (theta * s - one_minus_cos) * inv2,
             }
         }
     }

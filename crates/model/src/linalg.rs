@@ -26,11 +26,14 @@ pub fn solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
             b.swap(k, p);
         }
         let (top, bottom) = a.split_at_mut((k + 1) * n);
-        let pivot_row = &top[k * n + k..k * n + n];
-        let pivot = pivot_row[0];
+        let pivot_row = &mut top[k * n + k..k * n + n];
+        // Store the pivot's reciprocal: divisions are the slow part of a small LU.
+        let inv = 1.0 / pivot_row[0];
+        pivot_row[0] = inv;
+        let pivot_row = &*pivot_row;
         let bk = b[k];
         for (r, row) in bottom.chunks_exact_mut(n).enumerate() {
-            let factor = row[k] / pivot;
+            let factor = row[k] * inv;
             if factor != 0.0 {
                 for (x, y) in row[k + 1..].iter_mut().zip(&pivot_row[1..]) {
                     *x -= factor * y;
@@ -46,9 +49,59 @@ pub fn solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
             .zip(&b[k + 1..])
             .map(|(x, y)| x * y)
             .sum();
-        b[k] = (b[k] - s) / row[k];
+        b[k] = (b[k] - s) * row[k];
     }
     b.iter().all(|v| v.is_finite())
+}
+
+/// Solve the bordered system of the continuation in O(n²) when its structure allows:
+/// `a` is row-major `n × n` whose first `n − 1` rows are `[c_r | L_r]` with `L` lower
+/// triangular (column 0 dense, columns 1.. lower triangular), and whose last row is dense.
+///
+/// ```text
+/// u = L⁻¹ r,  v = L⁻¹ c,  x0 = (r_n − l·u) / (l_0 − l·v),  x_θ = u − v x0
+/// ```
+///
+/// Returns `false`, leaving `a` and `b` untouched, when a diagonal entry of `L` or the
+/// bordering pivot is below `1e-6` of its row (near a fold of one section, where the
+/// triangular solve would amplify rounding): the caller then uses [`solve_in_place`].
+/// `work` needs `2 n` entries.
+pub fn solve_bordered_lower(a: &[f64], b: &mut [f64], n: usize, work: &mut [f64]) -> bool {
+    let m = n - 1;
+    let (u, v) = work[..2 * n].split_at_mut(n);
+    for r in 0..m {
+        let row = &a[r * n..r * n + n];
+        let d = row[1 + r];
+        let scale = row.iter().fold(0.0f64, |s, x| s.max(x.abs()));
+        if !(d.abs() > 1e-6 * scale) {
+            return false;
+        }
+        let (mut su, mut sv) = (b[r], row[0]);
+        for c in 0..r {
+            su -= row[1 + c] * u[c];
+            sv -= row[1 + c] * v[c];
+        }
+        let inv = 1.0 / d;
+        u[r] = su * inv;
+        v[r] = sv * inv;
+    }
+    let last = &a[m * n..m * n + n];
+    let (mut num, mut den) = (b[m], last[0]);
+    let mut size = last[0].abs();
+    for c in 0..m {
+        num -= last[1 + c] * u[c];
+        den -= last[1 + c] * v[c];
+        size += (last[1 + c] * v[c]).abs();
+    }
+    if !(den.abs() > 1e-6 * size) {
+        return false;
+    }
+    let x0 = num / den;
+    b[0] = x0;
+    for c in 0..m {
+        b[1 + c] = u[c] - v[c] * x0;
+    }
+    b[..n].iter().all(|x| x.is_finite())
 }
 
 #[cfg(test)]
@@ -84,6 +137,48 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn bordered_lower_solve_agrees_with_lu() {
+        let mut seed = 0x9E3779B97F4A7C15u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [1usize, 2, 4, 7, 41] {
+            let m = n - 1;
+            let mut a = vec![0.0; n * n];
+            for r in 0..m {
+                a[r * n] = rnd();
+                for c in 0..=r {
+                    a[r * n + 1 + c] = rnd() + if c == r { 2.0 } else { 0.0 };
+                }
+            }
+            for c in 0..n {
+                a[m * n + c] = rnd();
+            }
+            let b: Vec<f64> = (0..n).map(|_| rnd()).collect();
+            let mut x = b.clone();
+            let mut work = vec![0.0; 2 * n];
+            assert!(solve_bordered_lower(&a, &mut x, n, &mut work), "n={n}");
+            let (mut a2, mut y) = (a.clone(), b.clone());
+            assert!(solve_in_place(&mut a2, &mut y, n));
+            for i in 0..n {
+                assert!(
+                    (x[i] - y[i]).abs() <= 1e-10 * (1.0 + y[i].abs()),
+                    "n={n} i={i}"
+                );
+            }
+        }
+        // A zero diagonal refuses (the caller falls back to LU with pivoting).
+        let a = vec![1.0, 0.0, 0.5, 2.0];
+        let mut b = vec![1.0, 1.0];
+        let mut work = vec![0.0; 4];
+        assert!(!solve_bordered_lower(&a, &mut b, 2, &mut work));
+        assert_eq!(b, vec![1.0, 1.0]);
     }
 
     #[test]

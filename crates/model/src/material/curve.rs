@@ -9,6 +9,8 @@ pub struct Pwl {
     strain: Vec<f64>,
     stress_mpa: Vec<f64>,
     tail_slope_mpa: f64,
+    /// Slope of every segment (the last one is the tail).
+    slopes: Vec<f64>,
     /// `∫₀^{ε_k} σ(e) e de` at every knot.
     moment_integral: Vec<f64>,
 }
@@ -30,10 +32,17 @@ impl Pwl {
                 prev + segment_moment_integral(strain[k - 1], stress_mpa[k - 1], slope, strain[k]),
             );
         }
+        let mut slopes: Vec<f64> = strain
+            .windows(2)
+            .zip(stress_mpa.windows(2))
+            .map(|(e, s)| (s[1] - s[0]) / (e[1] - e[0]))
+            .collect();
+        slopes.push(tail_slope_mpa);
         Pwl {
             strain,
             stress_mpa,
             tail_slope_mpa,
+            slopes,
             moment_integral,
         }
     }
@@ -58,7 +67,7 @@ impl Pwl {
 
     /// Slope of the first segment \[MPa\] (the initial modulus).
     pub fn initial_slope_mpa(&self) -> f64 {
-        (self.stress_mpa[1] - self.stress_mpa[0]) / self.strain[1]
+        self.slopes[0]
     }
 
     /// Same curve with every stress multiplied by `factor`.
@@ -85,11 +94,7 @@ impl Pwl {
 
     #[inline]
     fn slope_of(&self, k: usize) -> f64 {
-        if k + 1 < self.strain.len() {
-            (self.stress_mpa[k + 1] - self.stress_mpa[k]) / (self.strain[k + 1] - self.strain[k])
-        } else {
-            self.tail_slope_mpa
-        }
+        self.slopes[k]
     }
 
     /// `σ(e)` \[MPa\], odd in `e`.
@@ -124,9 +129,10 @@ impl Pwl {
             return (k * eps, k);
         }
         let j = self.moment_integral(a);
-        let g = 3.0 * j / (a * a);
+        let inv = 1.0 / a;
+        let g = 3.0 * j * inv * inv;
         let (s, _) = self.stress_and_slope(a);
-        let dg = (3.0 * s - 2.0 * g) / a;
+        let dg = (3.0 * s - 2.0 * g) * inv;
         (g.copysign(eps), dg)
     }
 

@@ -3,7 +3,7 @@
 
 use crate::chain::{Chain, ChainEval};
 use crate::error::{ModelError, Result};
-use crate::linalg::solve_in_place;
+use crate::linalg::{solve_bordered_lower, solve_in_place};
 
 use super::PathSettings;
 
@@ -36,6 +36,7 @@ pub struct Continuation<'c, 'm> {
     mat: Vec<f64>,
     rhs: Vec<f64>,
     grad: Vec<f64>,
+    work: Vec<f64>,
     /// Open notches of the current system (ascending).
     pub(super) open: Vec<usize>,
     /// Closed notches (bit j).
@@ -59,6 +60,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
             mat: vec![0.0; dim * dim],
             rhs: vec![0.0; dim],
             grad: vec![0.0; dim],
+            work: vec![0.0; 2 * dim],
             open: Vec::with_capacity(n),
             closed: 0,
             jacobian_ready: false,
@@ -104,6 +106,17 @@ impl<'c, 'm> Continuation<'c, 'm> {
             .fold(0.0, f64::max)
     }
 
+    /// Solve the bordered system in `mat`/`rhs` (dimension `dim`): the O(m²) triangular
+    /// solve when it is well conditioned, the LU with pivoting otherwise.
+    fn solve(&mut self, dim: usize) -> bool {
+        solve_bordered_lower(
+            &self.mat[..dim * dim],
+            &mut self.rhs[..dim],
+            dim,
+            &mut self.work,
+        ) || solve_in_place(&mut self.mat[..dim * dim], &mut self.rhs[..dim], dim)
+    }
+
     /// Fill rows 0..m of the bordered matrix with ∂R/∂y (reduced) and `rhs` with −R.
     ///
     /// ```text
@@ -113,22 +126,24 @@ impl<'c, 'm> Continuation<'c, 'm> {
         let m = self.open.len();
         let dim = m + 1;
         let f = self.ev.f_app1;
+        let sm = self.chain.sign_mu();
+        // ∂m_j/∂θ_i = p_i + q_i W_j with p_i = β'_i (c_i E_i − sμ W_{i−1}), q_i = sμ β'_i.
         for (r, &j) in self.open.iter().enumerate() {
+            let wj = self.ev.wsum[j];
             let row = &mut self.mat[r * dim..(r + 1) * dim];
             row[0] = -self.ev.lever[j] * self.f_scale;
             for (c, &i) in self.open.iter().enumerate() {
-                let mut v = if i <= j {
-                    -f * self.chain.dlever(&self.ev, j, i)
+                row[1 + c] = if i < j {
+                    -f * self.chain.dlever_parts(&self.ev, i, wj)
+                } else if i == j {
+                    self.ev.dbeam_moment[j] - f * self.chain.dlever_parts(&self.ev, i, wj)
                 } else {
                     0.0
                 };
-                if i == j {
-                    v += self.ev.dbeam_moment[j];
-                }
-                row[1 + c] = v;
             }
             self.rhs[r] = -self.ev.residual(j);
         }
+        let _ = sm;
         self.jacobian_ready = true;
     }
 
@@ -181,7 +196,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
             if it == max_iter {
                 break;
             }
-            if !solve_in_place(&mut self.mat[..dim * dim], &mut self.rhs[..dim], dim) {
+            if !self.solve(dim) {
                 return Err(self.fail("singular Jacobian in the corrector", y));
             }
             self.jacobian_ready = false;
@@ -251,7 +266,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
         }
         self.rhs[m] = 1.0;
         self.jacobian_ready = false;
-        if !solve_in_place(&mut self.mat[..dim * dim], &mut self.rhs[..dim], dim) {
+        if !self.solve(dim) {
             return Err(self.fail("singular tangent system", y));
         }
         let norm = self.rhs[..dim].iter().map(|v| v * v).sum::<f64>().sqrt();

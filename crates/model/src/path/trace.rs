@@ -194,23 +194,18 @@ impl Continuation<'_, '_> {
                     y_best.copy_from_slice(y_cand);
                 }
             };
+            let step = Step {
+                ya: &y,
+                ta: &t,
+                yb: &y_new,
+                tb: &t_new,
+                h,
+            };
             for &j in &self.open.clone() {
                 let ea = y[1 + j] - theta_max[j];
                 let eb = y_new[1 + j] - theta_max[j];
                 if ea < 0.0 && eb > 0.0 {
-                    let sig = self.locate_contact(
-                        Step {
-                            ya: &y,
-                            ta: &t,
-                            yb: &y_new,
-                            tb: &t_new,
-                            h,
-                        },
-                        j,
-                        ea,
-                        eb,
-                        &mut y_ev,
-                    )?;
+                    let sig = self.locate_contact(step, j, ea, eb, &mut y_ev)?;
                     offer(sig, PointKind::Closure(j), true, &y_ev, &mut y_best);
                 }
             }
@@ -218,19 +213,7 @@ impl Continuation<'_, '_> {
                 for &(j, lb) in &lam_new {
                     let la = here.lam[j];
                     if la > CONTACT_NOISE_NMM && lb < 0.0 {
-                        let sig = self.locate_contact(
-                            Step {
-                                ya: &y,
-                                ta: &t,
-                                yb: &y_new,
-                                tb: &t_new,
-                                h,
-                            },
-                            j,
-                            la,
-                            lb,
-                            &mut y_ev,
-                        )?;
+                        let sig = self.locate_contact(step, j, la, lb, &mut y_ev)?;
                         offer(sig, PointKind::Reopen(j), true, &y_ev, &mut y_best);
                     }
                 }
@@ -241,18 +224,7 @@ impl Continuation<'_, '_> {
                 } else {
                     PointKind::FoldMin
                 };
-                let sig = self.locate_fold(
-                    Step {
-                        ya: &y,
-                        ta: &t,
-                        yb: &y_new,
-                        tb: &t_new,
-                        h,
-                    },
-                    rate_a,
-                    next.rate,
-                    &mut y_ev,
-                )?;
+                let sig = self.locate_fold(step, rate_a, next.rate, &mut y_ev)?;
                 offer(sig, kind, false, &y_ev, &mut y_best);
             }
             after_fold = None;
@@ -430,24 +402,67 @@ impl Continuation<'_, '_> {
     fn locate_fold(&mut self, st: Step<'_>, ra: f64, rb: f64, out: &mut [f64]) -> Result<f64> {
         let dim = self.n + 1;
         let h = st.h;
-        let mut yy = vec![0.0; dim];
         let mut tt = vec![0.0; dim];
-        let mut rate = |this: &mut Self, sig: f64| -> Result<f64> {
-            this.point_at(st, sig, &mut yy)?;
-            this.tangent_here(st.ta, &mut tt, st.ya)?;
-            Ok(this.tension_rate(&tt))
-        };
-        // First guess: the rate interpolated linearly between the ends, then bracket.
-        let guess = (h * ra / (ra - rb)).clamp(0.05 * h, 0.95 * h);
-        let rg = rate(self, guess)?;
-        let bracket = if (rg > 0.0) == (ra > 0.0) {
-            Bracket::new(guess, rg, h, rb)
-        } else {
-            Bracket::new(0.0, ra, guess, rg)
-        };
-        let sigma = brent(|sig| rate(self, sig), bracket, 1e-4 * h, 100)?;
-        self.point_at(st, sigma, out)?;
-        Ok(sigma)
+        // Regula falsi with the Illinois modification on the rate dF_t/ds(σ); every trial
+        // point starts from the last one moved along its tangent (warm start), and the
+        // state at the returned σ is the last one corrected.
+        let (mut a, mut fa, mut b, mut fb) = (0.0, ra, h, rb);
+        let mut last: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+        let mut side = 0i8;
+        let ftol = 1e-12 * ra.abs().max(rb.abs());
+        let mut sigma = h * ra / (ra - rb);
+        for _ in 0..60 {
+            match &last {
+                None => super::locate::hermite(st.ya, st.ta, st.yb, st.tb, h, sigma / h, out),
+                Some((s0, y0, t0)) => {
+                    let along: f64 = st.ta.iter().zip(t0.iter()).map(|(p, q)| p * q).sum();
+                    let step = if along.abs() > 1e-3 {
+                        (sigma - s0) / along
+                    } else {
+                        0.0
+                    };
+                    for i in 0..dim {
+                        out[i] = y0[i] + step * t0[i];
+                    }
+                }
+            }
+            self.pin_closed(out);
+            self.correct(
+                out,
+                Constraint::Arc {
+                    t: st.ta,
+                    y0: st.ya,
+                    sigma,
+                },
+            )?;
+            self.tangent_here(st.ta, &mut tt, st.ya)?;
+            let r = self.tension_rate(&tt);
+            let prev_sigma = last.as_ref().map(|l| l.0);
+            last = Some((sigma, out.to_vec(), tt.clone()));
+            if r.abs() <= ftol || prev_sigma.is_some_and(|p| (p - sigma).abs() <= 1e-6 * h) {
+                return Ok(sigma);
+            }
+            if (r > 0.0) == (fa > 0.0) {
+                a = sigma;
+                fa = r;
+                if side == -1 {
+                    fb *= 0.5;
+                }
+                side = -1;
+            } else {
+                b = sigma;
+                fb = r;
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            }
+            sigma = (a * fb - b * fa) / (fb - fa);
+            if !(sigma > a.min(b) && sigma < a.max(b)) {
+                sigma = 0.5 * (a + b);
+            }
+        }
+        Err(self.fail("fold not located along the step", st.ya))
     }
 
     /// The corrected point at arclength σ of a step, guessed by Hermite interpolation.
