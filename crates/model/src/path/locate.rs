@@ -12,7 +12,6 @@ impl Continuation<'_, '_> {
     /// The equilibrium at tension `target` at a crossing of the path.
     pub fn state_at(&mut self, path: &Path, c: Crossing, target: f64) -> Result<PathState> {
         let n = self.n;
-        let dim = n + 1;
         match c {
             Crossing::Point(k) => Ok(PathState {
                 f_app1_n: path.points[k].f_app1,
@@ -33,94 +32,107 @@ impl Continuation<'_, '_> {
                 })
             }
             Crossing::Segment(k) => {
-                let seg = path.segs[k];
-                self.set_closed(seg.closed);
-                let ta = &path.tan_a[k * dim..(k + 1) * dim];
-                let tb = &path.tan_b[k * dim..(k + 1) * dim];
-                let mut ya = vec![0.0; dim];
-                let mut yb = vec![0.0; dim];
-                ya[0] = path.points[k].f_app1 / self.f_scale;
-                ya[1..].copy_from_slice(path.theta(k));
-                yb[0] = path.points[k + 1].f_app1 / self.f_scale;
-                yb[1..].copy_from_slice(path.theta(k + 1));
-                let (fa, fb) = (path.points[k].f_t, path.points[k + 1].f_t);
-                let h = seg.h;
-                // Guess by cubic Hermite interpolation at σ from linear inverse interpolation.
-                let w = ((target - fa) / (fb - fa)).clamp(0.0, 1.0);
-                let mut y = vec![0.0; dim];
-                hermite(&ya, ta, &yb, tb, h, w, &mut y);
-                self.pin_closed(&mut y);
-                let mut natural = y.clone();
-                let good = match self.correct(&mut natural, Constraint::Tension { target }) {
-                    Ok(_) => {
-                        let sig: f64 = (0..dim).map(|i| ta[i] * (natural[i] - ya[i])).sum();
-                        let dist = (0..dim)
-                            .map(|i| (natural[i] - y[i]).powi(2))
-                            .sum::<f64>()
-                            .sqrt();
-                        sig >= -1e-9 * h.max(1e-9)
-                            && sig <= h * (1.0 + 1e-9)
-                            && dist <= 0.5 * h.max(1e-12) + 1e-12
-                    }
-                    Err(_) => false,
-                };
-                if good {
-                    y = natural;
-                } else {
-                    // Bracketed root of F_t(σ) − target on the monotone segment.
-                    let mut yy = vec![0.0; dim];
-                    let sigma = brent(
-                        |sig| {
-                            let w = sig / h;
-                            hermite(&ya, ta, &yb, tb, h, w, &mut yy);
-                            self.pin_closed(&mut yy);
-                            self.correct(
-                                &mut yy,
-                                Constraint::Arc {
-                                    t: ta,
-                                    y0: &ya,
-                                    sigma: sig,
-                                },
-                            )?;
-                            self.load(&yy);
-                            Ok::<f64, ModelError>(self.ev.tension() - target)
-                        },
-                        Bracket::new(0.0, fa - target, h, fb - target),
-                        1e-15 * h.max(1e-9),
-                        200,
-                    )?;
-                    hermite(&ya, ta, &yb, tb, h, sigma / h, &mut y);
-                    self.pin_closed(&mut y);
-                    self.correct(
-                        &mut y,
-                        Constraint::Arc {
-                            t: ta,
-                            y0: &ya,
-                            sigma,
-                        },
-                    )?;
-                    // Polish the tension with the natural system from there.
-                    let mut polished = y.clone();
-                    if self
-                        .correct(&mut polished, Constraint::Tension { target })
-                        .is_ok()
-                    {
-                        let dist = (0..dim)
-                            .map(|i| (polished[i] - y[i]).powi(2))
-                            .sum::<f64>()
-                            .sqrt();
-                        if dist < 1e-6 {
-                            y = polished;
-                        }
-                    }
-                }
-                Ok(PathState {
-                    f_app1_n: y[0] * self.f_scale,
-                    theta: y[1..].to_vec(),
-                    closed: seg.closed,
-                })
+                // Scratch vectors of the workspace (no allocation on this path).
+                let mut bufs = std::mem::take(&mut self.query);
+                let r = self.state_in_segment(path, k, target, &mut bufs);
+                self.query = bufs;
+                r
             }
         }
+    }
+
+    fn state_in_segment(
+        &mut self,
+        path: &Path,
+        k: usize,
+        target: f64,
+        bufs: &mut [Vec<f64>; 4],
+    ) -> Result<PathState> {
+        let dim = self.n + 1;
+        let [ya, yb, y, natural] = bufs;
+        let seg = path.segs[k];
+        self.set_closed(seg.closed);
+        let ta = &path.tan_a[k * dim..(k + 1) * dim];
+        let tb = &path.tan_b[k * dim..(k + 1) * dim];
+        ya[0] = path.points[k].f_app1 / self.f_scale;
+        ya[1..].copy_from_slice(path.theta(k));
+        yb[0] = path.points[k + 1].f_app1 / self.f_scale;
+        yb[1..].copy_from_slice(path.theta(k + 1));
+        let (fa, fb) = (path.points[k].f_t, path.points[k + 1].f_t);
+        let h = seg.h;
+        // Guess by cubic Hermite interpolation at σ from linear inverse interpolation.
+        let w = ((target - fa) / (fb - fa)).clamp(0.0, 1.0);
+        hermite(ya, ta, yb, tb, h, w, y);
+        self.pin_closed(y);
+        natural.copy_from_slice(y);
+        let good = match self.correct(natural, Constraint::Tension { target }) {
+            Ok(_) => {
+                let sig: f64 = (0..dim).map(|i| ta[i] * (natural[i] - ya[i])).sum();
+                let dist = (0..dim)
+                    .map(|i| (natural[i] - y[i]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                sig >= -1e-9 * h.max(1e-9)
+                    && sig <= h * (1.0 + 1e-9)
+                    && dist <= 0.5 * h.max(1e-12) + 1e-12
+            }
+            Err(_) => false,
+        };
+        if good {
+            y.copy_from_slice(natural);
+        } else {
+            // Bracketed root of F_t(σ) − target on the monotone segment.
+            let mut yy = vec![0.0; dim];
+            let sigma = brent(
+                |sig| {
+                    let w = sig / h;
+                    hermite(ya, ta, yb, tb, h, w, &mut yy);
+                    self.pin_closed(&mut yy);
+                    self.correct(
+                        &mut yy,
+                        Constraint::Arc {
+                            t: ta,
+                            y0: ya,
+                            sigma: sig,
+                        },
+                    )?;
+                    self.load(&yy);
+                    Ok::<f64, ModelError>(self.ev.tension() - target)
+                },
+                Bracket::new(0.0, fa - target, h, fb - target),
+                1e-15 * h.max(1e-9),
+                200,
+            )?;
+            hermite(ya, ta, yb, tb, h, sigma / h, y);
+            self.pin_closed(y);
+            self.correct(
+                y,
+                Constraint::Arc {
+                    t: ta,
+                    y0: ya,
+                    sigma,
+                },
+            )?;
+            // Polish the tension with the natural system from there.
+            let mut polished = y.to_vec();
+            if self
+                .correct(&mut polished, Constraint::Tension { target })
+                .is_ok()
+            {
+                let dist = (0..dim)
+                    .map(|i| (polished[i] - y[i]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                if dist < 1e-6 {
+                    y.copy_from_slice(&polished);
+                }
+            }
+        }
+        Ok(PathState {
+            f_app1_n: y[0] * self.f_scale,
+            theta: y[1..].to_vec(),
+            closed: seg.closed,
+        })
     }
 }
 

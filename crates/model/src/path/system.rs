@@ -43,6 +43,8 @@ pub struct Continuation<'c, 'm> {
     pub(super) closed: u64,
     /// True when `mat` rows 0..m hold the Jacobian at the last loaded point.
     jacobian_ready: bool,
+    /// Scratch vectors of the force queries (ends of the segment, natural iterate).
+    pub(super) query: [Vec<f64>; 4],
 }
 
 impl<'c, 'm> Continuation<'c, 'm> {
@@ -64,6 +66,12 @@ impl<'c, 'm> Continuation<'c, 'm> {
             open: Vec::with_capacity(n),
             closed: 0,
             jacobian_ready: false,
+            query: [
+                vec![0.0; dim],
+                vec![0.0; dim],
+                vec![0.0; dim],
+                vec![0.0; dim],
+            ],
         };
         c.set_closed(0);
         c
