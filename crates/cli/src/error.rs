@@ -28,6 +28,9 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
         if let Some(m) = cause.downcast_ref::<sidenotch_model::ModelError>() {
             return if m.is_input_error() { 2 } else { 1 };
         }
+        if let Some(m) = cause.downcast_ref::<sidenotch_measure::MeasureError>() {
+            return if m.is_input_error() { 2 } else { 1 };
+        }
     }
     1
 }

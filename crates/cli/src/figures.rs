@@ -3,8 +3,10 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+use sidenotch_measure::data::{Corner, Quantity};
+use sidenotch_measure::{Comparison, Measurements};
 use sidenotch_model::{LoadPoint, Model, Outline, Phase, Solver, State};
-use sidenotch_plot::{Chart, Series, Shape, Style};
+use sidenotch_plot::{Chart, Heatmap, Series, Shape, Style};
 
 /// Tension samples of the smooth Θ(F) curves.
 const CURVE_POINTS: usize = 300;
@@ -74,46 +76,13 @@ pub fn simulate_figure(
             ));
         }
     }
-    // Smooth curves over the same range (loading from rest; unloading from the largest force).
     let lo = points
         .iter()
         .map(|p| p.force_n)
         .fold(f64::INFINITY, f64::min)
         .min(fmax);
-    let dense: Vec<f64> = (0..=CURVE_POINTS)
-        .map(|k| lo + (fmax - lo) * k as f64 / CURVE_POINTS as f64)
-        .collect();
-    let mut series = Vec::new();
-    let load_curve = solver.loading_curve(&dense)?;
-    series.push(Series {
-        label: "loading (path)".into(),
-        points: dense
-            .iter()
-            .zip(&load_curve)
-            .map(|(f, s)| (*f, s.theta_deg()))
-            .collect(),
-        style: Style::Line,
-        color: 0,
-        ..Series::default()
-    });
-    if points.iter().any(|p| p.phase == Phase::Unload) {
-        let up: Vec<f64> = (0..=CURVE_POINTS)
-            .map(|k| fmax * k as f64 / CURVE_POINTS as f64)
-            .collect();
-        let history: Vec<f64> = up.iter().chain(up.iter().rev().skip(1)).copied().collect();
-        let hist = solver.history(&history)?;
-        series.push(Series {
-            label: "unloading".into(),
-            points: hist
-                .iter()
-                .filter(|p| p.phase == Phase::Unload && p.force_n >= lo)
-                .filter_map(|p| p.state.as_ref().map(|s| (p.force_n, s.theta_deg())))
-                .collect(),
-            style: Style::Line,
-            color: 1,
-            ..Series::default()
-        });
-    }
+    let unload = points.iter().any(|p| p.phase == Phase::Unload);
+    let mut series = dense_curves(solver, lo, fmax, unload)?;
     for (phase, color, label) in [
         (Phase::Load, 0, "table (loading)"),
         (Phase::Unload, 1, "table (unloading)"),
@@ -160,6 +129,235 @@ pub fn simulate_figure(
     Ok(sidenotch_plot::shapes_and_curve(
         base, &title, &shapes, &chart,
     )?)
+}
+
+/// Smooth Θ(F) of the model from `lo` to `hi`: loading from rest, and unloading from `hi`.
+pub fn dense_curves(solver: &mut Solver, lo: f64, hi: f64, unload: bool) -> Result<Vec<Series>> {
+    let dense: Vec<f64> = (0..=CURVE_POINTS)
+        .map(|k| lo + (hi - lo) * k as f64 / CURVE_POINTS as f64)
+        .collect();
+    let mut series = Vec::new();
+    let load_curve = solver.loading_curve(&dense)?;
+    series.push(Series {
+        label: "model, loading".into(),
+        points: dense
+            .iter()
+            .zip(&load_curve)
+            .map(|(f, s)| (*f, s.theta_deg()))
+            .collect(),
+        style: Style::Line,
+        color: 0,
+        ..Series::default()
+    });
+    if unload {
+        let up: Vec<f64> = (0..=CURVE_POINTS)
+            .map(|k| hi * k as f64 / CURVE_POINTS as f64)
+            .collect();
+        let history: Vec<f64> = up.iter().chain(up.iter().rev().skip(1)).copied().collect();
+        let hist = solver.history(&history)?;
+        series.push(Series {
+            label: "model, unloading".into(),
+            points: hist
+                .iter()
+                .filter(|p| p.phase == Phase::Unload && p.force_n >= lo)
+                .filter_map(|p| p.state.as_ref().map(|s| (p.force_n, s.theta_deg())))
+                .collect(),
+            style: Style::Line,
+            color: 1,
+            ..Series::default()
+        });
+    }
+    Ok(series)
+}
+
+/// Model shapes with the measured corners at several tensions, beside Θ(F) of the model
+/// and of the measurements (mean ± spread of the trials).
+pub fn compare_figure(
+    base: &Path,
+    model: &Model,
+    data: &Measurements,
+    c: &Comparison,
+) -> Result<Vec<PathBuf>> {
+    let fmax = data
+        .groups
+        .iter()
+        .map(|g| g.force_n)
+        .fold(0.0f64, f64::max)
+        .max(1e-9);
+    let mut shapes = Vec::new();
+    for phase in [Phase::Load, Phase::Unload] {
+        let idx: Vec<usize> = (0..data.groups.len())
+            .filter(|&k| data.groups[k].phase == phase && c.states[k].is_some())
+            .collect();
+        let k = if phase == Phase::Load { 5 } else { 3 };
+        for i in spread(idx.len(), k) {
+            let g = &data.groups[idx[i]];
+            let s = c.states[idx[i]].as_ref().expect("filtered");
+            let label = format!(
+                "{} {:.3} N: model Θ {:.1}°",
+                phase.as_str(),
+                g.force_n,
+                s.theta_deg()
+            );
+            let mut shape = shape_of(model, s, g.force_n / fmax, label, phase == Phase::Unload);
+            shape.hollow_points = (1..=model.len())
+                .flat_map(|j| [g.mean_point(Corner::O2, j), g.mean_point(Corner::O3, j)])
+                .flatten()
+                .collect();
+            shapes.push(shape);
+        }
+    }
+    let mut solver = Solver::new(model);
+    let lo = data
+        .groups
+        .iter()
+        .map(|g| g.force_n)
+        .fold(f64::INFINITY, f64::min)
+        .min(fmax);
+    let mut series = dense_curves(&mut solver, lo, fmax, data.has_unloading())?;
+    for (phase, color, label) in [
+        (Phase::Load, 0, "measured, loading"),
+        (Phase::Unload, 1, "measured, unloading"),
+    ] {
+        let groups: Vec<_> = data
+            .phase(phase)
+            .filter(|g| g.mean(Quantity::Theta).is_some())
+            .collect();
+        if groups.is_empty() {
+            continue;
+        }
+        series.push(Series {
+            label: label.into(),
+            points: groups
+                .iter()
+                .map(|g| (g.force_n, g.mean(Quantity::Theta).unwrap_or(f64::NAN)))
+                .collect(),
+            error: Some(
+                groups
+                    .iter()
+                    .map(|g| g.std(Quantity::Theta).unwrap_or(0.0))
+                    .collect(),
+            ),
+            style: Style::Markers,
+            color,
+        });
+    }
+    let chart = Chart {
+        title: "Θ(F): model and measurements (mean ± spread of the trials)".into(),
+        x_label: "wire tension F_t [N]".into(),
+        y_label: "bending angle Θ [deg]".into(),
+        series,
+        vlines: Vec::new(),
+    };
+    let title = format!(
+        "{} against {}: model shapes, measured corners as rings",
+        model.spec.name,
+        file_name(&data.file)
+    );
+    Ok(sidenotch_plot::shapes_and_curve(
+        base, &title, &shapes, &chart,
+    )?)
+}
+
+fn file_name(p: &str) -> String {
+    Path::new(p)
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_else(|| p.to_string())
+}
+
+/// Mean distance of the corners of every notch at every tension, one map per phase.
+pub fn residual_map(base: &Path, data: &Measurements, c: &Comparison) -> Result<Vec<PathBuf>> {
+    let n = c
+        .residuals
+        .points
+        .iter()
+        .map(|p| p.notch)
+        .max()
+        .unwrap_or(0);
+    let mut maps = Vec::new();
+    for phase in [Phase::Load, Phase::Unload] {
+        let mut forces: Vec<f64> = data.phase(phase).map(|g| g.force_n).collect();
+        forces.sort_by(f64::total_cmp);
+        if forces.is_empty() || n == 0 {
+            continue;
+        }
+        let values: Vec<Vec<Option<f64>>> = (1..=n)
+            .map(|j| {
+                forces
+                    .iter()
+                    .map(|&f| {
+                        let d: Vec<f64> = c
+                            .residuals
+                            .points
+                            .iter()
+                            .filter(|p| p.phase == phase && p.notch == j && p.force_n == f)
+                            .map(|p| p.distance_mm)
+                            .collect();
+                        (!d.is_empty()).then(|| d.iter().sum::<f64>() / d.len() as f64)
+                    })
+                    .collect()
+            })
+            .collect();
+        maps.push(Heatmap {
+            title: format!(
+                "{} (rows: notch, 1 = tip)",
+                if phase == Phase::Load {
+                    "loading"
+                } else {
+                    "unloading"
+                }
+            ),
+            columns: forces.iter().map(|f| format!("{f:.2}")).collect(),
+            rows: (1..=n).map(|j| j.to_string()).collect(),
+            values,
+        });
+    }
+    if maps.is_empty() {
+        return Ok(Vec::new());
+    }
+    Ok(sidenotch_plot::heatmaps(
+        base,
+        "Residual map: mean corner distance, model − measured",
+        "distance [mm]",
+        &maps,
+    )?)
+}
+
+/// The error ladder of `diagnose --greedy`: position RMSE after each added effect.
+pub fn ladder_figure(base: &Path, steps: &[(String, f64)], floor_mm: f64) -> Result<Vec<PathBuf>> {
+    let names: Vec<String> = steps
+        .iter()
+        .enumerate()
+        .map(|(k, s)| format!("{k} {}", s.0))
+        .collect();
+    let chart = Chart {
+        title: format!("Error ladder: {}", names.join(" → ")),
+        x_label: "effects added".into(),
+        y_label: "position RMSE [mm]".into(),
+        series: vec![
+            Series {
+                label: "position RMSE".into(),
+                points: steps
+                    .iter()
+                    .enumerate()
+                    .map(|(k, s)| (k as f64, s.1))
+                    .collect(),
+                style: Style::LineMarkers,
+                color: 0,
+                ..Series::default()
+            },
+            Series {
+                label: "noise floor".into(),
+                points: vec![(0.0, floor_mm), ((steps.len().max(2) - 1) as f64, floor_mm)],
+                style: Style::Line,
+                color: 5,
+                ..Series::default()
+            },
+        ],
+        vlines: Vec::new(),
+    };
+    Ok(sidenotch_plot::chart(base, &chart)?)
 }
 
 #[cfg(test)]

@@ -4,11 +4,18 @@
 //! 2 bad input (one line naming the file and field), 1 internal failure.
 
 mod args;
+mod compare;
+mod config_out;
+mod diagnose;
 mod error;
 mod figures;
+mod fit;
 mod info;
 mod output;
+mod progress;
+mod report;
 mod simulate;
+mod synth;
 
 use clap::{Parser, Subcommand};
 
@@ -25,6 +32,14 @@ struct Cli {
 enum Command {
     /// Solve an instrument at a series of wire tensions: table of Θ, every θ_j and point, and plots.
     Simulate(simulate::SimulateArgs),
+    /// Compare the model with measured shapes: metrics, residuals, where it fails most, plots.
+    Compare(compare::CompareArgs),
+    /// Calibrate named parameters against measurements (bounded least squares).
+    Fit(fit::FitArgs),
+    /// Find which physical effect is missing: add, fit and rank every library effect.
+    Diagnose(diagnose::DiagnoseArgs),
+    /// Synthesize measurements from a config, with seeded noise.
+    Synth(synth::SynthArgs),
     /// Show the derived geometry of an instrument: sections, closure angles and strains.
     Info(info::InfoArgs),
 }
@@ -57,6 +72,10 @@ fn run() -> anyhow::Result<()> {
     };
     match cli.command {
         Command::Simulate(a) => simulate::run(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Fit(a) => fit::run(a),
+        Command::Diagnose(a) => diagnose::run(a),
+        Command::Synth(a) => synth::run(a),
         Command::Info(a) => info::run(a),
     }
 }

@@ -30,6 +30,10 @@ pub struct Chain<'m> {
     lever_sum: Vec<f64>,
     /// `(β, β', M_beam, M'_beam)` of every notch at θ_max (closed notches sit there).
     at_closure: Vec<[f64; 4]>,
+    /// Unloading law only: for a notch that unloads from closure (ε_bu = ε_close), the
+    /// unloading moment function continued straight beyond ε_bu, `(ε_bu, g, g')`: there the
+    /// loading law would put a kink exactly at θ_max, where the notch closes anyway.
+    beyond_closure: Vec<Option<[f64; 3]>>,
 }
 
 /// Everything evaluated along the chain at one configuration; reused without allocation.
@@ -51,6 +55,10 @@ pub struct ChainEval {
     pub lever: Vec<f64>,
     /// F_app1 of the evaluation \[N\].
     pub f_app1: f64,
+    /// Moment of the external tip load at beam j \[N·mm\] (0 without one).
+    pub external: Vec<f64>,
+    /// `∂(external_j)/∂θ_i`, row-major n × n, nonzero for i < j only.
+    pub dexternal: Vec<f64>,
     /// Chain evaluations done with this workspace.
     pub evaluations: usize,
 }
@@ -67,20 +75,29 @@ impl ChainEval {
             wsum: vec![0.0; n],
             lever: vec![0.0; n],
             f_app1: 0.0,
+            external: vec![0.0; n],
+            dexternal: vec![0.0; n * n],
             evaluations: 0,
         }
     }
 
-    /// Wire moment at beam j, `M_j = F_app1 m_j` (Eqs. 25, 27) \[N·mm\].
+    /// Moment at the top of beam j: the wire's `F_app1 m_j` (Eqs. 25, 27) plus that of an
+    /// external tip load \[N·mm\].
     #[inline]
-    pub fn wire_moment(&self, j: usize) -> f64 {
-        self.f_app1 * self.lever[j]
+    pub fn moment(&self, j: usize) -> f64 {
+        self.f_app1 * self.lever[j] + self.external[j]
+    }
+
+    /// `∂M_j/∂θ_i` of the external load (i < j; 0 otherwise).
+    #[inline]
+    pub fn dexternal(&self, j: usize, i: usize) -> f64 {
+        self.dexternal[j * self.external.len() + i]
     }
 
     /// Residual of beam j, `M_beam,j − M_j` \[N·mm\] (for a closed notch: `−λ_j`).
     #[inline]
     pub fn residual(&self, j: usize) -> f64 {
-        self.beam_moment[j] - self.wire_moment(j)
+        self.beam_moment[j] - self.moment(j)
     }
 
     /// Wire tension at the actuator, Eq. (43): `F_t = F_app1 E_n` \[N\].
@@ -106,7 +123,24 @@ impl<'m> Chain<'m> {
             sign_mu,
             lever_sum,
             at_closure: Vec::new(),
+            beyond_closure: Vec::new(),
         };
+        chain.beyond_closure = (0..model.notches.len())
+            .map(|j| match &chain.law {
+                Law::Unloading(eps_bu) => {
+                    let nm = &model.notches[j];
+                    let eps_close = nm.law.strain(nm.theta_max);
+                    (eps_bu[j] >= eps_close * (1.0 - 1e-12)).then(|| {
+                        let (g, dg) = model
+                            .spec
+                            .material
+                            .unloading_moment_function(eps_bu[j], eps_bu[j]);
+                        [eps_bu[j], g, dg]
+                    })
+                }
+                Law::Loading => None,
+            })
+            .collect();
         chain.at_closure = (0..model.notches.len())
             .map(|j| {
                 let tm = model.notches[j].theta_max;
@@ -141,7 +175,10 @@ impl<'m> Chain<'m> {
         let m = &self.model.spec.material;
         match &self.law {
             Law::Loading => m.moment_function(eps),
-            Law::Unloading(eps_bu) => m.unloading_moment_function(eps, eps_bu[j]),
+            Law::Unloading(eps_bu) => match self.beyond_closure.get(j).copied().flatten() {
+                Some([e, g, dg]) if eps > e => (g + dg * (eps - e), dg),
+                _ => m.unloading_moment_function(eps, eps_bu[j]),
+            },
         }
     }
 
@@ -202,7 +239,66 @@ impl<'m> Chain<'m> {
             ev.lever[j] = first_lever + w;
         }
         ev.f_app1 = f_app1;
+        if self.model.tip_force_n != 0.0 {
+            self.tip_load(theta, ev);
+        }
         ev.evaluations += 1;
+    }
+
+    /// Moment of a follower force `P` at the tip (normal to tooth 1, against the bend,
+    /// applied at the tooth's distal end on the neutral-axis line, `(h_1, 0)` in {1,1}):
+    ///
+    /// ```text
+    /// M_ext,j = (r_j × F) = −P (h_1 − x_j)
+    /// ```
+    ///
+    /// with `x_j` the x coordinate of the top of beam j in the tip frame {1,1}. Walking
+    /// from the tip: `{1,j+1}` in `{1,j}` is `A_j⁻¹ ∘ T(−h_{j+1}, 0)`, `A_j = [R(θ_j) | D_j]`,
+    /// so `o_{j+1} = o_j + R(φ_j) b_j`, `φ_{j+1} = φ_j − θ_j`,
+    /// `b_j = −R(−θ_j) (D_j + (h_{j+1}, 0))`. It depends on θ_1..θ_{j−1} only.
+    fn tip_load(&self, theta: &[f64], ev: &mut ChainEval) {
+        let n = self.len();
+        let p = self.model.tip_force_n;
+        let notches = &self.model.notches;
+        let h1 = notches[0].spec.tooth_height_mm;
+        // Origin of {1,j} in the tip frame, its rotation φ_j, and ∂o_j/∂θ_i (i < j).
+        let mut o = [0.0f64; 2];
+        let mut phi = 0.0f64;
+        ev.dexternal.iter_mut().for_each(|v| *v = 0.0);
+        // do_dtheta[i] = ∂o/∂θ_i for the current j.
+        let mut dox = vec![0.0f64; n];
+        for j in 0..n {
+            ev.external[j] = -p * (h1 - o[0]);
+            for i in 0..j {
+                ev.dexternal[j * n + i] = p * dox[i];
+            }
+            if j + 1 == n {
+                break;
+            }
+            let nm = &notches[j];
+            let bend = crate::kinematics::Bend::new(theta[j]);
+            let (d, dd) = bend.beam_top(nm.spec.beam_length_mm);
+            let h_next = notches[j + 1].spec.tooth_height_mm;
+            let (s, c) = (bend.sin, bend.cos);
+            // R(−θ) = [[c, s], [−s, c]]
+            let v = [d[0] + h_next, d[1]];
+            let b = [-(c * v[0] + s * v[1]), -(-s * v[0] + c * v[1])];
+            // ∂b/∂θ_j = −R'(−θ)(−1) v − R(−θ) D';  R'(x) = [[−sin x, −cos x], [cos x, −sin x]] at x = −θ
+            let db = [
+                -((-s) * v[0] + c * v[1]) - (c * dd[0] + s * dd[1]),
+                -((-c) * v[0] + (-s) * v[1]) - (-s * dd[0] + c * dd[1]),
+            ];
+            let (sp, cp) = phi.sin_cos();
+            let rb = [cp * b[0] - sp * b[1], sp * b[0] + cp * b[1]];
+            // ∂(R(φ) b)/∂θ_i for i < j: φ decreases with θ_i: −R'(φ) b; x part only is needed.
+            let drb_dphi_x = -sp * b[0] - cp * b[1];
+            for i in 0..j {
+                dox[i] += -drb_dphi_x;
+            }
+            dox[j] += cp * db[0] - sp * db[1];
+            o = [o[0] + rb[0], o[1] + rb[1]];
+            phi -= theta[j];
+        }
     }
 
     /// `∂M_j/∂θ_i / F_app1 = ∂m_j/∂θ_i` for `i ≤ j` (0 above):
@@ -262,7 +358,7 @@ impl<'m> Chain<'m> {
             notches.push(NotchState {
                 theta_rad: theta[j],
                 kappa_per_mm: nm.law.curvature(theta[j]),
-                moment_nmm: ev.wire_moment(j),
+                moment_nmm: ev.moment(j),
                 beam_moment_nmm: ev.beam_moment[j],
                 contact_moment_nmm: if is_closed { -r } else { 0.0 },
                 strain: eps,

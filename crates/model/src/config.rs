@@ -493,6 +493,7 @@ impl Instrument {
             material: self.material.material(),
             wire: WireSpec::default(),
             hysteresis: false,
+            tip_force_n: 0.0,
             options: self.options,
         };
         for e in &self.effects {

@@ -87,6 +87,9 @@ pub struct ModelSpec {
     pub wire: WireSpec,
     /// Unloading follows the material's unloading branch.
     pub hysteresis: bool,
+    /// Follower force on the tip, normal to tooth 1 and against the bend \[N\]
+    /// (effect `tip_load`; 0 otherwise).
+    pub tip_force_n: f64,
     /// Options of the paper's model.
     pub options: ModelOptions,
 }
@@ -119,6 +122,8 @@ pub struct Model {
     pub notches: Vec<NotchModel>,
     /// Force scale: the largest frictionless tension that closes one notch alone \[N\].
     pub force_scale_n: f64,
+    /// External follower force on the tip \[N\] (from the spec).
+    pub tip_force_n: f64,
 }
 
 /// Most notches a model may have.
@@ -317,10 +322,18 @@ impl Model {
                     / nm.lever_mm
             })
             .fold(1e-6, f64::max);
+        if !spec.tip_force_n.is_finite() {
+            return Err(bad(
+                "effects.tip_load.force_n".into(),
+                "must be finite".into(),
+            ));
+        }
+        let tip_force_n = spec.tip_force_n;
         Ok(Model {
             spec,
             notches,
             force_scale_n,
+            tip_force_n,
         })
     }
 

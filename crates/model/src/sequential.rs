@@ -62,10 +62,20 @@ pub fn chain_at(chain: &Chain<'_>, f_app1: f64, contact: ContactMoment) -> Resul
     let mut m_prev = 0.0;
     let mut m_limit_prev = f64::INFINITY;
     let mut tension = f_app1; // F_r,j−1
+    let mut ext_prev = 0.0;
     for j in 0..n {
         let nm = &model.notches[j];
         let c = chain.tooth_lever(j);
         let base = if j == 0 { f_app1 * nm.lever_mm } else { m_prev };
+        // The external tip load depends on the distal angles only, all known here.
+        let external = if model.tip_force_n != 0.0 {
+            let mut ev = crate::chain::ChainEval::new(n);
+            chain.eval(f_app1, &theta, &mut ev);
+            ev.external[j] - if j == 0 { 0.0 } else { ext_prev }
+        } else {
+            0.0
+        };
+        let base = base + external;
         let wire = |t: f64| {
             let (b, _) = chain.wrap(j, t);
             base + tension * (sm * b).exp() * b * c
@@ -80,7 +90,17 @@ pub fn chain_at(chain: &Chain<'_>, f_app1: f64, contact: ContactMoment) -> Resul
             let (lo, hi) = (nm.theta_rest, nm.theta_max);
             let mut root = None;
             let (mut a, mut fa) = (lo, residual(lo));
-            if fa >= 0.0 {
+            if fa > 0.0 && model.tip_force_n != 0.0 {
+                // An external load bends this notch backwards: the root lies below rest.
+                let far = -std::f64::consts::PI;
+                let ffar = residual(far);
+                root = Some(brent(
+                    |t| Ok::<f64, ModelError>(residual(t)),
+                    Bracket::new(far, ffar, lo, fa),
+                    1e-15,
+                    200,
+                )?);
+            } else if fa >= 0.0 {
                 root = Some(lo);
             } else {
                 for k in 1..=SCAN {
@@ -110,6 +130,11 @@ pub fn chain_at(chain: &Chain<'_>, f_app1: f64, contact: ContactMoment) -> Resul
         };
         theta[j] = th;
         m_limit_prev = m_limit;
+        if model.tip_force_n != 0.0 {
+            let mut ev = crate::chain::ChainEval::new(n);
+            chain.eval(f_app1, &theta, &mut ev);
+            ext_prev = ev.external[j];
+        }
         let (b, _) = chain.wrap(j, th);
         tension *= (sm * b).exp();
     }

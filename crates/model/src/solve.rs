@@ -131,6 +131,21 @@ impl<'m> Solver<'m> {
         target: f64,
     ) -> Result<State> {
         let ps: PathState = cont.state_at(path, c, target)?;
+        // An open notch beyond its closure angle means a closure was missed.
+        if let Some(j) = (0..chain.len()).find(|&j| {
+            ps.closed >> j & 1 == 0
+                && ps.theta[j] > chain.model.notches[j].theta_max * (1.0 + 1e-12)
+        }) {
+            return Err(ModelError::NonConvergence {
+                context: format!(
+                    "state at F_t = {target} N ({} phase) has notch {} open beyond its closure angle ({:.4}° > {:.4}°)",
+                    chain.phase.as_str(),
+                    j + 1,
+                    ps.theta[j].to_degrees(),
+                    chain.model.notches[j].theta_max.to_degrees()
+                ),
+            });
+        }
         let mut s = chain.state(ps.f_app1_n, &ps.theta, ps.closed, ev);
         s.residuals.force_n = (s.force_n - target).abs();
         s.force_n = target;

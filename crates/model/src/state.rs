@@ -39,7 +39,7 @@ pub struct NotchState {
     pub theta_rad: f64,
     /// Curvature κ_j = θ_j / L_j \[1/mm\].
     pub kappa_per_mm: f64,
-    /// Moment of the wire at the top of beam j, M_j (Eqs. 25, 27) \[N·mm\].
+    /// Moment at the top of beam j, M_j (Eqs. 25, 27, plus an external load) \[N·mm\].
     pub moment_nmm: f64,
     /// Moment the beam carries, M_beam,j(θ_j) (Eq. 24) \[N·mm\].
     pub beam_moment_nmm: f64,

@@ -495,3 +495,133 @@ fn measured_curve_with_the_preset_points_reproduces_the_preset() {
         );
     }
 }
+
+/// The tip load's moments and their derivatives against finite differences, and one notch
+/// against an independent solve: `E I θ / L = F (l_c + β h/2) − P h_1`.
+#[test]
+fn tip_load_moments_and_derivatives() {
+    let text = samples::SAMPLE_3.replace("[effects]", "[effects]\ntip_load = { force_n = 0.2 }");
+    let model = instrument(&text).model().unwrap();
+    let chain = Chain::new(&model, Phase::Load, Law::Loading);
+    let n = model.len();
+    let theta: Vec<f64> = (0..n).map(|j| 0.1 + 0.07 * j as f64).collect();
+    let mut ev = sidenotch_model::chain::ChainEval::new(n);
+    chain.eval(0.7, &theta, &mut ev);
+    let h1 = model.notches[0].spec.tooth_height_mm;
+    assert!((ev.external[0] + 0.2 * h1).abs() < 1e-12);
+    for i in 0..n {
+        let hstep = 1e-7;
+        let mut tp = theta.clone();
+        tp[i] += hstep;
+        let mut e2 = sidenotch_model::chain::ChainEval::new(n);
+        chain.eval(0.7, &tp, &mut e2);
+        for j in 0..n {
+            let fd = (e2.external[j] - ev.external[j]) / hstep;
+            assert!(
+                (fd - ev.dexternal(j, i)).abs() < 1e-5,
+                "∂M_{j}/∂θ_{i}: {fd} vs {}",
+                ev.dexternal(j, i)
+            );
+        }
+    }
+    // At zero tension the tube bends backwards; the states meet the residuals.
+    let mut solver = Solver::new(&model);
+    let rest = solver.loading(0.0).unwrap();
+    assert!(rest.theta_rad < 0.0 && rest.residuals.ok());
+    let plain = Solver::new(&samples::instrument("sample-3").unwrap().model().unwrap())
+        .loading(1.5)
+        .unwrap();
+    let loaded = solver.loading(1.5).unwrap();
+    assert!(loaded.theta_rad < plain.theta_rad && loaded.residuals.ok());
+    // Wherever the sequential algorithm has a solution it is the path state.
+    let chain = Chain::new(&model, Phase::Load, Law::Loading);
+    for f in grid(4.0, 20) {
+        let s = solver.loading(f).unwrap();
+        if let SequentialOutcome::Solved { chain: ch, .. } =
+            sequential::solve(&chain, f, ContactMoment::Statics).unwrap()
+        {
+            for (a, b) in ch.theta.iter().zip(&s.notches) {
+                assert!((a - b.theta_rad).abs() <= 1e-9, "at {f} N");
+            }
+        }
+    }
+    // One linear notch without friction: a scalar equation in θ.
+    let e = 50_000.0;
+    let one = config(
+        2.3,
+        1.8,
+        &[(2.0, 1.2, 0.8)],
+        &format!(
+            "[material]\nkind = \"linear\"\nyoungs_modulus_mpa = {e}\n[effects]\ntip_load = {{ force_n = 0.05 }}\n"
+        ),
+    );
+    let m1 = instrument(&one).model().unwrap();
+    let nm = &m1.notches[0];
+    let (i, l, lc, h) = (nm.section.inertia_mm4, 1.2, nm.section.l_c_mm, 0.8);
+    let s = Solver::new(&m1).loading(0.4).unwrap();
+    let beta = s.notches[0].beta_rad;
+    let th = s.notches[0].theta_rad;
+    let r = e * i * th / l - (s.f_app1_n * (lc + beta * h / 2.0) - 0.05 * h);
+    assert!(r.abs() < 1e-9, "{r}");
+}
+
+fn regression(name: &str) -> sidenotch_model::Model {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/regressions")
+        .join(name);
+    Instrument::load(&p).unwrap().model().unwrap()
+}
+
+/// A step of the path once jumped over a fold hidden between its ends (notch 1 of this
+/// sample closes after a fold at 4.54 N): the state at 4.0 N came out with notch 1 open
+/// beyond closure. The corrector's distance limit now refines such steps.
+#[test]
+fn regression_hidden_fold_inside_a_step() {
+    let model = regression("hidden-fold.toml");
+    let mut solver = Solver::new(&model);
+    let folds = solver.loading_path().unwrap().folds();
+    assert!(
+        folds
+            .iter()
+            .any(|f| f.maximum && (f.force_n - 4.54).abs() < 0.01),
+        "{folds:?}"
+    );
+    for f in [4.0, 4.19, 4.3] {
+        let s = solver.loading(f).unwrap();
+        assert!(s.residuals.ok());
+        for (j, n) in s.notches.iter().enumerate() {
+            assert!(
+                n.theta_rad <= model.notches[j].theta_max + 1e-15,
+                "{f} N notch {}",
+                j + 1
+            );
+        }
+        assert!(
+            !s.notches[0].closed,
+            "notch 1 closes only beyond the fold at 4.54 N"
+        );
+    }
+    let up = grid(4.0, 20);
+    let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
+    assert!(
+        solver
+            .history(&forces)
+            .unwrap()
+            .iter()
+            .all(|p| p.state.as_ref().unwrap().residuals.ok())
+    );
+}
+
+/// A notch that unloads from closure: the unloading law met the loading law exactly at
+/// the closure angle, and the corrector cycled across that kink.
+#[test]
+fn regression_unloading_from_closure_with_a_kink_at_theta_max() {
+    let model = regression("unload-kink-at-closure.toml");
+    let up = grid(5.231145039310067, 30);
+    let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
+    let hist = Solver::new(&model).history(&forces).unwrap();
+    assert!(
+        hist.iter()
+            .all(|p| p.state.as_ref().unwrap().residuals.ok())
+    );
+}

@@ -195,6 +195,115 @@ pub fn chart(base: &Path, chart: &Chart) -> Result<Vec<PathBuf>> {
     Ok(vec![svg, png])
 }
 
+/// A map of values over a grid (e.g. residual per notch × tension), one panel per entry.
+#[derive(Debug, Clone, Default)]
+pub struct Heatmap {
+    /// Panel caption.
+    pub title: String,
+    /// Column labels (e.g. tensions).
+    pub columns: Vec<String>,
+    /// Row labels (e.g. notches).
+    pub rows: Vec<String>,
+    /// `values[row][column]`; `None` = not measured.
+    pub values: Vec<Vec<Option<f64>>>,
+}
+
+/// Heatmaps side by side on one colour scale, as SVG and PNG. Returns the files written.
+pub fn heatmaps(base: &Path, title: &str, unit: &str, maps: &[Heatmap]) -> Result<Vec<PathBuf>> {
+    register_font();
+    let (svg, png) = outputs(base);
+    let size = (500 * maps.len().max(1) as u32 + 120, 520);
+    {
+        let root = SVGBackend::new(&svg, size).into_drawing_area();
+        draw_heatmaps(&root, title, unit, maps).map_err(draw_err(&svg))?;
+        root.present().map_err(draw_err(&svg))?;
+    }
+    {
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        draw_heatmaps(&root, title, unit, maps).map_err(draw_err(&png))?;
+        root.present().map_err(draw_err(&png))?;
+    }
+    Ok(vec![svg, png])
+}
+
+fn draw_heatmaps<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    unit: &str,
+    maps: &[Heatmap],
+) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let root = root.titled(title, ("sans-serif", 24))?;
+    let vmax = maps
+        .iter()
+        .flat_map(|m| m.values.iter().flatten().flatten())
+        .copied()
+        .filter(|v| v.is_finite())
+        .fold(0.0f64, f64::max)
+        .max(1e-12);
+    let (w, _) = root.dim_in_pixel();
+    let (panels, bar) = root.split_horizontally(w - 110);
+    let areas = panels.split_evenly((1, maps.len().max(1)));
+    for (area, m) in areas.iter().zip(maps) {
+        let (nc, nr) = (m.columns.len().max(1), m.rows.len().max(1));
+        let mut chart = ChartBuilder::on(area)
+            .caption(&m.title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(50)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..nc as f64, 0.0..nr as f64)?;
+        let cols = m.columns.clone();
+        let rows = m.rows.clone();
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(nc.min(12))
+            .y_labels(nr)
+            .x_label_formatter(&|x| cols.get(x.floor() as usize).cloned().unwrap_or_default())
+            .y_label_formatter(&|y| rows.get(y.floor() as usize).cloned().unwrap_or_default())
+            .label_style(("sans-serif", 13))
+            .x_desc("tension [N]")
+            .draw()?;
+        for (r, row) in m.values.iter().enumerate() {
+            for (c, v) in row.iter().enumerate() {
+                let style = match v {
+                    Some(v) if v.is_finite() => palette(v / vmax).filled(),
+                    _ => RGBColor(235, 235, 235).filled(),
+                };
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(c as f64, r as f64), (c as f64 + 1.0, r as f64 + 1.0)],
+                    style,
+                )))?;
+            }
+        }
+    }
+    // Colour bar.
+    let mut cb = ChartBuilder::on(&bar)
+        .margin(20)
+        .margin_top(40)
+        .margin_bottom(60)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0.0..1.0, 0.0..vmax)?;
+    cb.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(unit)
+        .label_style(("sans-serif", 13))
+        .draw()?;
+    let steps = 60;
+    cb.draw_series((0..steps).map(|k| {
+        let (a, b) = (
+            vmax * k as f64 / steps as f64,
+            vmax * (k + 1) as f64 / steps as f64,
+        );
+        Rectangle::new(
+            [(0.0, a), (1.0, b)],
+            palette((k as f64 + 0.5) / steps as f64).filled(),
+        )
+    }))?;
+    Ok(())
+}
+
 type DrawResult<DB> =
     std::result::Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 

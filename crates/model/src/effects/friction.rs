@@ -14,6 +14,7 @@ pub struct Friction {
 pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "friction",
     summary: "capstan friction of the wire on the teeth (static coefficient mu)",
+    signature: "loading and unloading lie far apart and the shortfall in bending grows as the wire wraps further round the teeth",
     make: || Box::new(Friction { mu: 0.2 }),
 };
 

@@ -16,6 +16,7 @@ pub struct InitialSet {
 pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "initial_set",
     summary: "each beam rests bent by theta0_deg (stress-free initial curvature)",
+    signature: "the tube is already bent at zero tension, and the whole curve is offset by about that angle",
     make: || Box::new(InitialSet { theta0_deg: 0.0 }),
 };
 

@@ -55,6 +55,9 @@ pub struct EffectEntry {
     pub name: &'static str,
     /// One line for listings.
     pub summary: &'static str,
+    /// The residual pattern this effect explains when it is missing from a model
+    /// (what `diagnose` tells the user to look for).
+    pub signature: &'static str,
     /// The effect with its default (starting) parameters.
     pub make: fn() -> Box<dyn Effect>,
 }
@@ -100,7 +103,8 @@ registry!(
     depth_offset,
     initial_set,
     insert_stiffness,
-    wire_offset
+    wire_offset,
+    tip_load,
 );
 
 /// The registry entry of `name`.

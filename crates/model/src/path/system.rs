@@ -142,7 +142,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
             row[0] = -self.ev.lever[j] * self.f_scale;
             for (c, &i) in self.open.iter().enumerate() {
                 row[1 + c] = if i < j {
-                    -f * self.chain.dlever_parts(&self.ev, i, wj)
+                    -f * self.chain.dlever_parts(&self.ev, i, wj) - self.ev.dexternal(j, i)
                 } else if i == j {
                     self.ev.dbeam_moment[j] - f * self.chain.dlever_parts(&self.ev, i, wj)
                 } else {
@@ -303,7 +303,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
         let mut r = self.ev.lever[j] * self.f_scale * t[0];
         for &i in &self.open {
             if i < j {
-                r += f * self.chain.dlever(&self.ev, j, i) * t[1 + i];
+                r += (f * self.chain.dlever(&self.ev, j, i) + self.ev.dexternal(j, i)) * t[1 + i];
             }
         }
         r

@@ -11,6 +11,9 @@ use super::{Path, PointData, PointKind, SegData};
 /// turn: a kink of a beam law (a strain crossing ε_bu, a wrap angle leaving zero).
 const CORNER_STEP: f64 = 1e-6;
 
+/// Largest distance of the corrected point from the predicted one, per unit step.
+const MAX_CORRECTION: f64 = 0.2;
+
 /// Contact moments below this are numerical noise at an event point \[N·mm\].
 const CONTACT_NOISE_NMM: f64 = 1e-10;
 
@@ -67,6 +70,9 @@ impl Continuation<'_, '_> {
         for j in 0..n {
             y[1 + j] = chain.model.notches[j].theta_rest;
         }
+        if chain.model.tip_force_n != 0.0 {
+            self.rest_under_external_load(&mut y)?;
+        }
         let mut e0 = vec![0.0; dim];
         e0[0] = 1.0;
         let mut t = vec![0.0; dim];
@@ -75,6 +81,7 @@ impl Continuation<'_, '_> {
         self.push_point(&mut path, &y, here.f_t, PointKind::Rest);
         let mut h = s.step_initial;
         let mut y_new = vec![0.0; dim];
+        let mut y_pred = vec![0.0; dim];
         let mut t_new = vec![0.0; dim];
         let mut y_ev = vec![0.0; dim];
         let mut t_ev = vec![0.0; dim];
@@ -123,6 +130,7 @@ impl Continuation<'_, '_> {
                 let bend = h_prev.map_or(0.0, |hp| 0.5 * h * h * (t[i] - t_prev[i]) / hp);
                 y_new[i] = y[i] + h * t[i] + bend;
             }
+            y_pred.copy_from_slice(&y_new);
             let corrected = self.correct(
                 &mut y_new,
                 Constraint::Arc {
@@ -131,7 +139,14 @@ impl Continuation<'_, '_> {
                     sigma: h,
                 },
             );
-            let ok = corrected.is_ok() && self.tangent_here(&t, &mut t_new, &y_new).is_ok();
+            // The corrector must stay close to the prediction: a long way means the path
+            // bends within the step more than its end tangents show.
+            let moved = (0..dim)
+                .map(|i| (y_new[i] - y_pred[i]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            let near = moved <= MAX_CORRECTION * h || h <= CORNER_STEP;
+            let ok = corrected.is_ok() && near && self.tangent_here(&t, &mut t_new, &y_new).is_ok();
             let turn = if ok {
                 let dot: f64 = t.iter().zip(&t_new).map(|(a, b)| a * b).sum();
                 dot.clamp(-1.0, 1.0).acos()
@@ -282,6 +297,47 @@ impl Continuation<'_, '_> {
         path.evaluations = self.ev.evaluations;
         path.finish();
         Ok(path)
+    }
+
+    /// The rest state under an external load at zero wire tension. With `F_app1 = 0` the
+    /// wire exerts nothing and the moment at beam j depends on the distal angles only, so
+    /// the notches are solved one after the other, each a monotone scalar equation
+    /// `M_beam,j(θ_j) = M_ext,j(θ_1..θ_{j−1})`, bracketed in `[−π, θ_max,j]`.
+    fn rest_under_external_load(&mut self, y: &mut [f64]) -> Result<()> {
+        let n = self.n;
+        y[0] = 0.0;
+        for j in 0..n {
+            self.load(y);
+            let target = self.ev.external[j];
+            let chain = self.chain;
+            let f = |t: f64| chain.beam_moment(j, t).0 - target;
+            let (lo, hi) = (-std::f64::consts::PI, chain.model.notches[j].theta_max);
+            let (flo, fhi) = (f(lo), f(hi));
+            if fhi < 0.0 {
+                return Err(self.fail(
+                    &format!("notch {} is closed by the tip load alone", j + 1),
+                    y,
+                ));
+            }
+            if flo > 0.0 {
+                return Err(ModelError::request(
+                    "effects.tip_load.force_n",
+                    format!(
+                        "{} N folds notch {} backwards past 180° at zero wire tension (the beam cannot carry {:.4} N·mm)",
+                        chain.model.tip_force_n,
+                        j + 1,
+                        -target
+                    ),
+                ));
+            }
+            y[1 + j] = brent(
+                |t| Ok::<f64, ModelError>(f(t)),
+                Bracket::new(lo, flo, hi, fhi),
+                1e-15,
+                200,
+            )?;
+        }
+        Ok(())
     }
 
     /// An event due at the current point: an open notch at θ_max moving up, or a closed

@@ -1,0 +1,203 @@
+//! `sidenotch compare`: the model against measured shapes.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use clap::Args;
+use sidenotch_measure::metrics::PhaseMetrics;
+use sidenotch_measure::{Comparison, Measurements, compare};
+use sidenotch_model::Instrument;
+
+use crate::args::{create_dir, load_instrument, output_dir};
+use crate::output::num;
+use crate::{diagnose, figures, report};
+
+/// Arguments of `compare`.
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// Instrument config (TOML). Default: the paper's sample 1.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Measurements (CSV: phase,trial,force_N,quantity,notch,value).
+    #[arg(long, value_name = "FILE")]
+    pub data: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Folder for the residual tables and plots. Default: out/compare-<name>/.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also write one self-contained HTML page (plots, metrics, residual map, diagnosis).
+    #[arg(long, value_name = "FILE")]
+    pub report: Option<PathBuf>,
+    /// Do not draw the plots.
+    #[arg(long)]
+    pub no_plot: bool,
+}
+
+fn pct(v: Option<f64>) -> String {
+    v.map(|x| format!(" ({x:.1} %)")).unwrap_or_default()
+}
+
+fn row(name: &str, m: &PhaseMetrics) -> String {
+    let a = m
+        .angle_rmse_deg
+        .map(|a| format!("{a:.2}°{}", pct(m.angle_rmse_pct)))
+        .unwrap_or_else(|| "—".into());
+    let p = m
+        .position_rmse_mm
+        .map(|p| format!("{p:.3} mm{}", pct(m.position_rmse_pct)))
+        .unwrap_or_else(|| "—".into());
+    format!("  {name:<7} {a:<20} {p:<22} {}", m.forces)
+}
+
+/// The metrics as a small text table.
+pub fn metrics_text(c: &Comparison) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "  phase   angle RMSE           position RMSE          tensions"
+    );
+    let _ = writeln!(s, "{}", row("all", &c.metrics.all));
+    if c.metrics.load.forces > 0 {
+        let _ = writeln!(s, "{}", row("load", &c.metrics.load));
+    }
+    if c.metrics.unload.forces > 0 {
+        let _ = writeln!(s, "{}", row("unload", &c.metrics.unload));
+    }
+    let _ = writeln!(
+        s,
+        "  noise floor: angle {:.2}°, position {:.3} mm ({})",
+        c.noise_floor[0],
+        c.noise_floor[1],
+        c.noise.describe()
+    );
+    s
+}
+
+/// Notes on what the reader set aside.
+pub fn ignored_text(data: &Measurements) -> Vec<String> {
+    let mut v: Vec<String> = data
+        .ignored
+        .iter()
+        .map(|i| {
+            format!(
+                "{}: ignored {} row(s) of unknown quantity `{}` (first on line {})",
+                data.file, i.rows, i.quantity, i.first_line
+            )
+        })
+        .collect();
+    if !data.ignored_columns.is_empty() {
+        v.push(format!(
+            "{}: ignored column(s) {}",
+            data.file,
+            data.ignored_columns.join(", ")
+        ));
+    }
+    v
+}
+
+fn residual_tables(c: &Comparison) -> (String, String) {
+    let mut pts = String::from(
+        "phase,force_N,notch,corner,model_x_mm,model_y_mm,measured_x_mm,measured_y_mm,trials,distance_mm\n",
+    );
+    for p in &c.residuals.points {
+        let _ = writeln!(
+            pts,
+            "{},{},{},{},{},{},{},{},{},{}",
+            p.phase.as_str(),
+            num(p.force_n),
+            p.notch,
+            p.corner,
+            num(p.model_mm[0]),
+            num(p.model_mm[1]),
+            num(p.measured_mm[0]),
+            num(p.measured_mm[1]),
+            p.trials,
+            num(p.distance_mm)
+        );
+    }
+    let mut ang =
+        String::from("phase,force_N,model_deg,measured_deg,spread_deg,trials,residual_deg\n");
+    for a in &c.residuals.angles {
+        let _ = writeln!(
+            ang,
+            "{},{},{},{},{},{},{}",
+            a.phase.as_str(),
+            num(a.force_n),
+            num(a.model_deg),
+            num(a.measured_deg),
+            a.spread_deg.map(num).unwrap_or_default(),
+            a.trials,
+            num(a.residual_deg)
+        );
+    }
+    (pts, ang)
+}
+
+/// Load the config and the data, checked against each other.
+pub fn load(config: Option<&Path>, data: &Path) -> Result<(Instrument, Measurements)> {
+    let inst = load_instrument(config)?;
+    let m = Measurements::load(data)?;
+    m.check_notches(inst.notches.len())?;
+    Ok((inst, m))
+}
+
+pub fn run(a: CompareArgs) -> Result<()> {
+    let (inst, data) = load(a.config.as_deref(), &a.data)?;
+    let c = compare(&inst, &data)?;
+    let model = inst.model()?;
+    let dir = output_dir(a.out.as_deref(), "compare", &inst.name);
+    create_dir(&dir)?;
+    let (pts, ang) = residual_tables(&c);
+    let mut written = Vec::new();
+    for (name, text) in [("residuals.csv", &pts), ("angles.csv", &ang)] {
+        let p = dir.join(name);
+        std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))?;
+        written.push(p);
+    }
+    let mut figs = Vec::new();
+    if !a.no_plot || a.report.is_some() {
+        figs.extend(figures::compare_figure(
+            &dir.join("compare"),
+            &model,
+            &data,
+            &c,
+        )?);
+        figs.extend(figures::residual_map(&dir.join("residual-map"), &data, &c)?);
+        written.extend(figs.iter().cloned());
+    }
+    if let Some(path) = &a.report {
+        let d = diagnose::run_diagnosis(&inst, &data, &[], false)?;
+        report::write(path, &inst, &data, &c, &d.first, &figs)?;
+        written.push(path.clone());
+    }
+    if a.json {
+        let mut v = serde_json::to_value(&c)?;
+        v["ignored"] = serde_json::to_value(ignored_text(&data))?;
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        println!(
+            "{} against {} ({} tensions, {} measured quantities)",
+            inst.name,
+            data.file,
+            data.groups.len(),
+            c.residual_count
+        );
+        print!("{}", metrics_text(&c));
+        println!("{}", c.summary.text);
+        if !c.residuals.unsolved.is_empty() {
+            println!(
+                "the model has no state at {} tension(s) (sequential solver)",
+                c.residuals.unsolved.len()
+            );
+        }
+    }
+    for note in ignored_text(&data) {
+        eprintln!("{note}");
+    }
+    let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    eprintln!("wrote {}", files.join(", "));
+    Ok(())
+}

@@ -1,0 +1,42 @@
+//! Writing instrument configs that run as they are from where they are written.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use sidenotch_model::{Instrument, MaterialChoice};
+
+use crate::error::input;
+
+/// Write `inst` as TOML to `path`; a measured curve's path is made to resolve from there.
+pub fn write_config(inst: &Instrument, path: &Path) -> Result<()> {
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| input(format!("{}: cannot create the folder: {e}", dir.display())))?;
+    }
+    let mut inst = inst.clone();
+    if let MaterialChoice::Curve {
+        path: rel,
+        resolved,
+        ..
+    } = &mut inst.material
+    {
+        let abs = resolved.canonicalize().unwrap_or_else(|_| resolved.clone());
+        let dir: PathBuf = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .map(|d| d.to_path_buf())
+            .unwrap_or_else(|| PathBuf::from("."));
+        let dir = dir.canonicalize().unwrap_or(dir);
+        *rel = match abs.strip_prefix(&dir) {
+            Ok(r) => r.display().to_string(),
+            Err(_) => abs.display().to_string(),
+        };
+    }
+    let text = format!(
+        "# Written by sidenotch {} from {}.\n{}",
+        env!("CARGO_PKG_VERSION"),
+        inst.source,
+        inst.to_toml_string()
+    );
+    std::fs::write(path, text).with_context(|| format!("{}: cannot write", path.display()))
+}

@@ -1,0 +1,108 @@
+//! `sidenotch fit`: calibrate named parameters against measurements.
+
+use std::path::PathBuf;
+
+use anyhow::Result;
+use clap::Args;
+use serde::Serialize;
+use sidenotch_measure::{
+    FitSettings, FittedParam, Metrics, ParamRef, compare, fit, noise::estimate,
+};
+
+use crate::compare::{load, metrics_text};
+use crate::config_out::write_config;
+use crate::error::input;
+
+/// Arguments of `fit`.
+#[derive(Args, Debug)]
+pub struct FitArgs {
+    /// Instrument config (TOML). Default: the paper's sample 1.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Measurements (CSV).
+    #[arg(long, value_name = "FILE")]
+    pub data: PathBuf,
+    /// Parameters to fit, comma-separated: <effect>.<param> (an absent effect is added),
+    /// material.plateau_scale, material.youngs_modulus_mpa.
+    #[arg(long, value_name = "NAMES", value_delimiter = ',', required = true)]
+    pub params: Vec<String>,
+    /// Where to write the calibrated config.
+    #[arg(long, value_name = "FILE")]
+    pub out: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Serialize)]
+struct FitReport {
+    params: Vec<FittedParam>,
+    before: Metrics,
+    after: Metrics,
+    chi2_before: f64,
+    chi2_after: f64,
+    residuals: usize,
+    evaluations: usize,
+    config: String,
+}
+
+pub fn run(a: FitArgs) -> Result<()> {
+    let (inst, data) = load(a.config.as_deref(), &a.data)?;
+    let mut refs = Vec::new();
+    for name in &a.params {
+        let p = ParamRef::parse(&inst, name.trim())?;
+        if refs.contains(&p) {
+            return Err(input(format!("--params: {name} is given twice")));
+        }
+        refs.push(p);
+    }
+    let noise = estimate(&data);
+    let before = compare(&inst, &data)?;
+    let r = fit(&inst, &data, &noise, &refs, FitSettings::default())?;
+    let after = compare(&r.instrument, &data)?;
+    write_config(&r.instrument, &a.out)?;
+    if a.json {
+        let rep = FitReport {
+            params: r.params.clone(),
+            before: before.metrics,
+            after: after.metrics,
+            chi2_before: r.chi2_start,
+            chi2_after: r.chi2,
+            residuals: r.residuals,
+            evaluations: r.evaluations,
+            config: a.out.display().to_string(),
+        };
+        println!("{}", serde_json::to_string_pretty(&rep)?);
+    } else {
+        println!(
+            "{} against {}: {} parameter(s), {} weighted residuals, {} model evaluations",
+            inst.name,
+            data.file,
+            refs.len(),
+            r.residuals,
+            r.evaluations
+        );
+        for p in &r.params {
+            let se = p
+                .std_error
+                .map(|s| format!(" ± {s:.4}"))
+                .unwrap_or_else(|| " (not identifiable)".into());
+            let bound = if p.at_bound {
+                "  (at the end of its range)"
+            } else {
+                ""
+            };
+            println!(
+                "  {:<28} {:>10.5} → {:>10.5}{se}   range [{:.4}, {:.4}]{bound}",
+                p.name, p.start, p.value, p.range[0], p.range[1]
+            );
+        }
+        println!("before (χ² = {:.1}):", r.chi2_start);
+        print!("{}", metrics_text(&before));
+        println!("after (χ² = {:.1}):", r.chi2);
+        print!("{}", metrics_text(&after));
+        println!("{}", after.summary.text);
+    }
+    eprintln!("wrote {}", a.out.display());
+    Ok(())
+}

@@ -1,0 +1,84 @@
+//! `sidenotch synth`: synthetic measurements from any config.
+
+use std::path::PathBuf;
+
+use anyhow::{Context, Result};
+use clap::Args;
+use sidenotch_measure::{SynthSettings, synth};
+
+use crate::args::{load_instrument, parse_forces};
+use crate::error::input;
+
+/// Arguments of `synth`.
+#[derive(Args, Debug)]
+pub struct SynthArgs {
+    /// The config that plays the truth (TOML). Default: the paper's sample 1.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Loading tensions A:B:STEP (or a list), in N.
+    #[arg(long, value_name = "A:B:STEP", default_value = "0:2:0.1")]
+    pub forces: String,
+    /// Append the unloading series from B back to A.
+    #[arg(long)]
+    pub unload: bool,
+    /// Trials, each with its own noise.
+    #[arg(long, default_value_t = 5)]
+    pub trials: u32,
+    /// Standard deviation of each point coordinate [mm].
+    #[arg(long, default_value_t = 0.06)]
+    pub noise_mm: f64,
+    /// Standard deviation of Θ (and θ_j) [deg].
+    #[arg(long, default_value_t = 1.5)]
+    pub noise_deg: f64,
+    /// Seed of the noise (the same seed gives the same file).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Also write θ_j of every notch.
+    #[arg(long)]
+    pub per_notch: bool,
+    /// Measurement CSV to write. Default: standard output.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
+}
+
+pub fn run(a: SynthArgs) -> Result<()> {
+    let inst = load_instrument(a.config.as_deref())?;
+    let forces = parse_forces(&a.forces)?;
+    if a.trials == 0 {
+        return Err(input("--trials: at least 1"));
+    }
+    let s = SynthSettings {
+        forces,
+        unload: a.unload,
+        trials: a.trials,
+        noise_mm: a.noise_mm,
+        noise_deg: a.noise_deg,
+        seed: a.seed,
+        per_notch: a.per_notch,
+    };
+    let data = synth(&inst, &s)?;
+    let text = data.to_csv();
+    match &a.out {
+        Some(p) => {
+            if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+                std::fs::create_dir_all(dir).map_err(|e| {
+                    input(format!("{}: cannot create the folder: {e}", dir.display()))
+                })?;
+            }
+            std::fs::write(p, &text).with_context(|| format!("{}: cannot write", p.display()))?;
+            let rows = text.lines().count() - 1;
+            eprintln!(
+                "{}: {rows} rows ({} tensions × {} trials) from {} with noise {} mm / {}°, seed {}",
+                p.display(),
+                data.groups.len(),
+                a.trials,
+                inst.name,
+                a.noise_mm,
+                a.noise_deg,
+                a.seed
+            );
+        }
+        None => print!("{text}"),
+    }
+    Ok(())
+}
