@@ -124,6 +124,7 @@ pub fn simulate_figure(
         y_label: "bending angle Θ [deg]".into(),
         series,
         vlines,
+        y_log: false,
     };
     let title = format!("{}: shapes under wire tension", model.spec.name);
     Ok(sidenotch_plot::shapes_and_curve(
@@ -248,6 +249,7 @@ pub fn compare_figure(
         y_label: "bending angle Θ [deg]".into(),
         series,
         vlines: Vec::new(),
+        y_log: false,
     };
     let title = format!(
         "{} against {}: model shapes, measured corners as rings",
@@ -334,7 +336,7 @@ pub fn ladder_figure(base: &Path, steps: &[(String, f64)], floor_mm: f64) -> Res
     let chart = Chart {
         title: format!("Error ladder: {}", names.join(" → ")),
         x_label: "effects added".into(),
-        y_label: "position RMSE [mm]".into(),
+        y_label: "position RMSE [mm] (log scale)".into(),
         series: vec![
             Series {
                 label: "position RMSE".into(),
@@ -356,6 +358,7 @@ pub fn ladder_figure(base: &Path, steps: &[(String, f64)], floor_mm: f64) -> Res
             },
         ],
         vlines: Vec::new(),
+        y_log: true,
     };
     Ok(sidenotch_plot::chart(base, &chart)?)
 }

@@ -40,9 +40,22 @@ pub fn compare_model(model: &Model, data: &Measurements, noise: &Noise) -> Resul
     let r = residuals(data, &states);
     let w = weighted(data, &states, noise);
     let (fa, fp) = noise_floor(data, noise);
+    let m = metrics(model, &r);
+    let mut summary = summarize(&r);
+    let pos_ok = m
+        .all
+        .position_rmse_mm
+        .is_none_or(|p| p <= crate::diagnose::FLOOR_FACTOR * fp);
+    let ang_ok = m
+        .all
+        .angle_rmse_deg
+        .is_none_or(|a| a <= crate::diagnose::FLOOR_FACTOR * fa);
+    if pos_ok && ang_ok {
+        summary.text = format!("the model fits to the noise floor; {}", summary.text);
+    }
     Ok(Comparison {
-        metrics: metrics(model, &r),
-        summary: summarize(&r),
+        metrics: m,
+        summary,
         noise: *noise,
         noise_floor: [fa, fp],
         chi2: w.iter().map(|x| x * x).sum(),

@@ -429,7 +429,7 @@ pub fn diagnose(
     let (best, fixed, text) = verdict(&b0, &cands, c0.noise_floor, remaining);
     let evaluations = cands.iter().map(|c| c.evaluations).sum::<usize>() + 1;
     Ok(Diagnosis {
-        features: features(&c0.residuals),
+        features: features(&c0.residuals, c0.noise_floor[0]),
         baseline: b0,
         candidates: cands,
         best,

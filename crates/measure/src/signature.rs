@@ -27,8 +27,9 @@ fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
-/// Features of the Θ residuals.
-pub fn features(r: &Residuals) -> Features {
+/// Features of the Θ residuals; those below twice `floor_deg` (the angle noise floor) are
+/// measured but not put into words.
+pub fn features(r: &Residuals, floor_deg: f64) -> Features {
     let load: Vec<_> = r.angles.iter().filter(|a| a.phase == Phase::Load).collect();
     let unload: Vec<_> = r
         .angles
@@ -69,13 +70,16 @@ pub fn features(r: &Residuals) -> Features {
         text: String::new(),
     };
     let mut parts = Vec::new();
-    if let (Some(m), Some(md)) = (f.rest_angle_deg, f.rest_model_deg) {
+    let clear = |x: f64| x.abs() > 2.0 * floor_deg;
+    if let (Some(m), Some(md)) = (f.rest_angle_deg, f.rest_model_deg)
+        && clear(m - md)
+    {
         parts.push(format!(
             "at {} N the tube is bent by {m:.1}° (model {md:.1}°)",
             short(rest.map_or(0.0, |a| a.force_n))
         ));
     }
-    if let Some(b) = f.load_bias_deg {
+    if let Some(b) = f.load_bias_deg.filter(|b| clear(*b)) {
         let how = if b < 0.0 { "too little" } else { "too much" };
         let mut s = format!(
             "in loading the model bends {how} by {:.1}° on average",
@@ -89,7 +93,7 @@ pub fn features(r: &Residuals) -> Features {
         }
         parts.push(s);
     }
-    if let Some(g) = f.extra_loop_deg {
+    if let Some(g) = f.extra_loop_deg.filter(|g| clear(*g)) {
         let how = if g > 0.0 { "wider" } else { "narrower" };
         parts.push(format!(
             "the measured loading–unloading gap is {:.1}° {how} than the model's",

@@ -37,12 +37,12 @@ fn describe_forces(hot: &[f64], all: &[f64]) -> String {
     let (amin, amax) = (all[0], all[all.len() - 1]);
     if hot.len() == all.len() {
         "at every tension".to_string()
+    } else if lo == hi {
+        format!("at {} N", short(lo))
     } else if hi == amax && lo > amin {
         format!("tensions from {} N up", short(lo))
     } else if lo == amin && hi < amax {
         format!("tensions up to {} N", short(hi))
-    } else if lo == hi {
-        format!("at {} N", short(lo))
     } else {
         format!("tensions {}–{} N", short(lo), short(hi))
     }
@@ -239,6 +239,7 @@ mod tests {
     fn describes_ranges() {
         let all = [0.1, 0.2, 0.3, 0.4];
         assert_eq!(describe_forces(&[0.1, 0.2], &all), "tensions up to 0.2 N");
+        assert_eq!(describe_forces(&[0.4], &all), "at 0.4 N");
         assert_eq!(describe_forces(&all, &all), "at every tension");
         assert_eq!(describe_forces(&[0.2, 0.3], &all), "tensions 0.2–0.3 N");
         assert_eq!(describe_forces(&[0.3], &all), "at 0.3 N");

@@ -62,12 +62,18 @@ pub fn solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
 /// u = L⁻¹ r,  v = L⁻¹ c,  x0 = (r_n − l·u) / (l_0 − l·v),  x_θ = u − v x0
 /// ```
 ///
-/// Returns `false`, leaving `a` and `b` untouched, when a diagonal entry of `L` or the
-/// bordering pivot is below `1e-6` of its row (near a fold of one section, where the
+/// Returns `false`, leaving `a` and `b` untouched, when `L` has an entry above its diagonal,
+/// or a diagonal entry of `L` or the bordering pivot is below `1e-6` of its row (near a fold of one section, where the
 /// triangular solve would amplify rounding): the caller then uses [`solve_in_place`].
 /// `work` needs `2 n` entries.
 pub fn solve_bordered_lower(a: &[f64], b: &mut [f64], n: usize, work: &mut [f64]) -> bool {
     let m = n - 1;
+    // Only for the structure it is meant for: anything above the diagonal of L → LU.
+    for r in 0..m {
+        if a[r * n + 2 + r..r * n + n].iter().any(|&x| x != 0.0) {
+            return false;
+        }
+    }
     let (u, v) = work[..2 * n].split_at_mut(n);
     for r in 0..m {
         let row = &a[r * n..r * n + n];
@@ -173,6 +179,11 @@ mod tests {
                 );
             }
         }
+        // An entry above the diagonal of L refuses too.
+        let mut full = vec![0.0; 9];
+        full.copy_from_slice(&[1.0, 2.0, 0.5, 0.3, 1.0, 2.0, 1.0, 1.0, 1.0]);
+        let mut b3 = vec![1.0, 2.0, 3.0];
+        assert!(!solve_bordered_lower(&full, &mut b3, 3, &mut vec![0.0; 6]));
         // A zero diagonal refuses (the caller falls back to LU with pivoting).
         let a = vec![1.0, 0.0, 0.5, 2.0];
         let mut b = vec![1.0, 1.0];

@@ -137,6 +137,8 @@ pub struct Chart {
     pub series: Vec<Series>,
     /// Vertical marker lines (e.g. snap-through forces) with their labels.
     pub vlines: Vec<(f64, String)>,
+    /// Logarithmic y axis (positive values only; others are left out).
+    pub y_log: bool,
 }
 
 /// The files of a figure written under `base` (`base.svg`, `base.png`).
@@ -242,7 +244,7 @@ fn draw_heatmaps<DB: DrawingBackend>(
         .fold(0.0f64, f64::max)
         .max(1e-12);
     let (w, _) = root.dim_in_pixel();
-    let (panels, bar) = root.split_horizontally(w - 110);
+    let (panels, bar) = root.split_horizontally(w - 170);
     let areas = panels.split_evenly((1, maps.len().max(1)));
     for (area, m) in areas.iter().zip(maps) {
         let (nc, nr) = (m.columns.len().max(1), m.rows.len().max(1));
@@ -251,16 +253,27 @@ fn draw_heatmaps<DB: DrawingBackend>(
             .margin(10)
             .x_label_area_size(50)
             .y_label_area_size(70)
-            .build_cartesian_2d(0.0..nc as f64, 0.0..nr as f64)?;
+            .build_cartesian_2d(-0.5..nc as f64 - 0.5, -0.5..nr as f64 - 0.5)?;
         let cols = m.columns.clone();
         let rows = m.rows.clone();
+        // Cells are centred on integers; label only those.
+        // At most ~10 labels per axis.
+        let at = |v: f64, labels: &[String]| {
+            let k = v.round();
+            let stride = labels.len().div_ceil(10).max(1);
+            if (v - k).abs() < 1e-6 && k >= 0.0 && (k as usize).is_multiple_of(stride) {
+                labels.get(k as usize).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
+        };
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_labels(nc.min(12))
-            .y_labels(nr)
-            .x_label_formatter(&|x| cols.get(x.floor() as usize).cloned().unwrap_or_default())
-            .y_label_formatter(&|y| rows.get(y.floor() as usize).cloned().unwrap_or_default())
+            .x_labels(nc + 1)
+            .y_labels(nr + 1)
+            .x_label_formatter(&|x| at(*x, &cols))
+            .y_label_formatter(&|y| at(*y, &rows))
             .label_style(("sans-serif", 13))
             .x_desc("tension [N]")
             .draw()?;
@@ -271,7 +284,10 @@ fn draw_heatmaps<DB: DrawingBackend>(
                     _ => RGBColor(235, 235, 235).filled(),
                 };
                 chart.draw_series(std::iter::once(Rectangle::new(
-                    [(c as f64, r as f64), (c as f64 + 1.0, r as f64 + 1.0)],
+                    [
+                        (c as f64 - 0.5, r as f64 - 0.5),
+                        (c as f64 + 0.5, r as f64 + 0.5),
+                    ],
                     style,
                 )))?;
             }
@@ -280,9 +296,10 @@ fn draw_heatmaps<DB: DrawingBackend>(
     // Colour bar.
     let mut cb = ChartBuilder::on(&bar)
         .margin(20)
+        .margin_right(70)
         .margin_top(40)
         .margin_bottom(60)
-        .y_label_area_size(55)
+        .y_label_area_size(60)
         .build_cartesian_2d(0.0..1.0, 0.0..vmax)?;
     cb.configure_mesh()
         .disable_mesh()
@@ -437,6 +454,20 @@ fn draw_shapes<DB: DrawingBackend>(
     Ok(())
 }
 
+/// The chart with its y values replaced by log10 (for a logarithmic axis).
+fn logged(c: &Chart) -> Chart {
+    let mut c = c.clone();
+    for s in &mut c.series {
+        s.points = s
+            .points
+            .iter()
+            .map(|&(x, y)| (x, if y > 0.0 { y.log10() } else { f64::NAN }))
+            .collect();
+        s.error = None;
+    }
+    c
+}
+
 fn series_range(chart: &Chart) -> ((f64, f64), (f64, f64)) {
     let mut x = (f64::INFINITY, f64::NEG_INFINITY);
     let mut y = (f64::INFINITY, f64::NEG_INFINITY);
@@ -466,7 +497,24 @@ fn series_range(chart: &Chart) -> ((f64, f64), (f64, f64)) {
 }
 
 fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart) -> DrawResult<DB> {
+    let owned;
+    let c = if c.y_log {
+        owned = logged(c);
+        &owned
+    } else {
+        c
+    };
     let ((x0, x1), (y0, y1)) = series_range(c);
+    let y_log = c.y_log;
+    let y_fmt = move |v: &f64| {
+        if y_log {
+            let x = 10f64.powf(*v);
+            let digits = (2 - x.log10().floor() as i32).clamp(0, 6) as usize;
+            format!("{x:.digits$}")
+        } else {
+            format!("{v}")
+        }
+    };
     let mut chart = ChartBuilder::on(area)
         .caption(&c.title, ("sans-serif", 20))
         .margin(15)
@@ -477,6 +525,7 @@ fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart) -> D
         .configure_mesh()
         .x_desc(c.x_label.as_str())
         .y_desc(c.y_label.as_str())
+        .y_label_formatter(&y_fmt)
         .label_style(("sans-serif", 16))
         .draw()?;
     for (x, label) in &c.vlines {
@@ -537,7 +586,11 @@ fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart) -> D
     if c.series.iter().any(|s| !s.label.is_empty()) {
         chart
             .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
+            .position(if c.y_log {
+                SeriesLabelPosition::UpperRight
+            } else {
+                SeriesLabelPosition::LowerRight
+            })
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK.mix(0.3))
             .label_font(("sans-serif", 15))
@@ -582,6 +635,7 @@ mod tests {
                 color: 0,
             }],
             vlines: vec![(0.5, "snap".into())],
+            y_log: false,
         };
         let files = shapes_and_curve(&dir.join("fig"), "test figure", &shapes, &chart).unwrap();
         assert_eq!(files.len(), 2);
