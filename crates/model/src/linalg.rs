@@ -180,10 +180,9 @@ mod tests {
             }
         }
         // An entry above the diagonal of L refuses too.
-        let mut full = vec![0.0; 9];
-        full.copy_from_slice(&[1.0, 2.0, 0.5, 0.3, 1.0, 2.0, 1.0, 1.0, 1.0]);
-        let mut b3 = vec![1.0, 2.0, 3.0];
-        assert!(!solve_bordered_lower(&full, &mut b3, 3, &mut vec![0.0; 6]));
+        let full = [1.0, 2.0, 0.5, 0.3, 1.0, 2.0, 1.0, 1.0, 1.0];
+        let mut b3 = [1.0, 2.0, 3.0];
+        assert!(!solve_bordered_lower(&full, &mut b3, 3, &mut [0.0; 6]));
         // A zero diagonal refuses (the caller falls back to LU with pivoting).
         let a = vec![1.0, 0.0, 0.5, 2.0];
         let mut b = vec![1.0, 1.0];
