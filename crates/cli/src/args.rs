@@ -3,9 +3,31 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+use sidenotch_measure::Measurements;
 use sidenotch_model::{Instrument, samples};
 
 use crate::error::input;
+
+/// `--config` and `--data` of the commands that compare with measurements.
+#[derive(clap::Args, Debug)]
+pub struct ConfigData {
+    /// Instrument config (TOML). Default: the paper's sample 1.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Measurements (CSV: phase,trial,force_N,quantity,notch,value).
+    #[arg(long, value_name = "FILE")]
+    pub data: PathBuf,
+}
+
+impl ConfigData {
+    /// Load the config and the data, checked against each other.
+    pub fn load(&self) -> Result<(Instrument, Measurements)> {
+        let inst = load_instrument(self.config.as_deref())?;
+        let m = Measurements::load(&self.data)?;
+        m.check_notches(inst.notches.len())?;
+        Ok((inst, m))
+    }
+}
 
 /// The instrument of `--config`, or the embedded sample 1 when none is given.
 pub fn load_instrument(config: Option<&Path>) -> Result<Instrument> {

@@ -1,27 +1,22 @@
 //! `sidenotch compare`: the model against measured shapes.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::Args;
 use sidenotch_measure::metrics::PhaseMetrics;
 use sidenotch_measure::{Comparison, Measurements, compare};
-use sidenotch_model::Instrument;
 
-use crate::args::{create_dir, load_instrument, output_dir};
+use crate::args::{ConfigData, create_dir, output_dir};
 use crate::output::num;
 use crate::{diagnose, figures, report};
 
 /// Arguments of `compare`.
 #[derive(Args, Debug)]
 pub struct CompareArgs {
-    /// Instrument config (TOML). Default: the paper's sample 1.
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
-    /// Measurements (CSV: phase,trial,force_N,quantity,notch,value).
-    #[arg(long, value_name = "FILE")]
-    pub data: PathBuf,
+    #[command(flatten)]
+    pub input: ConfigData,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -136,16 +131,8 @@ fn residual_tables(c: &Comparison) -> (String, String) {
     (pts, ang)
 }
 
-/// Load the config and the data, checked against each other.
-pub fn load(config: Option<&Path>, data: &Path) -> Result<(Instrument, Measurements)> {
-    let inst = load_instrument(config)?;
-    let m = Measurements::load(data)?;
-    m.check_notches(inst.notches.len())?;
-    Ok((inst, m))
-}
-
 pub fn run(a: CompareArgs) -> Result<()> {
-    let (inst, data) = load(a.config.as_deref(), &a.data)?;
+    let (inst, data) = a.input.load()?;
     let c = compare(&inst, &data)?;
     let model = inst.model()?;
     let dir = output_dir(a.out.as_deref(), "compare", &inst.name);

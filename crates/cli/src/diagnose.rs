@@ -8,8 +8,8 @@ use sidenotch_measure::diagnose::Candidate;
 use sidenotch_measure::{DiagnoseSettings, Diagnosis, Greedy, Measurements, diagnose, greedy};
 use sidenotch_model::Instrument;
 
-use crate::args::{create_dir, output_dir};
-use crate::compare::{ignored_text, load};
+use crate::args::{ConfigData, create_dir, output_dir};
+use crate::compare::ignored_text;
 use crate::config_out::write_config;
 use crate::figures;
 use crate::progress::bar;
@@ -17,12 +17,8 @@ use crate::progress::bar;
 /// Arguments of `diagnose`.
 #[derive(Args, Debug)]
 pub struct DiagnoseArgs {
-    /// Instrument config (TOML). Default: the paper's sample 1.
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
-    /// Measurements (CSV).
-    #[arg(long, value_name = "FILE")]
-    pub data: PathBuf,
+    #[command(flatten)]
+    pub input: ConfigData,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -151,7 +147,7 @@ pub fn text(inst: &Instrument, data: &Measurements, d: &Diagnosis) -> String {
 }
 
 pub fn run(a: DiagnoseArgs) -> Result<()> {
-    let (inst, data) = load(a.config.as_deref(), &a.data)?;
+    let (inst, data) = a.input.load()?;
     let t = std::time::Instant::now();
     let g = run_diagnosis(&inst, &data, &a.exclude, a.greedy)?;
     let seconds = t.elapsed().as_secs_f64();

@@ -9,19 +9,16 @@ use sidenotch_measure::{
     FitSettings, FittedParam, Metrics, ParamRef, compare, fit, noise::estimate,
 };
 
-use crate::compare::{load, metrics_text};
+use crate::args::ConfigData;
+use crate::compare::metrics_text;
 use crate::config_out::write_config;
 use crate::error::input;
 
 /// Arguments of `fit`.
 #[derive(Args, Debug)]
 pub struct FitArgs {
-    /// Instrument config (TOML). Default: the paper's sample 1.
-    #[arg(long, value_name = "FILE")]
-    pub config: Option<PathBuf>,
-    /// Measurements (CSV).
-    #[arg(long, value_name = "FILE")]
-    pub data: PathBuf,
+    #[command(flatten)]
+    pub input: ConfigData,
     /// Parameters to fit, comma-separated: <effect>.<param> (an absent effect is added),
     /// material.plateau_scale, material.youngs_modulus_mpa.
     #[arg(long, value_name = "NAMES", value_delimiter = ',', required = true)]
@@ -47,7 +44,7 @@ struct FitReport {
 }
 
 pub fn run(a: FitArgs) -> Result<()> {
-    let (inst, data) = load(a.config.as_deref(), &a.data)?;
+    let (inst, data) = a.input.load()?;
     let mut refs = Vec::new();
     for name in &a.params {
         let p = ParamRef::parse(&inst, name.trim())?;

@@ -3,19 +3,7 @@
 use serde::Serialize;
 use sidenotch_model::{LoadPoint, Model, Residuals, SnapThrough, State};
 
-/// A number with up to 9 decimals, trailing zeros trimmed (nm, n°, nN resolution).
-pub fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return String::new();
-    }
-    let s = format!("{x:.9}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
-}
+pub use sidenotch_measure::data::num;
 
 fn closed_list(s: &State) -> String {
     s.closed_notches()

@@ -10,9 +10,28 @@ use std::path::Path;
 use criterion::Criterion;
 use sidenotch_measure::noise::estimate;
 use sidenotch_measure::{
-    DiagnoseSettings, FitSettings, ParamRef, SynthSettings, diagnose, fit, greedy, synth,
+    DiagnoseSettings, FitSettings, Measurements, ParamRef, SynthSettings, diagnose, fit, greedy,
+    synth,
 };
 use sidenotch_model::{Instrument, samples};
+
+/// The data set: sample 2 with μ = 0.3 synthesized over 0–1.2 N and back.
+fn dataset(truth: &Instrument) -> Measurements {
+    let forces: Vec<f64> = (0..=20).map(|k| 1.2 * k as f64 / 20.0).collect();
+    synth(
+        truth,
+        &SynthSettings {
+            forces,
+            unload: true,
+            trials: 5,
+            noise_mm: 0.06,
+            noise_deg: 1.5,
+            seed: 1,
+            per_notch: false,
+        },
+    )
+    .expect("synth")
+}
 
 fn setup() -> (Instrument, Instrument) {
     let truth = samples::instrument("sample-2").expect("sample").clone();
@@ -28,20 +47,7 @@ fn setup() -> (Instrument, Instrument) {
 
 fn benches(c: &mut Criterion) {
     let (truth, base) = setup();
-    let forces: Vec<f64> = (0..=20).map(|k| 1.2 * k as f64 / 20.0).collect();
-    let data = synth(
-        &truth,
-        &SynthSettings {
-            forces,
-            unload: true,
-            trials: 5,
-            noise_mm: 0.06,
-            noise_deg: 1.5,
-            seed: 1,
-            per_notch: false,
-        },
-    )
-    .expect("synth");
+    let data = dataset(&truth);
     let noise = estimate(&data);
     let mut g = c.benchmark_group("measure");
     g.sample_size(10);
@@ -68,22 +74,8 @@ fn benches(c: &mut Criterion) {
 }
 
 fn report() {
-    let (_, base) = setup();
-    let forces: Vec<f64> = (0..=20).map(|k| 1.2 * k as f64 / 20.0).collect();
-    let (truth, _) = setup();
-    let data = synth(
-        &truth,
-        &SynthSettings {
-            forces,
-            unload: true,
-            trials: 5,
-            noise_mm: 0.06,
-            noise_deg: 1.5,
-            seed: 1,
-            per_notch: false,
-        },
-    )
-    .expect("synth");
+    let (truth, base) = setup();
+    let data = dataset(&truth);
     let d = diagnose(&base, &data, &DiagnoseSettings::default()).expect("diagnose");
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())

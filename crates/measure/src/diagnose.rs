@@ -523,31 +523,26 @@ pub fn greedy(
     let c = compare_model(&model, data, &noise)?;
     let final_verdict = if ladder.is_empty() {
         first.verdict.clone()
-    } else if at_floor(&c.metrics, c.noise_floor) {
-        format!(
-            "added {}: the error falls to the noise floor ({}; floor {:.3} mm, {:.2}°).",
-            ladder
-                .iter()
-                .map(|s| s.effect.as_str())
-                .collect::<Vec<_>>()
-                .join(" → "),
+    } else {
+        let added = ladder
+            .iter()
+            .map(|s| s.effect.as_str())
+            .collect::<Vec<_>>()
+            .join(" → ");
+        let levels = format!(
+            "{}; floor {:.3} mm, {:.2}°",
             rmse_text(&c.metrics),
             c.noise_floor[1],
             c.noise_floor[0]
-        )
-    } else {
-        format!(
-            "added {}; no further effect is significant, and the error stays above the noise floor ({}; floor {:.3} mm, {:.2}°): {}.",
-            ladder
-                .iter()
-                .map(|s| s.effect.as_str())
-                .collect::<Vec<_>>()
-                .join(" → "),
-            rmse_text(&c.metrics),
-            c.noise_floor[1],
-            c.noise_floor[0],
-            c.summary.text
-        )
+        );
+        if at_floor(&c.metrics, c.noise_floor) {
+            format!("added {added}: the error falls to the noise floor ({levels}).")
+        } else {
+            format!(
+                "added {added}; no further effect is significant, and the error stays above the noise floor ({levels}): {}.",
+                c.summary.text
+            )
+        }
     };
     let mut first = first;
     first.evaluations = evaluations;

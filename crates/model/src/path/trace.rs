@@ -482,15 +482,7 @@ impl Continuation<'_, '_> {
                     }
                 }
             }
-            self.pin_closed(out);
-            self.correct(
-                out,
-                Constraint::Arc {
-                    t: st.ta,
-                    y0: st.ya,
-                    sigma,
-                },
-            )?;
+            self.correct_on_step(st, sigma, out)?;
             self.tangent_here(st.ta, &mut tt, st.ya)?;
             let r = self.tension_rate(&tt);
             let prev_sigma = last.as_ref().map(|l| l.0);
@@ -524,6 +516,11 @@ impl Continuation<'_, '_> {
     /// The corrected point at arclength σ of a step, guessed by Hermite interpolation.
     pub(super) fn point_at(&mut self, st: Step<'_>, sigma: f64, out: &mut [f64]) -> Result<()> {
         super::locate::hermite(st.ya, st.ta, st.yb, st.tb, st.h, sigma / st.h, out);
+        self.correct_on_step(st, sigma, out)
+    }
+
+    /// Correct the guess in `out` onto the curve at arclength σ of the step.
+    fn correct_on_step(&mut self, st: Step<'_>, sigma: f64, out: &mut [f64]) -> Result<()> {
         self.pin_closed(out);
         self.correct(
             out,
