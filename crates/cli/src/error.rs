@@ -31,14 +31,17 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
         if let Some(m) = cause.downcast_ref::<sidenotch_measure::MeasureError>() {
             return if m.is_input_error() { 2 } else { 1 };
         }
+        if let Some(m) = cause.downcast_ref::<sidenotch_optimizer::DesignError>() {
+            return if m.is_input_error() { 2 } else { 1 };
+        }
     }
     1
 }
 
-/// Run `f`, print an error once as `sidenotch: cause` on one line, return the exit code.
+/// Run `f`, print an error once as `<prog>: cause` on one line, return the exit code.
 /// A panic (a bug) is reported the same way, without a backtrace, with exit code 1.
-pub fn main_with_exit_code(f: fn() -> anyhow::Result<()>) -> i32 {
-    std::panic::set_hook(Box::new(|info| {
+pub fn main_with_exit_code(prog: &'static str, f: fn() -> anyhow::Result<()>) -> i32 {
+    std::panic::set_hook(Box::new(move |info| {
         let msg = info
             .payload()
             .downcast_ref::<&str>()
@@ -50,14 +53,14 @@ pub fn main_with_exit_code(f: fn() -> anyhow::Result<()>) -> i32 {
             .map(|l| format!(" at {}:{}", l.file(), l.line()))
             .unwrap_or_default();
         eprintln!(
-            "sidenotch: internal error: {}{at} (please report this)",
+            "{prog}: internal error: {}{at} (please report this)",
             one_line(&msg)
         );
     }));
     match std::panic::catch_unwind(f) {
         Ok(Ok(())) => 0,
         Ok(Err(e)) => {
-            eprintln!("sidenotch: {}", one_line(&format!("{e:#}")));
+            eprintln!("{prog}: {}", one_line(&format!("{e:#}")));
             exit_code(&e)
         }
         Err(_) => 1,

@@ -125,6 +125,7 @@ pub fn simulate_figure(
         series,
         vlines,
         y_log: false,
+        hlines: Vec::new(),
     };
     let title = format!("{}: shapes under wire tension", model.spec.name);
     Ok(sidenotch_plot::shapes_and_curve(
@@ -250,6 +251,7 @@ pub fn compare_figure(
         series,
         vlines: Vec::new(),
         y_log: false,
+        hlines: Vec::new(),
     };
     let title = format!(
         "{} against {}: model shapes, measured corners as rings",
@@ -359,6 +361,7 @@ pub fn ladder_figure(base: &Path, steps: &[(String, f64)], floor_mm: f64) -> Res
         ],
         vlines: Vec::new(),
         y_log: true,
+        hlines: Vec::new(),
     };
     Ok(sidenotch_plot::chart(base, &chart)?)
 }

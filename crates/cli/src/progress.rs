@@ -20,3 +20,41 @@ pub fn bar(total: u64, message: &str) -> ProgressBar {
     pb.set_message(message.to_string());
     pb
 }
+
+/// An observer of the design search that draws one bar per stage on standard error.
+#[derive(Default)]
+pub struct BarObserver {
+    bar: std::sync::Mutex<Option<ProgressBar>>,
+}
+
+impl BarObserver {
+    /// Remove the last bar.
+    pub fn clear(&self) {
+        if let Ok(mut b) = self.bar.lock()
+            && let Some(pb) = b.take()
+        {
+            pb.finish_and_clear();
+        }
+    }
+}
+
+impl sidenotch_optimizer::Observer for BarObserver {
+    fn stage(&self, name: &str, total: u64) {
+        self.clear();
+        if let Ok(mut b) = self.bar.lock() {
+            *b = Some(bar(total, name));
+        }
+    }
+
+    fn advance(&self, count: u64) {
+        if let Ok(b) = self.bar.lock()
+            && let Some(pb) = b.as_ref()
+        {
+            pb.inc(count);
+        }
+    }
+
+    fn finish_stage(&self) {
+        self.clear();
+    }
+}

@@ -134,6 +134,123 @@ impl Outline {
     }
 }
 
+/// Lateral reach of a bent tube in the base frame \[mm\]: the extremes of `y` over every
+/// wall of every tooth and beam (the clamp excluded, as in [`Outline::lateral_range_mm`]),
+/// and the largest `y` of the tooth corners O2/O3 (the paper's lumen criterion, §4.3).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LateralRange {
+    /// Smallest y of the outline \[mm\].
+    pub min_y_mm: f64,
+    /// Largest y of the outline \[mm\].
+    pub max_y_mm: f64,
+    /// Largest y of the points O2_j, O3_j (Eqs. 32–33) \[mm\].
+    pub max_y_o23_mm: f64,
+}
+
+impl LateralRange {
+    /// `max y − min y` \[mm\]: the width of the channel the tube sweeps at this state.
+    pub fn extent_mm(&self) -> f64 {
+        self.max_y_mm - self.min_y_mm
+    }
+
+    /// The union of two ranges (the envelope over several states).
+    pub fn union(&self, other: &LateralRange) -> LateralRange {
+        LateralRange {
+            min_y_mm: self.min_y_mm.min(other.min_y_mm),
+            max_y_mm: self.max_y_mm.max(other.max_y_mm),
+            max_y_o23_mm: self.max_y_o23_mm.max(other.max_y_o23_mm),
+        }
+    }
+}
+
+/// The [`LateralRange`] of `model` bent by the angles `theta` \[rad\], without building
+/// the outline: per beam wall the two ends and the exact points where its tangent is
+/// horizontal in the base frame; per tooth its four corners. Allocation-free (the design
+/// search calls it at every point of every traced path).
+pub fn lateral_range(model: &Model, theta: &[f64]) -> LateralRange {
+    let n = model.len();
+    let r_o = model.spec.outer_radius_mm;
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    let mut hi23 = f64::NEG_INFINITY;
+    // Pose of frame {0,j} in the base frame: angle φ, rotation (c, s), origin (ox, oy);
+    // rotations are composed by products, one sin_cos per notch.
+    let (mut phi, mut c, mut s, mut ox, mut oy) = (0.0f64, 1.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let pi = std::f64::consts::PI;
+    for j in (0..n).rev() {
+        let nm = &model.notches[j];
+        let (l, h, lc, g) = (
+            nm.spec.beam_length_mm,
+            nm.spec.tooth_height_mm,
+            nm.section.l_c_mm,
+            nm.spec.depth_mm,
+        );
+        let th = theta[j];
+        let beam_side = lc - 2.0 * r_o;
+        let cut_face = lc - g;
+        let b = crate::kinematics::Bend::new(th);
+        let (d, _) = b.beam_top(l);
+        // y in the base frame of a point (px, py) of frame {0,j}.
+        let y_of = |px: f64, py: f64| oy + s * px + c * py;
+        // Both walls at the beam's base and top.
+        for offset in [beam_side, cut_face] {
+            for y in [
+                y_of(0.0, offset),
+                y_of(d[0] - b.sin * offset, d[1] + b.cos * offset),
+            ] {
+                lo = lo.min(y);
+                hi = hi.max(y);
+            }
+        }
+        if th.abs() > 1e-12 {
+            // Global tangent angle φ(t) = φ + t, t ∈ [0, θ]; y is extreme where φ + t ≡ 0
+            // (mod π), on the arc at t: (x, y) = (sin t, 1 − cos t) L/θ in {0,j}.
+            let (a, bnd) = (phi.min(phi + th), phi.max(phi + th));
+            let mut k = (a / pi).ceil();
+            while k * pi <= bnd {
+                let t = k * pi - phi;
+                if t / th > 0.0 && t / th < 1.0 {
+                    let (st, ct) = t.sin_cos();
+                    let r = l / th;
+                    let (px, py) = (r * st, r * (1.0 - ct));
+                    for offset in [beam_side, cut_face] {
+                        let y = y_of(px - st * offset, py + ct * offset);
+                        lo = lo.min(y);
+                        hi = hi.max(y);
+                    }
+                }
+                k += 1.0;
+            }
+        }
+        // Tooth j on top of the beam: frame {1,j} = {0,j} ∘ (R(θ), D).
+        let (tc, ts) = (c * b.cos - s * b.sin, s * b.cos + c * b.sin);
+        let ty = y_of(d[0], d[1]);
+        let tx = ox + c * d[0] - s * d[1];
+        for (k, (px, py)) in [(0.0, beam_side), (h, beam_side), (h, lc), (0.0, lc)]
+            .into_iter()
+            .enumerate()
+        {
+            let y = ty + ts * px + tc * py;
+            lo = lo.min(y);
+            hi = hi.max(y);
+            if k >= 2 {
+                hi23 = hi23.max(y);
+            }
+        }
+        // Eq. (29): the next frame is h_j further along the tooth.
+        ox = tx + tc * h;
+        oy = ty + ts * h;
+        phi += th;
+        c = tc;
+        s = ts;
+    }
+    LateralRange {
+        min_y_mm: lo,
+        max_y_mm: hi,
+        max_y_o23_mm: hi23,
+    }
+}
+
 /// A wall of a beam at offset `offset` from its neutral axis, mapped by `pose` (frame {0,j}
 /// in the base frame), from the base to the top (or back when `reverse`), with the exact
 /// points where the wall's tangent is horizontal or vertical in the base frame.
@@ -201,6 +318,38 @@ mod tests {
         assert!((hi[0] - model.backbone_height_mm()).abs() < 1e-9);
         assert!((lo[0] + model.spec.notches[5].tooth_height_mm).abs() < 1e-9);
         assert_eq!(o.polygons.len(), 13);
+    }
+
+    /// The allocation-free range equals the full outline's, and its O2/O3 maximum the
+    /// reported points', at states from rest to beyond 180°.
+    #[test]
+    fn lateral_range_equals_the_outline() {
+        for name in ["sample-1", "sample-2", "sample-4"] {
+            let model = crate::samples::instrument(name).unwrap().model().unwrap();
+            let mut solver = Solver::new(&model);
+            for f in [0.0, 0.2, 0.5, 1.0, 2.0, 4.0] {
+                let s = solver.loading(f).unwrap();
+                let theta: Vec<f64> = s.notches.iter().map(|n| n.theta_rad).collect();
+                let r = lateral_range(&model, &theta);
+                let (lo, hi) = Outline::of(&model, &s).lateral_range_mm();
+                assert!(
+                    (r.min_y_mm - lo).abs() < 1e-12,
+                    "{name} {f}: {} vs {lo}",
+                    r.min_y_mm
+                );
+                assert!(
+                    (r.max_y_mm - hi).abs() < 1e-12,
+                    "{name} {f}: {} vs {hi}",
+                    r.max_y_mm
+                );
+                let o23 = s
+                    .notches
+                    .iter()
+                    .map(|n| n.o2[1].max(n.o3[1]))
+                    .fold(f64::NEG_INFINITY, f64::max);
+                assert!((r.max_y_o23_mm - o23).abs() < 1e-12);
+            }
+        }
     }
 
     #[test]

@@ -8,6 +8,11 @@ use crate::chain::{Chain, ChainEval, Law};
 use crate::error::{ModelError, Result};
 use crate::friction::Phase;
 use crate::model::{Model, SolverKind};
+mod probe;
+mod reach;
+pub use probe::LoadingProbe;
+pub use reach::Reach;
+
 use crate::path::{Continuation, Crossing, Fold, Path, PathSettings, PathState};
 use crate::sequential::{self, SequentialOutcome};
 use crate::state::State;

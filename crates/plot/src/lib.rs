@@ -137,6 +137,8 @@ pub struct Chart {
     pub series: Vec<Series>,
     /// Vertical marker lines (e.g. snap-through forces) with their labels.
     pub vlines: Vec<(f64, String)>,
+    /// Horizontal marker lines (e.g. a target angle, a limit) with their labels.
+    pub hlines: Vec<(f64, String)>,
     /// Logarithmic y axis (positive values only; others are left out).
     pub y_log: bool,
 }
@@ -161,17 +163,29 @@ pub fn shapes_and_curve(
     shapes: &[Shape],
     chart: &Chart,
 ) -> Result<Vec<PathBuf>> {
+    shapes_with_guides_and_curve(base, title, shapes, &[], chart)
+}
+
+/// [`shapes_and_curve`] with dashed horizontal guide lines across the shapes panel (e.g.
+/// the walls of a lumen), each with its label.
+pub fn shapes_with_guides_and_curve(
+    base: &Path,
+    title: &str,
+    shapes: &[Shape],
+    guides: &[(f64, String)],
+    chart: &Chart,
+) -> Result<Vec<PathBuf>> {
     register_font();
     let (svg, png) = outputs(base);
     let size = (1500, 700);
     {
         let root = SVGBackend::new(&svg, size).into_drawing_area();
-        draw_shapes_and_curve(&root, title, shapes, chart).map_err(draw_err(&svg))?;
+        draw_shapes_and_curve(&root, title, shapes, guides, chart).map_err(draw_err(&svg))?;
         root.present().map_err(draw_err(&svg))?;
     }
     {
         let root = BitMapBackend::new(&png, size).into_drawing_area();
-        draw_shapes_and_curve(&root, title, shapes, chart).map_err(draw_err(&png))?;
+        draw_shapes_and_curve(&root, title, shapes, guides, chart).map_err(draw_err(&png))?;
         root.present().map_err(draw_err(&png))?;
     }
     Ok(vec![svg, png])
@@ -328,12 +342,13 @@ fn draw_shapes_and_curve<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     shapes: &[Shape],
+    guides: &[(f64, String)],
     chart: &Chart,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 26))?;
     let (left, right) = root.split_horizontally(root.dim_in_pixel().0 * 55 / 100);
-    draw_shapes(&left, shapes)?;
+    draw_shapes(&left, shapes, guides)?;
     draw_chart(&right, chart)
 }
 
@@ -365,8 +380,15 @@ fn shape_bounds(shapes: &[Shape]) -> ([f64; 2], [f64; 2]) {
 fn draw_shapes<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     shapes: &[Shape],
+    guides: &[(f64, String)],
 ) -> DrawResult<DB> {
     let (mut lo, mut hi) = shape_bounds(shapes);
+    for (y, _) in guides {
+        if y.is_finite() {
+            lo[1] = lo[1].min(*y);
+            hi[1] = hi[1].max(*y);
+        }
+    }
     // Equal scale on both axes: widen the shorter span to the panel's aspect.
     let (w, h) = area.dim_in_pixel();
     let (plot_w, plot_h) = (w as f64 - 90.0, h as f64 - 110.0);
@@ -401,6 +423,23 @@ fn draw_shapes<DB: DrawingBackend>(
         .light_line_style(WHITE.mix(0.0))
         .label_style(("sans-serif", 16))
         .draw()?;
+    for (y, label) in guides {
+        let style = BLACK.mix(0.55).stroke_width(2);
+        // Dashed: short segments across the panel.
+        let n = 60;
+        let dx = (hi[0] - lo[0]) / n as f64;
+        chart.draw_series((0..n).step_by(2).map(|k| {
+            let x = lo[0] + k as f64 * dx;
+            PathElement::new(vec![(x, *y), (x + dx, *y)], style)
+        }))?;
+        if !label.is_empty() {
+            chart.draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (lo[0] + 0.02 * (hi[0] - lo[0]), *y + 0.012 * (hi[1] - lo[1])),
+                ("sans-serif", 14).into_font().color(&BLACK.mix(0.7)),
+            )))?;
+        }
+    }
     for s in shapes {
         let color = palette(s.shade);
         let mut first = true;
@@ -489,6 +528,11 @@ fn series_range(chart: &Chart) -> ((f64, f64), (f64, f64)) {
     if !x.0.is_finite() {
         return ((0.0, 1.0), (0.0, 1.0));
     }
+    for (v, _) in &chart.hlines {
+        if v.is_finite() {
+            y = (y.0.min(*v), y.1.max(*v));
+        }
+    }
     let pad = |r: (f64, f64)| {
         let span = (r.1 - r.0).abs().max(1e-9);
         (r.0 - 0.04 * span, r.1 + 0.06 * span)
@@ -538,6 +582,20 @@ fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart) -> D
             chart.draw_series(std::iter::once(Text::new(
                 label.clone(),
                 (*x, y1 - 0.03 * (y1 - y0)),
+                ("sans-serif", 13).into_font().color(&BLACK.mix(0.6)),
+            )))?;
+        }
+    }
+    for (y, label) in &c.hlines {
+        let style = BLACK.mix(0.35).stroke_width(1);
+        chart.draw_series(std::iter::once(PathElement::new(
+            vec![(x0, *y), (x1, *y)],
+            style,
+        )))?;
+        if !label.is_empty() {
+            chart.draw_series(std::iter::once(Text::new(
+                label.clone(),
+                (x0 + 0.02 * (x1 - x0), *y + 0.015 * (y1 - y0)),
                 ("sans-serif", 13).into_font().color(&BLACK.mix(0.6)),
             )))?;
         }
@@ -636,6 +694,7 @@ mod tests {
             }],
             vlines: vec![(0.5, "snap".into())],
             y_log: false,
+            hlines: vec![(0.3, "limit".into())],
         };
         let files = shapes_and_curve(&dir.join("fig"), "test figure", &shapes, &chart).unwrap();
         assert_eq!(files.len(), 2);

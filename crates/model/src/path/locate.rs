@@ -136,6 +136,148 @@ impl Continuation<'_, '_> {
     }
 }
 
+impl Continuation<'_, '_> {
+    /// The equilibrium inside segment `k` of `path` whose total angle `Θ = Σ θ_j` equals
+    /// `target_rad` (the caller picks a segment whose ends bracket it): Newton on the
+    /// system closed by `Σ θ_j = target` from a Hermite guess, with a bracketed root on
+    /// arclength as the fallback.
+    pub fn state_at_angle(&mut self, path: &Path, k: usize, target_rad: f64) -> Result<PathState> {
+        let mut bufs = std::mem::take(&mut self.query);
+        let r = self.angle_in_segment(path, k, target_rad, &mut bufs);
+        self.query = bufs;
+        r
+    }
+
+    fn angle_in_segment(
+        &mut self,
+        path: &Path,
+        k: usize,
+        target: f64,
+        bufs: &mut [Vec<f64>; 4],
+    ) -> Result<PathState> {
+        let dim = self.n + 1;
+        let [ya, yb, y, sum] = bufs;
+        let seg = path.segs[k];
+        self.set_closed(seg.closed);
+        let ta = &path.tan_a[k * dim..(k + 1) * dim];
+        let tb = &path.tan_b[k * dim..(k + 1) * dim];
+        ya[0] = path.points[k].f_app1 / self.f_scale;
+        ya[1..].copy_from_slice(path.theta(k));
+        yb[0] = path.points[k + 1].f_app1 / self.f_scale;
+        yb[1..].copy_from_slice(path.theta(k + 1));
+        let (pa, pb): (f64, f64) = (ya[1..].iter().sum(), yb[1..].iter().sum());
+        let h = seg.h;
+        // Σ θ_j = target is the arclength constraint with t = (0, 1, …, 1), y0 = 0.
+        sum[0] = 0.0;
+        sum[1..].iter_mut().for_each(|v| *v = 1.0);
+        let zeros = vec![0.0; dim];
+        let w = ((target - pa) / (pb - pa)).clamp(0.0, 1.0);
+        hermite(ya, ta, yb, tb, h, w, y);
+        self.pin_closed(y);
+        let angle = Constraint::Arc {
+            t: sum,
+            y0: &zeros,
+            sigma: target,
+        };
+        let mut natural = y.clone();
+        let good = match self.correct(&mut natural, angle) {
+            Ok(_) => {
+                let sig: f64 = (0..dim).map(|i| ta[i] * (natural[i] - ya[i])).sum();
+                let dist = (0..dim)
+                    .map(|i| (natural[i] - y[i]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                sig >= -1e-9 * h.max(1e-9)
+                    && sig <= h * (1.0 + 1e-9)
+                    && dist <= 0.5 * h.max(1e-12) + 1e-12
+            }
+            Err(_) => false,
+        };
+        if good {
+            y.copy_from_slice(&natural);
+        } else {
+            let mut yy = vec![0.0; dim];
+            let sigma = brent(
+                |sig| {
+                    hermite(ya, ta, yb, tb, h, sig / h, &mut yy);
+                    self.pin_closed(&mut yy);
+                    self.correct(
+                        &mut yy,
+                        Constraint::Arc {
+                            t: ta,
+                            y0: ya,
+                            sigma: sig,
+                        },
+                    )?;
+                    Ok::<f64, ModelError>(yy[1..].iter().sum::<f64>() - target)
+                },
+                Bracket::new(0.0, pa - target, h, pb - target),
+                1e-15 * h.max(1e-9),
+                200,
+            )?;
+            hermite(ya, ta, yb, tb, h, sigma / h, y);
+            self.pin_closed(y);
+            self.correct(
+                y,
+                Constraint::Arc {
+                    t: ta,
+                    y0: ya,
+                    sigma,
+                },
+            )?;
+        }
+        Ok(PathState {
+            f_app1_n: y[0] * self.f_scale,
+            theta: y[1..].to_vec(),
+            closed: seg.closed,
+        })
+    }
+
+    /// The exact equilibrium of segment `k` of `path` at `w ∈ [0, 1]` of its arclength
+    /// parameter: the Hermite guess corrected onto the curve with the segment's
+    /// arclength constraint (for searches along the path, e.g. the largest lateral reach).
+    pub fn point_on_segment(&mut self, path: &Path, k: usize, w: f64) -> Result<PathState> {
+        let dim = self.n + 1;
+        let mut bufs = std::mem::take(&mut self.query);
+        let r = (|| {
+            let [ya, yb, y, _] = &mut bufs;
+            let seg = path.segs[k];
+            self.set_closed(seg.closed);
+            let ta = &path.tan_a[k * dim..(k + 1) * dim];
+            let tb = &path.tan_b[k * dim..(k + 1) * dim];
+            ya[0] = path.points[k].f_app1 / self.f_scale;
+            ya[1..].copy_from_slice(path.theta(k));
+            yb[0] = path.points[k + 1].f_app1 / self.f_scale;
+            yb[1..].copy_from_slice(path.theta(k + 1));
+            let h = seg.h;
+            let w = w.clamp(0.0, 1.0);
+            hermite(ya, ta, yb, tb, h, w, y);
+            self.pin_closed(y);
+            self.correct(
+                y,
+                Constraint::Arc {
+                    t: ta,
+                    y0: ya,
+                    sigma: w * h,
+                },
+            )?;
+            Ok(PathState {
+                f_app1_n: y[0] * self.f_scale,
+                theta: y[1..].to_vec(),
+                closed: seg.closed,
+            })
+        })();
+        self.query = bufs;
+        r
+    }
+
+    /// Tension `F_t` of a located state \[N\].
+    pub fn tension_of(&mut self, s: &PathState) -> f64 {
+        self.chain.eval(s.f_app1_n, &s.theta, &mut self.ev);
+        self.ev.tension()
+    }
+}
+
 /// Cubic Hermite interpolation of the segment at `w = σ/h ∈ [0, 1]`, with end slopes
 /// `dy/dσ = t_a` at a and `t_b / (t_a · t_b)` at b.
 pub(super) fn hermite(

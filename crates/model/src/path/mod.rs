@@ -45,6 +45,9 @@ pub struct PathSettings {
     pub max_steps: usize,
     /// Tension above which the trace stops even if notches are still open \[N\]. Default 1e4.
     pub force_ceiling_n: f64,
+    /// Total angle \[rad\] at which the trace stops once the tension exceeds every
+    /// tension before it (so every force query up to there is answered). Default ∞.
+    pub angle_ceiling_rad: f64,
 }
 
 impl Default for PathSettings {
@@ -59,6 +62,7 @@ impl Default for PathSettings {
             tol_force_n: 1e-11,
             max_steps: 50_000,
             force_ceiling_n: 1e4,
+            angle_ceiling_rad: f64::INFINITY,
         }
     }
 }
@@ -266,6 +270,43 @@ impl Path {
                 })
             })
             .collect()
+    }
+
+    /// Total angle `Θ = Σ θ_j` at point k \[rad\].
+    pub fn total_angle(&self, k: usize) -> f64 {
+        self.theta(k).iter().sum()
+    }
+
+    /// First point whose total angle reaches `target_rad`, if any.
+    pub fn first_point_reaching(&self, target_rad: f64) -> Option<usize> {
+        (0..self.points.len()).find(|&k| self.total_angle(k) >= target_rad)
+    }
+
+    /// Angles inside segment k (between points k and k+1) at `w ∈ [0, 1]` by the cubic
+    /// Hermite interpolation of the segment (no solve: for dense sampling along the path,
+    /// e.g. envelope checks), written into `theta` (length n).
+    pub fn interpolate_theta(&self, k: usize, w: f64, theta: &mut [f64]) {
+        let n = self.n;
+        let dim = n + 1;
+        let ta = &self.tan_a[k * dim..(k + 1) * dim];
+        let tb = &self.tan_b[k * dim..(k + 1) * dim];
+        let dot: f64 = ta.iter().zip(tb).map(|(a, b)| a * b).sum();
+        let scale_b = if dot.abs() > 1e-3 { 1.0 / dot } else { 0.0 };
+        let h = self.segs[k].h;
+        let (w2, w3) = (w * w, w * w * w);
+        let h00 = 2.0 * w3 - 3.0 * w2 + 1.0;
+        let h10 = w3 - 2.0 * w2 + w;
+        let h01 = -2.0 * w3 + 3.0 * w2;
+        let h11 = w3 - w2;
+        let (a, b) = (self.theta(k), self.theta(k + 1));
+        let closed = self.segs[k].closed;
+        for j in 0..n {
+            theta[j] = if closed >> j & 1 == 1 {
+                a[j]
+            } else {
+                h00 * a[j] + h10 * h * ta[1 + j] + h01 * b[j] + h11 * h * tb[1 + j] * scale_b
+            };
+        }
     }
 
     /// Largest tension at the points before point k \[N\].

@@ -57,11 +57,18 @@ impl Continuation<'_, '_> {
         }
     }
 
+    /// Contact moments within this of zero are zero to the corrector \[N·mm\]: ten times
+    /// its moment tolerance, at least [`CONTACT_NOISE_NMM`].
+    fn contact_noise(&self) -> f64 {
+        CONTACT_NOISE_NMM.max(10.0 * self.settings.tol_moment_nmm)
+    }
+
     /// Trace the path from rest to full closure (or to the force ceiling).
     pub fn trace(&mut self) -> Result<Path> {
         let n = self.n;
         let dim = n + 1;
         let s = self.settings;
+        let noise = self.contact_noise();
         let chain = self.chain;
         let theta_max: Vec<f64> = chain.model.notches.iter().map(|nm| nm.theta_max).collect();
         let mut path = Path::with_capacity(n, 128);
@@ -90,6 +97,8 @@ impl Continuation<'_, '_> {
         let mut t_prev = vec![0.0; dim];
         let mut h_prev: Option<f64> = None;
         let mut zero_events = 0usize;
+        // Largest tension of the points before `record_upto` (for the angle ceiling).
+        let (mut record, mut record_upto) = (f64::NEG_INFINITY, 0usize);
         // Invariant at the top of the loop: when `fresh`, the chain is evaluated at y.
         let mut fresh = true;
         loop {
@@ -179,9 +188,10 @@ impl Continuation<'_, '_> {
                 h *= 0.5;
                 continue;
             }
-            let lam_new: Vec<(usize, f64)> = (0..n)
+            // Contact moments at the step's end and their rates along the path there.
+            let lam_new: Vec<(usize, f64, f64)> = (0..n)
                 .filter(|j| self.closed >> j & 1 == 1)
-                .map(|j| (j, self.contact(j)))
+                .map(|j| (j, self.contact(j), self.contact_rate(j, &t_new)))
                 .collect();
             // Candidate events on this step.
             let mut best: Option<(f64, PointKind)> = None;
@@ -225,9 +235,11 @@ impl Continuation<'_, '_> {
                 }
             }
             if !lam_new.is_empty() {
-                for &(j, lb) in &lam_new {
+                for &(j, lb, rate_b) in &lam_new {
                     let la = here.lam[j];
-                    if la > CONTACT_NOISE_NMM && lb < 0.0 {
+                    // A notch reopens when its contact moment falls through zero; a value
+                    // within the corrector's noise of zero that is still rising is not one.
+                    if la > noise && lb < 0.0 && (lb < -noise || rate_b < 0.0) {
                         let sig = self.locate_contact(step, j, la, lb, &mut y_ev)?;
                         offer(sig, PointKind::Reopen(j), true, &y_ev, &mut y_best);
                     }
@@ -293,6 +305,18 @@ impl Continuation<'_, '_> {
                 // Leaves the physical domain, or beyond any force of interest.
                 break;
             }
+            if s.angle_ceiling_rad.is_finite() {
+                let k = path.points.len() - 1;
+                while record_upto < k {
+                    record = record.max(path.points[record_upto].f_t);
+                    record_upto += 1;
+                }
+                if path.points[k].f_t > record * (1.0 + 1e-6)
+                    && path.total_angle(k) >= s.angle_ceiling_rad
+                {
+                    break;
+                }
+            }
         }
         path.evaluations = self.ev.evaluations;
         path.finish();
@@ -350,7 +374,7 @@ impl Continuation<'_, '_> {
         }
         for j in 0..self.n {
             if self.closed >> j & 1 == 1
-                && self.contact(j) <= CONTACT_NOISE_NMM
+                && self.contact(j) <= self.contact_noise()
                 && self.contact_rate(j, t) < 0.0
             {
                 return Some(PointKind::Reopen(j));

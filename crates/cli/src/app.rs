@@ -1,0 +1,74 @@
+//! The `sidenotch` command line: the verbs and their dispatch.
+
+use clap::{Parser, Subcommand};
+
+use crate::{compare, diagnose, error, fit, info, simulate, sweep, synth};
+
+/// Model superelastic (NiTi) side-notched tube instruments: bending under wire tension,
+/// loading and unloading, with friction, contact and hysteresis.
+#[derive(Parser, Debug)]
+#[command(name = "sidenotch", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Solve an instrument at a series of wire tensions: table of Θ, every θ_j and point, and plots.
+    Simulate(simulate::SimulateArgs),
+    /// Compare the model with measured shapes: metrics, residuals, where it fails most, plots.
+    Compare(compare::CompareArgs),
+    /// Calibrate named parameters against measurements (bounded least squares).
+    Fit(fit::FitArgs),
+    /// Find which physical effect is missing: add, fit and rank every library effect.
+    Diagnose(diagnose::DiagnoseArgs),
+    /// Synthesize measurements from a config, with seeded noise.
+    Synth(synth::SynthArgs),
+    /// Vary parameters over a grid: closing order, force to a target angle, bending radius, peak strain.
+    Sweep(sweep::SweepArgs),
+    /// Show the derived geometry of an instrument: sections, closure angles and strains.
+    Info(info::InfoArgs),
+}
+
+/// Parse the arguments of `sidenotch` and run the verb.
+pub fn run() -> anyhow::Result<()> {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(e),
+    };
+    match cli.command {
+        Command::Simulate(a) => simulate::run(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Fit(a) => fit::run(a),
+        Command::Diagnose(a) => diagnose::run(a),
+        Command::Synth(a) => synth::run(a),
+        Command::Info(a) => info::run(a),
+        Command::Sweep(a) => sweep::run(a),
+    }
+}
+
+/// What to do with a clap parse failure: help and version are printed (exit 0, or 2
+/// when the arguments were missing), a real mistake becomes one input-error line.
+pub fn clap_exit(e: clap::Error) -> anyhow::Result<()> {
+    use clap::error::ErrorKind;
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        let _ = e.print();
+        if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+            std::process::exit(2);
+        }
+        return Ok(());
+    }
+    let text = e.render().to_string();
+    let first = text
+        .lines()
+        .next()
+        .unwrap_or("bad arguments")
+        .trim_start_matches("error: ");
+    Err(error::input(format!("{first} (see --help)")))
+}

@@ -1,0 +1,21 @@
+//! The command-line tools of sidenotch: the verbs of `sidenotch` and the design search
+//! `sidenotch-design`, as a library the two thin binaries call. Parse, call the library
+//! crates, print; exit codes 0 success, 2 bad input (one line naming the file and field),
+//! 1 internal failure.
+
+pub mod app;
+pub mod args;
+pub mod compare;
+pub mod config_out;
+pub mod design;
+pub mod diagnose;
+pub mod error;
+pub mod figures;
+pub mod fit;
+pub mod info;
+pub mod output;
+pub mod progress;
+pub mod report;
+pub mod simulate;
+pub mod sweep;
+pub mod synth;

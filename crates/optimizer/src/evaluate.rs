@@ -1,0 +1,308 @@
+//! One candidate design through the forward model: trace its loading path, find the force
+//! that reaches the target angle, measure the lumen envelope up to that force, and turn
+//! everything into constraints `g ≤ 0` and an objective. A candidate the model refuses or
+//! cannot solve is an infeasible evaluation, never an abort.
+
+use serde::Serialize;
+use sidenotch_model::{Instrument, Model, PathSettings, PointKind, Solver};
+
+use crate::envelope::{Envelope, envelope};
+use crate::layout::Layout;
+use crate::problem::{DesignProblem, Objective};
+
+/// Value given to every constraint of a candidate the model cannot build or solve.
+pub const FAILED: f64 = 10.0;
+
+/// Angle tolerance of the check that the force reaches the target \[rad\] (1e-7 rad is
+/// 6e-6°).
+pub const REACH_TOL_RAD: f64 = 1e-7;
+
+/// The trace stops at this multiple of the force limit.
+pub const FORCE_CEILING: f64 = 1.5;
+
+/// Relative separation of consecutive closing forces a tip-first pattern must keep.
+pub const ORDER_MARGIN: f64 = 0.01;
+
+/// What the forward model says about one candidate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Responses {
+    /// Θ_max = Σ L_j / l_c,j (Eq. 44) \[rad\].
+    pub theta_max_rad: f64,
+    /// Bending length Σ (L_j + h_j) \[mm\].
+    pub length_mm: f64,
+    /// Strain at closure of every notch.
+    pub closure_strain: Vec<f64>,
+    /// Smallest loading force whose state reaches the target \[N\], if reached below the
+    /// force ceiling of the trace ([`FORCE_CEILING`] × the force limit).
+    pub force_n: Option<f64>,
+    /// The force when reached, else a continuous stand-in above the ceiling that falls as
+    /// the traced angle nears the target (for the search) \[N\].
+    pub force_merit_n: f64,
+    /// The target is passed by a snap-through.
+    pub snap: bool,
+    /// Envelope from rest to the force (or to the force limit when not reached).
+    pub envelope: Envelope,
+    /// Largest outer-fibre strain at the target state (or at the end state).
+    pub peak_strain: f64,
+    /// Quasi-static force at which each notch first closes \[N\] (∞: not before the
+    /// ceiling).
+    pub closing_force_n: Vec<f64>,
+}
+
+/// One evaluated candidate.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Evaluation {
+    /// Notch count.
+    pub n: usize,
+    /// Dimensions \[mm\] (layout order).
+    pub x: Vec<f64>,
+    /// Forward-model responses (absent when the model failed).
+    pub responses: Option<Responses>,
+    /// Constraint values, normalised, feasible when ≤ 0 (names: [`constraint_names`]).
+    pub g: Vec<f64>,
+    /// Objective values, normalised, in the order of [`Objective::ALL`].
+    pub objectives: [f64; 3],
+    /// Why the model failed, if it did.
+    pub failure: Option<String>,
+}
+
+impl Evaluation {
+    /// Largest constraint value (≤ 0: feasible).
+    pub fn violation(&self) -> f64 {
+        self.g.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// Sum of the positive constraint values.
+    pub fn total_violation(&self) -> f64 {
+        self.g.iter().map(|v| v.max(0.0)).sum()
+    }
+
+    /// True when every constraint holds.
+    pub fn feasible(&self) -> bool {
+        self.failure.is_none() && self.g.iter().all(|&v| v <= 0.0)
+    }
+
+    /// The normalised value of objective `o`.
+    pub fn objective(&self, o: Objective) -> f64 {
+        self.objectives[Objective::ALL.iter().position(|&a| a == o).unwrap_or(0)]
+    }
+}
+
+/// Names of the constraints of an n-notch design, in the order of [`Evaluation::g`].
+pub fn constraint_names(problem: &DesignProblem, n: usize) -> Vec<String> {
+    let mut v: Vec<String> = ["angle_capacity", "force", "envelope", "length"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    if problem.max_overbend_rad.is_some() {
+        v.push("overbend".into());
+    }
+    v.extend((1..=n).map(|j| format!("closure_strain_{j}")));
+    if problem.tip_first {
+        v.extend((1..n).map(|j| format!("tip_first_{j}")));
+    }
+    v
+}
+
+/// Evaluates candidates of one problem (shared by every thread).
+#[derive(Debug, Clone)]
+pub struct Evaluator<'p> {
+    problem: &'p DesignProblem,
+    settings: PathSettings,
+}
+
+impl<'p> Evaluator<'p> {
+    /// An evaluator of `problem`.
+    pub fn new(problem: &'p DesignProblem) -> Self {
+        let settings = PathSettings {
+            force_ceiling_n: FORCE_CEILING * problem.max_force_n,
+            // Tip-first patterns need every closing force; otherwise stop at the target.
+            angle_ceiling_rad: if problem.tip_first {
+                f64::INFINITY
+            } else {
+                problem.target_rad
+            },
+            ..PathSettings::default()
+        };
+        Evaluator { problem, settings }
+    }
+
+    /// The evaluator with other continuation settings (the ceilings are kept).
+    pub fn with_path_settings(mut self, settings: PathSettings) -> Self {
+        self.settings = PathSettings {
+            force_ceiling_n: self.settings.force_ceiling_n,
+            angle_ceiling_rad: self.settings.angle_ceiling_rad,
+            ..settings
+        };
+        self
+    }
+
+    /// The continuation settings of every evaluation.
+    pub fn path_settings(&self) -> PathSettings {
+        self.settings
+    }
+
+    /// The problem.
+    pub fn problem(&self) -> &'p DesignProblem {
+        self.problem
+    }
+
+    /// The instrument of dimensions `x` of `layout`.
+    pub fn instrument(&self, layout: &Layout, x: &[f64]) -> Instrument {
+        let mut inst = self.problem.base.clone();
+        inst.notches = layout.notches(x);
+        inst
+    }
+
+    /// Evaluate the candidate of dimensions `x` \[mm\].
+    pub fn evaluate(&self, layout: &Layout, x: &[f64]) -> Evaluation {
+        let n = layout.n;
+        let names = constraint_names(self.problem, n);
+        let fail = |why: String| Evaluation {
+            n,
+            x: x.to_vec(),
+            responses: None,
+            g: vec![FAILED; names.len()],
+            objectives: [FAILED; 3],
+            failure: Some(why),
+        };
+        let model = match self.instrument(layout, x).model() {
+            Ok(m) => m,
+            Err(e) => return fail(e.to_string()),
+        };
+        match self.responses(&model, layout, x) {
+            Ok(r) => {
+                let (g, objectives) = self.constraints(layout, x, &r);
+                Evaluation {
+                    n,
+                    x: x.to_vec(),
+                    responses: Some(r),
+                    g,
+                    objectives,
+                    failure: None,
+                }
+            }
+            Err(e) => fail(e.to_string()),
+        }
+    }
+
+    fn responses(
+        &self,
+        model: &Model,
+        layout: &Layout,
+        x: &[f64],
+    ) -> sidenotch_model::Result<Responses> {
+        let p = self.problem;
+        let n = model.len();
+        let target = p.target_rad;
+        let ceiling = self.settings.force_ceiling_n;
+        let mut solver = Solver::with_settings(model, self.settings);
+        let reach = solver.force_to_reach(target)?;
+        let mut probe = solver.loading_probe()?;
+        let path = probe.path();
+        // The loading states from rest up to the force that reaches the target.
+        let (force_n, snap, end_force) = match &reach {
+            Some(r) => {
+                // The forward model's own force query confirms the angle is reached.
+                let f_check = if r.snap {
+                    r.force_n * (1.0 + 1e-9)
+                } else {
+                    r.force_n
+                };
+                let theta = probe.theta_at(f_check)?;
+                // Within the corrector's tolerance (the angle-constrained solve and this force
+                // query meet the same equations from two sides).
+                let reached = theta.iter().sum::<f64>() >= target - REACH_TOL_RAD;
+                if reached {
+                    (Some(r.force_n), r.snap, f_check)
+                } else {
+                    (None, false, p.max_force_n.min(path.max_tension()))
+                }
+            }
+            None => (None, false, p.max_force_n.min(path.max_tension())),
+        };
+        let end_theta = probe.theta_at(end_force)?;
+        let env = envelope(model, &mut probe, end_force, &end_theta, p.envelope);
+        let path = probe.path();
+        let theta_end: f64 = path.total_angle(path.len() - 1);
+        let force_merit_n = match force_n {
+            Some(f) => f,
+            None => ceiling * (1.0 + ((target - theta_end) / target).max(0.0)),
+        };
+        let at_target: Vec<f64> = match (&reach, force_n) {
+            (Some(r), Some(_)) => r.theta.clone(),
+            _ => end_theta.clone(),
+        };
+        let peak_strain = (0..n)
+            .map(|j| model.notches[j].law.strain(at_target[j]))
+            .fold(0.0, f64::max);
+        let closure_strain = model
+            .notches
+            .iter()
+            .map(|nm| nm.law.strain(nm.theta_max))
+            .collect();
+        let mut closing_force_n = vec![f64::INFINITY; n];
+        for k in 0..path.len() {
+            if let PointKind::Closure(j) = path.kind(k)
+                && closing_force_n[j].is_infinite()
+            {
+                closing_force_n[j] = path.tension(k).max(path.max_tension_before(k));
+            }
+        }
+        Ok(Responses {
+            theta_max_rad: model.theta_max_total(),
+            length_mm: layout.length_mm(x),
+            closure_strain,
+            force_n,
+            force_merit_n,
+            snap,
+            envelope: env,
+            peak_strain,
+            closing_force_n,
+        })
+    }
+
+    /// Normalised constraints and objectives of the responses.
+    fn constraints(&self, layout: &Layout, x: &[f64], r: &Responses) -> (Vec<f64>, [f64; 3]) {
+        let p = self.problem;
+        let n = layout.n;
+        let mut g = Vec::with_capacity(4 + 2 * n);
+        g.push((p.target_rad - r.theta_max_rad) / p.target_rad);
+        g.push((r.force_merit_n - p.max_force_n) / p.max_force_n);
+        g.push((r.envelope.measure(p.envelope) - p.lumen_mm) / p.lumen_mm);
+        g.push((r.length_mm - p.max_length_mm) / p.max_length_mm);
+        if let Some(o) = p.max_overbend_rad {
+            g.push((r.theta_max_rad - p.target_rad - o) / p.target_rad);
+        }
+        for &e in &r.closure_strain {
+            g.push((e - p.strain_limit) / p.strain_limit);
+        }
+        if p.tip_first {
+            // A notch not closed before the ceiling gets a stand-in force above it that
+            // grows as its angle stays short of closure.
+            let ceiling = self.settings.force_ceiling_n;
+            let close: Vec<f64> = r
+                .closing_force_n
+                .iter()
+                .enumerate()
+                .map(|(j, &f)| {
+                    if f.is_finite() {
+                        f
+                    } else {
+                        ceiling * (2.0 + j as f64 / n as f64)
+                    }
+                })
+                .collect();
+            for j in 0..n.saturating_sub(1) {
+                g.push((close[j] * (1.0 + ORDER_MARGIN) - close[j + 1]) / p.max_force_n);
+            }
+        }
+        let _ = x;
+        let objectives = [
+            r.force_merit_n / p.max_force_n,
+            r.length_mm / p.max_length_mm,
+            r.peak_strain / p.strain_limit,
+        ];
+        (g, objectives)
+    }
+}
