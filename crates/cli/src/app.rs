@@ -65,10 +65,17 @@ pub fn clap_exit(e: clap::Error) -> anyhow::Result<()> {
         return Ok(());
     }
     let text = e.render().to_string();
-    let first = text
-        .lines()
+    let mut lines = text.lines().map(str::trim).filter(|l| !l.is_empty());
+    let mut first = lines
         .next()
         .unwrap_or("bad arguments")
-        .trim_start_matches("error: ");
+        .trim_start_matches("error: ")
+        .to_string();
+    // "the following required arguments were not provided:" names them on the next line.
+    if first.ends_with(':')
+        && let Some(next) = lines.next()
+    {
+        first = format!("{first} {next}");
+    }
     Err(error::input(format!("{first} (see --help)")))
 }

@@ -45,53 +45,118 @@ pub enum ObjectiveArg {
 #[command(name = "sidenotch-design", version, about, long_about = None)]
 pub struct DesignArgs {
     /// Total bending angle to reach, e.g. 180deg, 3.14rad (a bare number is degrees).
-    #[arg(long, value_name = "ANGLE")]
+    #[arg(long, value_name = "ANGLE", allow_hyphen_values = true)]
     pub target: String,
     /// Diameter of the lumen the instrument bends in, e.g. 12mm, 1.2cm.
-    #[arg(long, value_name = "DIAMETER")]
+    #[arg(long, value_name = "DIAMETER", allow_hyphen_values = true)]
     pub lumen: String,
     /// Tube outer × inner diameter, e.g. 2.3x2.0mm.
-    #[arg(long, value_name = "ODxID", default_value = "2.3x2.0mm")]
+    #[arg(
+        long,
+        value_name = "ODxID",
+        default_value = "2.3x2.0mm",
+        allow_hyphen_values = true
+    )]
     pub tube: String,
     /// Material: a preset (niti-annealed), a stress–strain CSV, or linear:E (MPa).
-    #[arg(long, value_name = "MATERIAL", default_value = "niti-annealed")]
+    #[arg(
+        long,
+        value_name = "MATERIAL",
+        default_value = "niti-annealed",
+        allow_hyphen_values = true
+    )]
     pub material: String,
     /// Wire friction coefficient μ (0: no friction).
-    #[arg(long, value_name = "MU", default_value = "0.2")]
+    #[arg(
+        long,
+        value_name = "MU",
+        default_value = "0.2",
+        allow_hyphen_values = true
+    )]
     pub mu: f64,
     /// Take tube, material and effects from this config instead (its notches are ignored;
     /// --tube, --material and --mu are then not used).
     #[arg(long, value_name = "CONFIG")]
     pub like: Option<PathBuf>,
     /// Largest wire force, e.g. 5N, 500mN.
-    #[arg(long, value_name = "FORCE", default_value = "5N")]
+    #[arg(
+        long,
+        value_name = "FORCE",
+        default_value = "5N",
+        allow_hyphen_values = true
+    )]
     pub max_force: String,
     /// Largest outer-fibre strain at closure, e.g. 6% or 0.06.
-    #[arg(long, value_name = "STRAIN", default_value = "6%")]
+    #[arg(
+        long,
+        value_name = "STRAIN",
+        default_value = "6%",
+        allow_hyphen_values = true
+    )]
     pub strain_limit: String,
     /// Notch counts searched: N or LO..HI.
-    #[arg(long, value_name = "RANGE", default_value = "4..10")]
+    #[arg(
+        long,
+        value_name = "RANGE",
+        default_value = "4..10",
+        allow_hyphen_values = true
+    )]
     pub notches: String,
     /// Largest bending length Σ (L_j + h_j).
-    #[arg(long, value_name = "LENGTH", default_value = "30mm")]
+    #[arg(
+        long,
+        value_name = "LENGTH",
+        default_value = "30mm",
+        allow_hyphen_values = true
+    )]
     pub max_length: String,
     /// EDM wire diameter.
-    #[arg(long, value_name = "DIAMETER", default_value = "0.25mm")]
+    #[arg(
+        long,
+        value_name = "DIAMETER",
+        default_value = "0.25mm",
+        allow_hyphen_values = true
+    )]
     pub wire: String,
     /// Spark gap (the smallest opening is wire + 2 × gap).
-    #[arg(long, value_name = "GAP", default_value = "0.02mm")]
+    #[arg(
+        long,
+        value_name = "GAP",
+        default_value = "0.02mm",
+        allow_hyphen_values = true
+    )]
     pub spark_gap: String,
     /// Smallest tooth height.
-    #[arg(long, value_name = "HEIGHT", default_value = "0.5mm")]
+    #[arg(
+        long,
+        value_name = "HEIGHT",
+        default_value = "0.5mm",
+        allow_hyphen_values = true
+    )]
     pub min_tooth: String,
     /// Smallest remaining beam thickness OD − g.
-    #[arg(long, value_name = "THICKNESS", default_value = "0.1mm")]
+    #[arg(
+        long,
+        value_name = "THICKNESS",
+        default_value = "0.1mm",
+        allow_hyphen_values = true
+    )]
     pub min_beam: String,
     /// Largest notch opening searched.
-    #[arg(long, value_name = "LENGTH", default_value = "2.5mm")]
+    #[arg(
+        long,
+        value_name = "LENGTH",
+        default_value = "2.5mm",
+        allow_hyphen_values = true
+    )]
     pub max_opening: String,
     /// Largest tooth height searched.
-    #[arg(long, value_name = "HEIGHT", default_value = "3mm")]
+    #[arg(
+        long,
+        value_name = "HEIGHT",
+        default_value = "3mm",
+        allow_hyphen_values = true
+    )]
     pub max_tooth: String,
     /// Lumen criterion.
     #[arg(long, value_enum, default_value_t = EnvelopeArg::Outline)]
@@ -110,13 +175,23 @@ pub struct DesignArgs {
     #[arg(long, value_name = "ANGLE")]
     pub max_overbend: Option<String>,
     /// EDM error (±, uniform) on every notch dimension for the yield; 0 turns it off.
-    #[arg(long, value_name = "LENGTH", default_value = "0.01mm")]
+    #[arg(
+        long,
+        value_name = "LENGTH",
+        default_value = "0.01mm",
+        allow_hyphen_values = true
+    )]
     pub tolerance: String,
     /// Monte Carlo parts per refined design.
     #[arg(long, value_name = "N", default_value_t = 200)]
     pub yield_samples: usize,
     /// Yield a design must keep, e.g. 90%.
-    #[arg(long, value_name = "SHARE", default_value = "90%")]
+    #[arg(
+        long,
+        value_name = "SHARE",
+        default_value = "90%",
+        allow_hyphen_values = true
+    )]
     pub min_yield: String,
     /// Space-filling samples per notch count (at most 65536).
     #[arg(long, value_name = "N", default_value_t = 4096)]
@@ -228,6 +303,11 @@ fn short(v: f64) -> String {
     let s = format!("{v:.4}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     if s == "-0" { "0".into() } else { s.to_string() }
+}
+
+/// Degrees from radians lose the last digit (180 → 179.99999999999997): round to 1e-9.
+fn round9(v: f64) -> f64 {
+    (v * 1e9).round() / 1e9
 }
 
 /// `180deg`, `92.5deg`: short names for folders.
@@ -499,7 +579,7 @@ fn summary_json(
         tool: "sidenotch-design",
         version: env!("CARGO_PKG_VERSION"),
         inputs: Inputs {
-            target_deg: problem.target_rad.to_degrees(),
+            target_deg: round9(problem.target_rad.to_degrees()),
             lumen_mm: problem.lumen_mm,
             outer_diameter_mm: problem.base.outer_diameter_mm,
             inner_diameter_mm: problem.base.inner_diameter_mm,
@@ -516,7 +596,7 @@ fn summary_json(
             objective: problem.objective.as_str(),
             pareto: problem.pareto,
             tip_first: problem.tip_first,
-            max_overbend_deg: problem.max_overbend_rad.map(f64::to_degrees),
+            max_overbend_deg: problem.max_overbend_rad.map(|o| round9(o.to_degrees())),
             robustness: &problem.robustness,
             search: &problem.search,
             seed: problem.search.seed,

@@ -625,3 +625,55 @@ fn regression_unloading_from_closure_with_a_kink_at_theta_max() {
             .all(|p| p.state.as_ref().unwrap().residuals.ok())
     );
 }
+
+/// The fold locator once failed in its corrector inside an accepted step of this design;
+/// the trace now shortens the step instead of giving up, and completes.
+#[test]
+fn regression_fold_locator_failure_shortens_the_step() {
+    let model = regression("fold-locator-fails.toml");
+    let mut solver = Solver::new(&model);
+    assert!(solver.loading_path().unwrap().is_complete());
+    let states = solver.loading_curve(&grid(0.3, 30)).unwrap();
+    assert!(states.iter().all(|s| s.residuals.ok()));
+    assert!((states[30].theta_rad - model.theta_max_total()).abs() < 1e-9);
+}
+
+/// A closure on an unstable branch left a contact moment of ~1e-10 N·mm (the corrector's
+/// noise with a 1e-9 tolerance); the next step read it as a reopening and the path
+/// retraced itself to rest. Contact noise now scales with the tolerance and a reopening
+/// needs a falling contact moment: both tolerances trace the same curve.
+#[test]
+fn regression_no_spurious_reopening_at_the_noise_level() {
+    let model = regression("spurious-reopen.toml");
+    let target = std::f64::consts::PI;
+    let mut forces = Vec::new();
+    for tol in [1e-11, 1e-9] {
+        let settings = sidenotch_model::PathSettings {
+            tol_moment_nmm: tol,
+            ..Default::default()
+        };
+        let mut solver = Solver::with_settings(&model, settings);
+        let path = solver.loading_path().unwrap();
+        assert!(path.is_complete(), "tol {tol}");
+        forces.push(solver.force_to_reach(target).unwrap().unwrap().force_n);
+    }
+    assert!((forces[0] - forces[1]).abs() < 1e-6, "{forces:?}");
+    assert!((forces[0] - 1.7913).abs() < 1e-3, "{forces:?}");
+}
+
+/// A notch closes and its contact moment rises and falls below zero within the next long
+/// step: the reopening was located at the closure point (its bracket started at zero) and
+/// the path retraced itself to rest. Such a step is now shortened.
+#[test]
+fn regression_reopening_inside_the_step_after_a_closure() {
+    let model = regression("reopen-inside-a-step.toml");
+    let mut solver = Solver::new(&model);
+    let path = solver.loading_path().unwrap();
+    assert!(path.is_complete());
+    // No point of the path goes back to negative tension.
+    assert!((0..path.len()).all(|k| path.f_app1(k) >= 0.0));
+    let states = solver.loading_curve(&grid(0.4, 80)).unwrap();
+    assert!(states.iter().all(|s| s.residuals.ok()));
+    let at = solver.loading(0.17).unwrap();
+    assert!(at.residuals.ok() && at.theta_deg() > 160.0);
+}

@@ -40,6 +40,9 @@ pub struct Responses {
     pub force_merit_n: f64,
     /// The target is passed by a snap-through.
     pub snap: bool,
+    /// Θ at the end of the loading considered: the target when reached, else Θ at the
+    /// force limit (or at the end of the traced path) \[rad\].
+    pub theta_end_rad: f64,
     /// Envelope from rest to the force (or to the force limit when not reached).
     pub envelope: Envelope,
     /// Largest outer-fibre strain at the target state (or at the end state).
@@ -256,6 +259,7 @@ impl<'p> Evaluator<'p> {
             force_n,
             force_merit_n,
             snap,
+            theta_end_rad: end_theta.iter().sum(),
             envelope: env,
             peak_strain,
             closing_force_n,

@@ -152,8 +152,13 @@ fn presolve(problem: &DesignProblem, depth: &DepthRange) -> Result<()> {
     Ok(())
 }
 
-/// What the closest design misses, in words, for the infeasibility error.
-pub fn explain_violation(problem: &DesignProblem, e: &Evaluation) -> DesignError {
+/// What the closest design `e` misses, in words, for the infeasibility error; `all` are
+/// every evaluation, for the best value of the missed constraint found anywhere.
+pub fn explain_violation(
+    problem: &DesignProblem,
+    e: &Evaluation,
+    all: &[&Evaluation],
+) -> DesignError {
     let names = constraint_names(problem, e.n);
     if let Some(why) = &e.failure {
         return DesignError::Infeasible {
@@ -177,19 +182,33 @@ pub fn explain_violation(problem: &DesignProblem, e: &Evaluation) -> DesignError
             target,
             target - r.theta_max_rad.to_degrees()
         ),
-        "force" => match r.force_n {
-            Some(f) => format!(
-                "reaching {target:.1}° needs at least {f:.3} N with the best design found (n = {}), above the limit {} N by {:.3} N",
-                e.n,
-                problem.max_force_n,
-                f - problem.max_force_n
-            ),
-            None => format!(
-                "no design found reaches {target:.1}° below {:.2} N; the limit is {} N",
-                crate::evaluate::FORCE_CEILING * problem.max_force_n,
-                problem.max_force_n
-            ),
-        },
+        "force" => {
+            // The lowest force to the target found by any candidate.
+            let best = all
+                .iter()
+                .filter_map(|x| Some((x.responses.as_ref()?.force_n?, x.n)))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            match best {
+                Some((f, n)) => format!(
+                    "reaching {target:.1}° needs at least {f:.3} N (the lowest of every design tried, n = {n}), above the limit {} N by {:.3} N",
+                    problem.max_force_n,
+                    f - problem.max_force_n
+                ),
+                None => {
+                    let (theta, n) = all
+                        .iter()
+                        .filter_map(|x| Some((x.responses.as_ref()?.theta_end_rad, x.n)))
+                        .fold((f64::NEG_INFINITY, 0), |a, b| if b.0 > a.0 { b } else { a });
+                    format!(
+                        "at the limit {} N the best design tried (n = {n}) bends {:.1}°, short of the target {target:.1}° by {:.1}° (none reaches it below {:.3} N)",
+                        problem.max_force_n,
+                        theta.to_degrees(),
+                        target - theta.to_degrees(),
+                        crate::evaluate::FORCE_CEILING * problem.max_force_n
+                    )
+                }
+            }
+        }
         "envelope" => format!(
             "the narrowest design found (n = {}) sweeps {:.3} mm ({} criterion) on its way to {target:.1}°, wider than the lumen {} mm by {:.3} mm",
             e.n,
@@ -315,10 +334,18 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
                 }));
                 history.extend(out.history);
                 status = out.status;
-                // Keep the refined point only if it is no worse than where it started.
-                if better(&out.evaluation, &e, &w) || out.evaluation == e {
+                // Keep the refined point if it is no worse than where it started; after a
+                // yield analysis, if it is feasible (it trades objective for margin).
+                let keep = if round == 0 {
+                    better(&out.evaluation, &e, &w) || out.evaluation == e
+                } else {
+                    out.evaluation.feasible()
+                };
+                if keep {
                     z = out.z;
                     e = out.evaluation;
+                } else if round > 0 {
+                    break;
                 }
                 if !robust || !e.feasible() {
                     break;
@@ -333,6 +360,11 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
                     seed,
                     &counter,
                 );
+                let parts_g: Vec<Vec<f64>> = parts
+                    .iter()
+                    .filter(|p| p.failure.is_none())
+                    .map(|p| p.g.clone())
+                    .collect();
                 records.extend(parts.into_iter().map(|ev| Record {
                     origin: Origin::MonteCarlo,
                     layout: smp.layout,
@@ -341,10 +373,26 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
                 let short = y.yield_fraction < rob.min_yield;
                 yield_estimate = Some(y);
                 round += 1;
-                if !short || round > 2 {
+                if !short || round > 3 {
                     break;
                 }
-                settings.backoff += 1.0;
+                // Back off by what the parts show: each constraint by how much worse than
+                // the nominal design its (1 + yield)/2 quantile over the parts is.
+                let q = 0.5 * (1.0 + rob.min_yield);
+                let m = e.g.len();
+                settings.shift.resize(m, 0.0);
+                for i in 0..m {
+                    let mut vals: Vec<f64> =
+                        parts_g.iter().filter_map(|g| g.get(i).copied()).collect();
+                    if vals.is_empty() {
+                        continue;
+                    }
+                    vals.sort_by(f64::total_cmp);
+                    let k = ((q * vals.len() as f64).ceil() as usize).clamp(1, vals.len()) - 1;
+                    let shift = (vals[k] - e.g[i]).max(0.0);
+                    settings.shift[i] =
+                        settings.shift[i].max(shift) * if round > 1 { 1.5 } else { 1.0 };
+                }
             }
             (
                 Finalist {
@@ -430,14 +478,17 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
             ),
         )
     } else {
-        let closest = finalists
+        let all: Vec<&Evaluation> = finalists
             .iter()
             .map(|f| &f.evaluation)
             .chain(records.iter().map(|r| &r.evaluation))
             .filter(|e| e.failure.is_none())
+            .collect();
+        let closest = all
+            .iter()
             .min_by(|a, b| a.total_violation().total_cmp(&b.total_violation()));
         return Err(match closest {
-            Some(e) => explain_violation(problem, e),
+            Some(e) => explain_violation(problem, e, &all),
             None => DesignError::Infeasible {
                 constraint: "model".into(),
                 message: "the forward model could not solve any candidate".into(),

@@ -7,8 +7,9 @@
 //! s.t.     c̃_i + ∇c_iᵀ d ≤ s_i,  s_i ≥ 0,   |d_j| ≤ Δ,   0 ≤ z_j + d_j ≤ 1
 //! ```
 //!
-//! with clarabel; `c̃_i = c_i + k σ_i + margin` backs every constraint off by k standard
-//! deviations σ_i of its linearised tolerance stack-up (robust design), B is a damped
+//! with clarabel; `c̃_i = c_i + max(k σ_i, shift_i) + margin` backs every constraint off
+//! by k standard deviations σ_i of its linearised tolerance stack-up, or by an empirical
+//! shift from a Monte Carlo analysis when larger (robust design), B is a damped
 //! BFGS approximation of the Hessian of the Lagrangian, and the step is accepted on the
 //! ℓ1 merit `f + ρ Σ max(0, c̃_i)` by the ratio of actual to predicted reduction.
 //!
@@ -48,6 +49,9 @@ pub struct SqpSettings {
     pub tolerance_z: Vec<f64>,
     /// Constant margin added to every normalised constraint. Default 1e-4.
     pub margin: f64,
+    /// Empirical back-off of every constraint (normalised), e.g. from a Monte Carlo
+    /// yield analysis: the constraint is `c + max(k σ, shift) + margin ≤ 0`. Default 0.
+    pub shift: Vec<f64>,
     /// Weights of the three objectives (force, length, strain).
     pub weights: [f64; 3],
 }
@@ -64,6 +68,7 @@ impl SqpSettings {
             backoff: 0.0,
             tolerance_z: vec![0.0; dim],
             margin: 1e-4,
+            shift: Vec::new(),
             weights,
         }
     }
@@ -309,13 +314,17 @@ pub(crate) fn refine(
     let mut lin = linearise(evaluator, layout, &z, &e, s, counter);
     let mut lambda = vec![0.0; e.g.len()];
     let mut status = SqpStatus::MaxIterations;
+    let backed = |i: usize, g: f64, sigma: &[f64]| {
+        let shift = s.shift.get(i).copied().unwrap_or(0.0);
+        g + (s.backoff * sigma[i]).max(shift) + s.margin
+    };
     let merit_of = |ev: &Evaluation, sigma: &[f64], rho: f64| {
         weighted(ev, &s.weights)
             + rho
                 * ev.g
                     .iter()
-                    .zip(sigma)
-                    .map(|(g, sg)| (g + s.backoff * sg + s.margin).max(0.0))
+                    .enumerate()
+                    .map(|(i, &g)| backed(i, g, sigma).max(0.0))
                     .sum::<f64>()
     };
     let mut sigma = stack_up(&lin, &s.tolerance_z);

@@ -38,6 +38,8 @@ struct Here {
     rate: f64,
     /// Contact moment λ_j of every notch (0 for open ones) \[N·mm\].
     lam: Vec<f64>,
+    /// dλ_j/ds along the outgoing tangent (0 for open notches).
+    lam_rate: Vec<f64>,
 }
 
 impl Continuation<'_, '_> {
@@ -49,6 +51,15 @@ impl Continuation<'_, '_> {
                 .map(|j| {
                     if self.closed >> j & 1 == 1 {
                         self.contact(j)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            lam_rate: (0..self.n)
+                .map(|j| {
+                    if self.closed >> j & 1 == 1 {
+                        self.contact_rate(j, t)
                     } else {
                         0.0
                     }
@@ -226,22 +237,50 @@ impl Continuation<'_, '_> {
                 tb: &t_new,
                 h,
             };
+            let mut event_error: Option<crate::error::ModelError> = None;
             for &j in &self.open.clone() {
                 let ea = y[1 + j] - theta_max[j];
                 let eb = y_new[1 + j] - theta_max[j];
                 if ea < 0.0 && eb > 0.0 {
-                    let sig = self.locate_contact(step, j, ea, eb, &mut y_ev)?;
-                    offer(sig, PointKind::Closure(j), true, &y_ev, &mut y_best);
+                    match self.locate_contact(step, j, ea, eb, &mut y_ev) {
+                        Ok(sig) => offer(sig, PointKind::Closure(j), true, &y_ev, &mut y_best),
+                        Err(e) => {
+                            event_error = Some(e);
+                            break;
+                        }
+                    }
                 }
+            }
+            // A contact moment that starts at zero rising (a notch that has just closed)
+            // and ends the step negative has risen and fallen inside it: the reopening is
+            // interior, and its bracket [0, h] would return the start. A shorter step.
+            if lam_new
+                .iter()
+                .any(|&(j, lb, _)| here.lam[j] <= noise && here.lam_rate[j] > 0.0 && lb < 0.0)
+                && h > 4.0 * s.step_min
+            {
+                h *= 0.5;
+                continue;
             }
             if !lam_new.is_empty() {
                 for &(j, lb, rate_b) in &lam_new {
                     let la = here.lam[j];
                     // A notch reopens when its contact moment falls through zero; a value
                     // within the corrector's noise of zero that is still rising is not one.
-                    if la > noise && lb < 0.0 && (lb < -noise || rate_b < 0.0) {
-                        let sig = self.locate_contact(step, j, la, lb, &mut y_ev)?;
-                        offer(sig, PointKind::Reopen(j), true, &y_ev, &mut y_best);
+                    // A clearly negative end is a reopening even from a start within the
+                    // noise; a start above the noise needs the moment to be falling.
+                    if event_error.is_none()
+                        && la >= 0.0
+                        && lb < 0.0
+                        && (lb < -noise || (la > noise && rate_b < 0.0))
+                    {
+                        match self.locate_contact(step, j, la, lb, &mut y_ev) {
+                            Ok(sig) => offer(sig, PointKind::Reopen(j), true, &y_ev, &mut y_best),
+                            Err(e) => {
+                                event_error = Some(e);
+                                break;
+                            }
+                        }
                     }
                 }
             }
@@ -251,8 +290,20 @@ impl Continuation<'_, '_> {
                 } else {
                     PointKind::FoldMin
                 };
-                let sig = self.locate_fold(step, rate_a, next.rate, &mut y_ev)?;
-                offer(sig, kind, false, &y_ev, &mut y_best);
+                if event_error.is_none() {
+                    match self.locate_fold(step, rate_a, next.rate, &mut y_ev) {
+                        Ok(sig) => offer(sig, kind, false, &y_ev, &mut y_best),
+                        Err(e) => event_error = Some(e),
+                    }
+                }
+            }
+            // An event the step brackets but cannot locate: a shorter step.
+            if let Some(e) = event_error {
+                h *= 0.5;
+                if h < s.step_min {
+                    return Err(e);
+                }
+                continue;
             }
             after_fold = None;
             zero_events = 0;

@@ -149,7 +149,7 @@ mod tests {
     /// design-search candidate (the force of the first fold was reported).
     #[test]
     fn a_snap_that_lands_short_of_the_target_does_not_reach_it() {
-        let text = include_str!("../../tests/data/snap-lands-short.toml");
+        let text = include_str!("../../tests/regressions/snap-lands-short.toml");
         let inst = crate::Instrument::from_toml_str(
             text,
             "snap-lands-short.toml",
