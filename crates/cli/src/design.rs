@@ -451,6 +451,7 @@ struct Summary<'a> {
     candidates_evaluated: u64,
     run_time_s: f64,
     candidates_per_second: f64,
+    stages: &'a [sidenotch_optimizer::StageTiming],
 }
 
 #[derive(Serialize)]
@@ -658,6 +659,7 @@ fn summary_json(
         candidates_evaluated: outcome.evaluations,
         run_time_s: outcome.seconds,
         candidates_per_second: outcome.evaluations as f64 / outcome.seconds.max(1e-9),
+        stages: &outcome.stages,
     };
     serde_json::to_string_pretty(&summary).expect("the summary serializes")
 }
@@ -1095,12 +1097,26 @@ fn print_report(
         );
     }
     println!("closing order under loading: {:?}", v.closing_order);
+    let stages: Vec<String> = outcome
+        .stages
+        .iter()
+        .map(|st| {
+            format!(
+                "{} {} in {:.1} s ({:.0}/s)",
+                st.stage,
+                st.evaluations,
+                st.seconds,
+                st.evaluations as f64 / st.seconds.max(1e-9)
+            )
+        })
+        .collect();
     println!(
-        "search: {} candidates in {:.1} s ({:.0}/s on {} threads); {}",
+        "search: {} candidates in {:.1} s ({:.0}/s on {} threads: {}); {}",
         outcome.evaluations,
         outcome.seconds,
         outcome.evaluations as f64 / outcome.seconds.max(1e-9),
         outcome.threads,
+        stages.join(", "),
         outcome.choice
     );
     let names: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();

@@ -1,50 +1,58 @@
-//! Evaluate a sample's notch pattern as a design and time random candidates:
+//! Time the evaluation of exploration candidates, per notch count, on one thread:
 //! `cargo run --release -p sidenotch-optimizer --example eval`.
 
 use std::time::Instant;
 
-use sidenotch_optimizer::{DepthRange, DesignProblem, Evaluator, Layout};
+use sidenotch_model::{PathSettings, Solver};
+use sidenotch_optimizer::explore::points;
+use sidenotch_optimizer::{
+    BaseMaterial, DepthRange, DesignProblem, Evaluator, Layout, base_instrument,
+};
 
 fn main() {
-    let base = sidenotch_model::samples::instrument("sample-2").unwrap();
-    let x = Layout::x_of(&base.notches);
-    let mut problem = DesignProblem::new(std::f64::consts::PI, 12.0, base);
-    problem.base.effects.retain(|e| e.name() != "friction");
+    let base =
+        base_instrument(2.3, 2.0, &BaseMaterial::Preset("niti-annealed".into()), 0.2).unwrap();
+    let problem = DesignProblem::new(std::f64::consts::PI, 12.0, base);
     let depth = DepthRange::of(&problem).unwrap();
-    println!("depth range {depth:?}");
-    let layout = Layout::new(&problem, 6, depth);
-    let ev = Evaluator::new(&problem);
-    let e = ev.evaluate(&layout, &x);
-    println!("{:#?}", e.responses);
-    println!("g = {:?}", e.g);
-    // Random candidates of the box.
-    let mut z = vec![0.0; layout.dim()];
-    let mut seed = 12345u64;
-    let count = 4000;
-    let t = Instant::now();
-    let mut feasible = 0;
-    let mut failed = 0;
-    for _ in 0..count {
-        for v in z.iter_mut() {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            *v = (seed >> 11) as f64 / (1u64 << 53) as f64;
+    let tol: f64 = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1e-11);
+    let ev = Evaluator::new(&problem)
+        .for_exploration()
+        .with_path_settings(PathSettings {
+            tol_moment_nmm: tol,
+            ..Default::default()
+        });
+    for n in [4, 6, 8, 10] {
+        let layout = Layout::new(&problem, n, depth);
+        let pts = points(&layout, n, 1000, 1);
+        let xs: Vec<Vec<f64>> = pts.iter().map(|(z, _)| layout.to_x(z)).collect();
+        let t = Instant::now();
+        let mut feasible = 0;
+        for x in &xs {
+            if ev.evaluate(&layout, x).feasible() {
+                feasible += 1;
+            }
         }
-        let e = ev.evaluate(&layout, &layout.to_x(&z));
-        if e.feasible() {
-            feasible += 1;
+        let full = t.elapsed().as_secs_f64() / xs.len() as f64 * 1e6;
+        // The trace alone, with the evaluator's settings.
+        let settings = ev.path_settings();
+        let t = Instant::now();
+        let mut evals = 0;
+        for x in &xs {
+            let model = ev.instrument(&layout, x).model().unwrap();
+            let mut s = Solver::with_settings(&model, settings);
+            if let Ok(p) = s.loading_path() {
+                evals += p.evaluations();
+            }
         }
-        if e.failure.is_some() {
-            failed += 1;
-        }
+        let trace = t.elapsed().as_secs_f64() / xs.len() as f64 * 1e6;
+        let _ = PathSettings::default();
+        println!(
+            "n = {n:2}: evaluation {full:6.1} µs, of which the trace {trace:6.1} µs ({:.0} chain evaluations); {feasible} of {} feasible",
+            evals as f64 / xs.len() as f64,
+            xs.len()
+        );
     }
-    let dt = t.elapsed().as_secs_f64();
-    println!(
-        "{count} random 6-notch candidates: {:.1} µs each, {feasible} feasible, {failed} failed",
-        dt / count as f64 * 1e6
-    );
 }
-
-#[allow(dead_code)]
-fn breakdown() {}

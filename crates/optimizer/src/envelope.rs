@@ -121,13 +121,17 @@ fn refine(
 }
 
 /// The envelope of `model` from rest to tension `end_force_n` on the probe's loading
-/// path, `end_theta` being the state at that force.
+/// path, `end_theta` being the state at that force. The largest sample is refined when
+/// its measure lies in `refine_window` \[mm\] (`(0, ∞)`: always); outside, the value is
+/// the largest over the stored points, a lower bound (the exploration uses it away from
+/// the lumen diameter, where it only ranks candidates).
 pub fn envelope(
     model: &Model,
     probe: &mut LoadingProbe<'_, '_>,
     end_force_n: f64,
     end_theta: &[f64],
     criterion: EnvelopeCriterion,
+    refine_window: (f64, f64),
 ) -> Envelope {
     let path = probe.path();
     let last = match path.first_crossing(end_force_n) {
@@ -154,6 +158,18 @@ pub fn envelope(
     }
     // Refine on either side of the best sample.
     let mut searches: Vec<(Along, f64, f64)> = Vec::with_capacity(2);
+    if best.0 < refine_window.0 || best.0 > refine_window.1 {
+        let (extent, o23) = match criterion {
+            EnvelopeCriterion::Outline => (best.0, worst_other),
+            EnvelopeCriterion::Paper => (worst_other, best.0),
+        };
+        return Envelope {
+            extent_mm: extent,
+            o23_mm: o23,
+            worst_force_n: best.2,
+            range: union,
+        };
+    }
     let last_is_segment = last + 1 < path.len();
     let partial = |s: &mut Vec<(Along, f64, f64)>| {
         // From the last stored point to the end state, by force where force control

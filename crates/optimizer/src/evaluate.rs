@@ -112,7 +112,11 @@ pub fn constraint_names(problem: &DesignProblem, n: usize) -> Vec<String> {
 pub struct Evaluator<'p> {
     problem: &'p DesignProblem,
     settings: PathSettings,
+    refine_window_mm: (f64, f64),
 }
+
+/// Share of the lumen above which the exploration refines the envelope.
+pub const EXPLORE_REFINE_SHARE: f64 = 0.85;
 
 impl<'p> Evaluator<'p> {
     /// An evaluator of `problem`.
@@ -127,7 +131,22 @@ impl<'p> Evaluator<'p> {
             },
             ..PathSettings::default()
         };
-        Evaluator { problem, settings }
+        Evaluator {
+            problem,
+            settings,
+            refine_window_mm: (0.0, f64::INFINITY),
+        }
+    }
+
+    /// The evaluator for the global exploration: the envelope is refined only for
+    /// candidates whose sampled envelope lies between [`EXPLORE_REFINE_SHARE`] of the
+    /// lumen and the lumen (elsewhere the largest stored point, a lower bound, ranks the
+    /// candidate: well inside, or already outside; every candidate the refinement starts
+    /// from is evaluated again in full).
+    pub fn for_exploration(mut self) -> Self {
+        let d = self.problem.lumen_mm;
+        self.refine_window_mm = (EXPLORE_REFINE_SHARE * d, d);
+        self
     }
 
     /// The evaluator with other continuation settings (the ceilings are kept).
@@ -225,7 +244,14 @@ impl<'p> Evaluator<'p> {
             None => (None, false, p.max_force_n.min(path.max_tension())),
         };
         let end_theta = probe.theta_at(end_force)?;
-        let env = envelope(model, &mut probe, end_force, &end_theta, p.envelope);
+        let env = envelope(
+            model,
+            &mut probe,
+            end_force,
+            &end_theta,
+            p.envelope,
+            self.refine_window_mm,
+        );
         let path = probe.path();
         let theta_end: f64 = path.total_angle(path.len() - 1);
         let force_merit_n = match force_n {

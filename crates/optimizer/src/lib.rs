@@ -40,6 +40,6 @@ pub use problem::{
     SearchSettings, base_instrument,
 };
 pub use robust::YieldEstimate;
-pub use search::{DesignOutcome, Finalist, Record, design};
+pub use search::{DesignOutcome, Finalist, Record, StageTiming, design};
 pub use sweep::{Axis, SweepParam, SweepPoint, sweep};
 pub use verify::{ConstraintReport, Verification, verify};

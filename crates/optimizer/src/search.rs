@@ -75,6 +75,19 @@ pub struct DesignOutcome {
     pub threads: usize,
     /// Why the chosen design was chosen, in words.
     pub choice: String,
+    /// Wall time and evaluations of every stage \[s\].
+    pub stages: Vec<StageTiming>,
+}
+
+/// Wall time and evaluations of one stage of the search.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StageTiming {
+    /// Stage name (`explore`, `refine`).
+    pub stage: String,
+    /// Wall time \[s\].
+    pub seconds: f64,
+    /// Forward-model evaluations.
+    pub evaluations: u64,
 }
 
 impl DesignOutcome {
@@ -276,10 +289,28 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
     let s = &problem.search;
     let w = weights_of(problem.objective);
 
+    let mut stages = Vec::new();
+    let mut mark = (Instant::now(), 0u64);
+    let mut lap = |name: &str, counter: &Counter<'_>| {
+        let now = (Instant::now(), counter.total());
+        stages.push(StageTiming {
+            stage: name.into(),
+            seconds: (now.0 - mark.0).as_secs_f64(),
+            evaluations: now.1 - mark.1,
+        });
+        mark = now;
+    };
     // 1. Global exploration.
     observer.stage("explore", (layouts.len() * s.samples_per_count) as u64);
-    let samples: Vec<Sample> = explore(&evaluator, &layouts, s.samples_per_count, s.seed, &counter);
+    let samples: Vec<Sample> = explore(
+        &evaluator.clone().for_exploration(),
+        &layouts,
+        s.samples_per_count,
+        s.seed,
+        &counter,
+    );
     observer.finish_stage();
+    lap("explore", &counter);
 
     // 2. Finalists: the best sample of every notch count, best first.
     let mut best_of: Vec<Option<usize>> = vec![None; layouts.len()];
@@ -320,7 +351,9 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
             settings.backoff = if robust { rob.backoff } else { 0.0 };
             let mut records = Vec::new();
             let mut z = smp.z.clone();
-            let mut e = smp.evaluation.clone();
+            // Again in full (the exploration may have left the envelope unrefined).
+            let mut e = evaluator.evaluate(layout, &smp.evaluation.x);
+            counter.add(1);
             let mut history = Vec::new();
             let mut status;
             let mut yield_estimate = None;
@@ -410,6 +443,7 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
         })
         .collect();
     observer.finish_stage();
+    lap("refine", &counter);
 
     let mut records: Vec<Record> = samples
         .iter()
@@ -526,5 +560,6 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
         seconds: t0.elapsed().as_secs_f64(),
         threads: rayon::current_num_threads(),
         choice,
+        stages,
     })
 }
