@@ -94,6 +94,26 @@ fn check_design(dir: &Path, req: &Requirement) -> (f64, Vec<usize>) {
     (f_req, order)
 }
 
+/// A smaller search budget for the tests that check other requests than the default.
+const QUICK: &[&str] = &[
+    "--samples",
+    "1024",
+    "--finalists",
+    "2",
+    "--yield-samples",
+    "50",
+];
+
+/// Run `sidenotch-design ARGS BUDGET --out OUT` in `cwd`, asserting success.
+fn design_into(cwd: &Path, out: &Path, args: &[&str], budget: &[&str]) -> std::process::Output {
+    let mut all: Vec<&str> = args.to_vec();
+    all.extend_from_slice(budget);
+    all.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    let o = sidenotch_design(cwd, &all);
+    assert_eq!(o.status.code(), Some(0), "{all:?}: {}", stderr(&o));
+    o
+}
+
 fn summary(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
 }
@@ -193,29 +213,12 @@ fn designs_for_other_targets_and_lumens_meet_every_constraint() {
     for (target, lumen) in [(90.0, 6.0), (120.0, 9.0), (180.0, 9.0)] {
         let tmp = tempfile::tempdir().unwrap();
         let out = tmp.path().join("d");
-        let o = sidenotch_design(
+        let (t, l) = (format!("{target}deg"), format!("{lumen}mm"));
+        design_into(
             tmp.path(),
-            &[
-                "--target",
-                &format!("{target}deg"),
-                "--lumen",
-                &format!("{lumen}mm"),
-                "--samples",
-                "1024",
-                "--finalists",
-                "2",
-                "--yield-samples",
-                "50",
-                "--no-plot",
-                "--out",
-                out.to_str().unwrap(),
-            ],
-        );
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{target}° in {lumen} mm: {}",
-            stderr(&o)
+            &out,
+            &["--target", &t, "--lumen", &l, "--no-plot"],
+            QUICK,
         );
         let req = Requirement {
             target_deg: target,
@@ -230,26 +233,19 @@ fn designs_for_other_targets_and_lumens_meet_every_constraint() {
 fn a_tip_first_design_closes_its_notches_in_order_from_the_tip() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("d");
-    let o = sidenotch_design(
+    let o = design_into(
         tmp.path(),
+        &out,
         &[
             "--target",
             "180deg",
             "--lumen",
             "12mm",
             "--tip-first",
-            "--samples",
-            "1024",
-            "--finalists",
-            "2",
-            "--yield-samples",
-            "50",
             "--no-plot",
-            "--out",
-            out.to_str().unwrap(),
         ],
+        QUICK,
     );
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let (_, order) = check_design(&out, &DEFAULTS);
     let n = Instrument::load(&out.join("design.toml"))
         .unwrap()

@@ -103,8 +103,9 @@ pub struct SqpStep {
     pub violation: f64,
     /// Trust-region radius used.
     pub trust: f64,
-    /// Ratio of actual to predicted merit reduction of the trial step.
-    pub ratio: f64,
+    /// Ratio of actual to predicted merit reduction of the trial step (none when the QP
+    /// predicts no decrease and no trial is made).
+    pub ratio: Option<f64>,
     /// Step accepted.
     pub accepted: bool,
 }
@@ -355,16 +356,17 @@ pub(crate) fn refine(
         let model = weighted(&e, &s.weights) + lin_f + quad + rho * lin_c;
         let pred = phi0 - model;
         let step = d.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let step_record = |ratio: Option<f64>, accepted: bool| SqpStep {
+            iteration: it,
+            merit: phi0,
+            objective: weighted(&e, &s.weights),
+            violation: c.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+            trust,
+            ratio,
+            accepted,
+        };
         if pred <= 1e-10 * phi0.abs().max(1.0) || step < 1e-9 {
-            history.push(SqpStep {
-                iteration: it,
-                merit: phi0,
-                objective: weighted(&e, &s.weights),
-                violation: c.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-                trust,
-                ratio: f64::NAN,
-                accepted: false,
-            });
+            history.push(step_record(None, false));
             // The linearised constraints need slack: raise the penalty once and retry.
             if lin_c > 1e-9 && rho < 1e4 {
                 rho *= 10.0;
@@ -387,15 +389,7 @@ pub(crate) fn refine(
         };
         let ratio = (phi0 - phi1) / pred;
         let accepted = ratio > 0.1;
-        history.push(SqpStep {
-            iteration: it,
-            merit: phi0,
-            objective: weighted(&e, &s.weights),
-            violation: c.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
-            trust,
-            ratio,
-            accepted,
-        });
+        history.push(step_record(Some(ratio), accepted));
         trials.push((zt.clone(), et.clone()));
         if ratio > 0.75 && step >= 0.99 * trust {
             trust = (2.0 * trust).min(0.5);

@@ -51,13 +51,7 @@ impl Continuation<'_, '_> {
         let dim = self.n + 1;
         let [ya, yb, y, natural] = bufs;
         let seg = path.segs[k];
-        self.set_closed(seg.closed);
-        let ta = &path.tan_a[k * dim..(k + 1) * dim];
-        let tb = &path.tan_b[k * dim..(k + 1) * dim];
-        ya[0] = path.points[k].f_app1 / self.f_scale;
-        ya[1..].copy_from_slice(path.theta(k));
-        yb[0] = path.points[k + 1].f_app1 / self.f_scale;
-        yb[1..].copy_from_slice(path.theta(k + 1));
+        let (ta, tb) = self.segment_ends(path, k, ya, yb);
         let (fa, fb) = (path.points[k].f_t, path.points[k + 1].f_t);
         let h = seg.h;
         // Guess by cubic Hermite interpolation at σ from linear inverse interpolation.
@@ -158,13 +152,7 @@ impl Continuation<'_, '_> {
         let dim = self.n + 1;
         let [ya, yb, y, sum] = bufs;
         let seg = path.segs[k];
-        self.set_closed(seg.closed);
-        let ta = &path.tan_a[k * dim..(k + 1) * dim];
-        let tb = &path.tan_b[k * dim..(k + 1) * dim];
-        ya[0] = path.points[k].f_app1 / self.f_scale;
-        ya[1..].copy_from_slice(path.theta(k));
-        yb[0] = path.points[k + 1].f_app1 / self.f_scale;
-        yb[1..].copy_from_slice(path.theta(k + 1));
+        let (ta, tb) = self.segment_ends(path, k, ya, yb);
         let (pa, pb): (f64, f64) = (ya[1..].iter().sum(), yb[1..].iter().sum());
         let h = seg.h;
         // Σ θ_j = target is the arclength constraint with t = (0, 1, …, 1), y0 = 0.
@@ -237,18 +225,11 @@ impl Continuation<'_, '_> {
     /// parameter: the Hermite guess corrected onto the curve with the segment's
     /// arclength constraint (for searches along the path, e.g. the largest lateral reach).
     pub fn point_on_segment(&mut self, path: &Path, k: usize, w: f64) -> Result<PathState> {
-        let dim = self.n + 1;
         let mut bufs = std::mem::take(&mut self.query);
         let r = (|| {
             let [ya, yb, y, _] = &mut bufs;
             let seg = path.segs[k];
-            self.set_closed(seg.closed);
-            let ta = &path.tan_a[k * dim..(k + 1) * dim];
-            let tb = &path.tan_b[k * dim..(k + 1) * dim];
-            ya[0] = path.points[k].f_app1 / self.f_scale;
-            ya[1..].copy_from_slice(path.theta(k));
-            yb[0] = path.points[k + 1].f_app1 / self.f_scale;
-            yb[1..].copy_from_slice(path.theta(k + 1));
+            let (ta, tb) = self.segment_ends(path, k, ya, yb);
             let h = seg.h;
             let w = w.clamp(0.0, 1.0);
             hermite(ya, ta, yb, tb, h, w, y);
@@ -275,6 +256,29 @@ impl Continuation<'_, '_> {
     pub fn tension_of(&mut self, s: &PathState) -> f64 {
         self.chain.eval(s.f_app1_n, &s.theta, &mut self.ev);
         self.ev.tension()
+    }
+}
+
+impl Continuation<'_, '_> {
+    /// Set up segment k of `path`: its closed set as the system, its end points into `ya`,
+    /// `yb` (scaled), and its end tangents.
+    fn segment_ends<'p>(
+        &mut self,
+        path: &'p Path,
+        k: usize,
+        ya: &mut [f64],
+        yb: &mut [f64],
+    ) -> (&'p [f64], &'p [f64]) {
+        let dim = self.n + 1;
+        self.set_closed(path.segs[k].closed);
+        ya[0] = path.points[k].f_app1 / self.f_scale;
+        ya[1..].copy_from_slice(path.theta(k));
+        yb[0] = path.points[k + 1].f_app1 / self.f_scale;
+        yb[1..].copy_from_slice(path.theta(k + 1));
+        (
+            &path.tan_a[k * dim..(k + 1) * dim],
+            &path.tan_b[k * dim..(k + 1) * dim],
+        )
     }
 }
 
