@@ -206,6 +206,28 @@ fn the_default_design_meets_every_constraint_when_re_simulated() {
         ],
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // The cut files of the design: the program, read back, cuts design.toml's notches.
+    let cut = &s["cut_files"];
+    assert!(cut["max_deviation_mm"].as_f64().unwrap() < 1e-3, "{cut}");
+    let inst = sidenotch_model::Instrument::load(&out.join("design.toml")).unwrap();
+    let settings = sidenotch_export::CutSettings::default();
+    let profile = sidenotch_export::Profile::new(&inst, &settings).unwrap();
+    let nc = std::fs::read_to_string(out.join("cut").join("design-180deg-12mm.nc")).unwrap();
+    let run = sidenotch_export::Machine::new().run(&nc).unwrap();
+    let ins = sidenotch_export::inspect::inspect(&profile, &run);
+    assert!(
+        ins.deviation(&profile).within(1e-3),
+        "{:?}",
+        ins.deviation(&profile)
+    );
+    assert!(ins.worst_intrusion.depth_mm <= 1e-3);
+    for ext in ["dxf", "svg"] {
+        assert!(
+            out.join("cut")
+                .join(format!("design-180deg-12mm.{ext}"))
+                .is_file()
+        );
+    }
 }
 
 #[test]

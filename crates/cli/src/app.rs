@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
-use crate::{compare, diagnose, error, fit, info, simulate, sweep, synth};
+use crate::{compare, diagnose, error, export, fit, info, simulate, sweep, synth};
 
 /// Model superelastic (NiTi) side-notched tube instruments: bending under wire tension,
 /// loading and unloading, with friction, contact and hysteresis.
@@ -27,6 +27,8 @@ enum Command {
     Synth(synth::SynthArgs),
     /// Vary parameters over a grid: closing order, force to a target angle, bending radius, peak strain.
     Sweep(sweep::SweepArgs),
+    /// Wire-EDM cut files: DXF, ISO G-code, SVG drawing and cut sheet, each program read back and inspected.
+    Export(export::ExportArgs),
     /// Show the derived geometry of an instrument: sections, closure angles and strains.
     Info(info::InfoArgs),
 }
@@ -45,6 +47,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Synth(a) => synth::run(a),
         Command::Info(a) => info::run(a),
         Command::Sweep(a) => sweep::run(a),
+        Command::Export(a) => export::run(a),
     }
 }
 

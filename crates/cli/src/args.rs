@@ -127,7 +127,8 @@ pub fn output_dir(out: Option<&Path>, command: &str, name: &str) -> PathBuf {
     }
 }
 
-fn sanitize(name: &str) -> String {
+/// A name safe as a file name: letters, digits, `-`, `_`, `.`; anything else becomes `_`.
+pub fn sanitize(name: &str) -> String {
     name.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' {

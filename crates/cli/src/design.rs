@@ -452,6 +452,8 @@ struct Summary<'a> {
     run_time_s: f64,
     candidates_per_second: f64,
     stages: &'a [sidenotch_optimizer::StageTiming],
+    /// The wire-EDM files written into `cut/` (or why they could not be).
+    cut_files: &'a serde_json::Value,
 }
 
 #[derive(Serialize)]
@@ -496,7 +498,29 @@ pub fn run() -> Result<()> {
     let verification = verify(&problem, &written, 400)?;
     let model = written.model()?;
     let mut files = vec![toml_path.clone()];
-    let summary = summary_json(&problem, &a, &outcome, &written, &verification, &name);
+    // The cut files, with the wire and spark gap the design was made for.
+    let cut_settings = sidenotch_export::CutSettings {
+        wire_diameter_mm: problem.manufacturing.wire_diameter_mm,
+        spark_gap_mm: problem.manufacturing.spark_gap_mm,
+        ..sidenotch_export::CutSettings::default()
+    };
+    let cut = match crate::export::write_cut_files(
+        &written,
+        &cut_settings,
+        &sidenotch_export::Dialect::default(),
+        &sidenotch_export::Format::ALL,
+        &dir.join("cut"),
+    ) {
+        Ok(s) => {
+            files.extend(s.files.iter().map(PathBuf::from));
+            serde_json::to_value(&s)?
+        }
+        Err(e) => {
+            eprintln!("sidenotch-design: cut files not written: {e:#}");
+            serde_json::json!({ "error": format!("{e:#}") })
+        }
+    };
+    let summary = summary_json(&problem, &a, &outcome, &written, &verification, &name, &cut);
     let summary_path = dir.join("summary.json");
     std::fs::write(&summary_path, &summary)
         .with_context(|| format!("{}: cannot write", summary_path.display()))?;
@@ -554,6 +578,7 @@ fn summary_json(
     inst: &Instrument,
     v: &Verification,
     name: &str,
+    cut: &serde_json::Value,
 ) -> String {
     let chosen = outcome.design();
     let r = chosen.evaluation.responses.as_ref();
@@ -660,6 +685,7 @@ fn summary_json(
         run_time_s: outcome.seconds,
         candidates_per_second: outcome.evaluations as f64 / outcome.seconds.max(1e-9),
         stages: &outcome.stages,
+        cut_files: cut,
     };
     serde_json::to_string_pretty(&summary).expect("the summary serializes")
 }

@@ -34,6 +34,9 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
         if let Some(m) = cause.downcast_ref::<sidenotch_optimizer::DesignError>() {
             return if m.is_input_error() { 2 } else { 1 };
         }
+        if let Some(m) = cause.downcast_ref::<sidenotch_export::ExportError>() {
+            return if m.is_input_error() { 2 } else { 1 };
+        }
     }
     1
 }

@@ -10,6 +10,7 @@ pub mod config_out;
 pub mod design;
 pub mod diagnose;
 pub mod error;
+pub mod export;
 pub mod figures;
 pub mod fit;
 pub mod info;
