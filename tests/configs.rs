@@ -33,7 +33,7 @@ fn every_shipped_config_solves_loading_and_unloading() {
                 "--json",
                 "--no-plot",
                 "--out",
-                tmp.path().to_str().unwrap(),
+                tmp.path().join(f.file_stem().unwrap()).to_str().unwrap(),
             ],
         );
         assert_eq!(o.status.code(), Some(0), "{}: {}", f.display(), stderr(&o));

@@ -435,6 +435,8 @@ fn greedy_adds_two_hidden_effects_and_writes_a_config_that_runs() {
             "data.csv",
             "--json",
             "--no-plot",
+            "--out",
+            "again",
         ],
     );
     assert!((again["position_rmse_mm"].as_f64().unwrap() - fin).abs() < 1e-9);

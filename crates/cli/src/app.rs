@@ -11,6 +11,9 @@ use crate::{compare, diagnose, error, export, fit, info, simulate, sweep, synth}
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Overwrite files that exist (otherwise a command refuses to replace any file).
+    #[arg(long, global = true)]
+    force: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -39,6 +42,7 @@ pub fn run() -> anyhow::Result<()> {
         Ok(cli) => cli,
         Err(e) => return clap_exit(e),
     };
+    crate::files::set_force(cli.force);
     match cli.command {
         Command::Simulate(a) => simulate::run(a),
         Command::Compare(a) => compare::run(a),

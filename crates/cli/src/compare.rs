@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use sidenotch_measure::metrics::PhaseMetrics;
 use sidenotch_measure::{Comparison, Measurements, compare};
@@ -141,7 +141,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     let mut written = Vec::new();
     for (name, text) in [("residuals.csv", &pts), ("angles.csv", &ang)] {
         let p = dir.join(name);
-        std::fs::write(&p, text).with_context(|| format!("{}: cannot write", p.display()))?;
+        crate::files::write(&p, text)?;
         written.push(p);
     }
     let mut figs = Vec::new();

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use sidenotch_model::{Instrument, MaterialChoice};
 
 use crate::error::input;
@@ -38,5 +38,5 @@ pub fn write_config(inst: &Instrument, path: &Path) -> Result<()> {
         inst.source,
         inst.to_toml_string()
     );
-    std::fs::write(path, text).with_context(|| format!("{}: cannot write", path.display()))
+    crate::files::write(path, text)
 }

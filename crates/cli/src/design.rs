@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::{Parser, ValueEnum};
 use serde::Serialize;
 use sidenotch_model::{Instrument, Outline, Solver, lateral_range};
@@ -211,6 +211,9 @@ pub struct DesignArgs {
     /// Do not draw the plots.
     #[arg(long)]
     pub no_plot: bool,
+    /// Overwrite files of an earlier run in the output folder.
+    #[arg(long)]
+    pub force: bool,
 }
 
 const ANGLE_UNITS: &[(&str, f64)] = &[
@@ -471,6 +474,7 @@ pub fn run() -> Result<()> {
         Ok(a) => a,
         Err(e) => return crate::app::clap_exit(e),
     };
+    crate::files::set_force(a.force);
     let problem = a.problem()?;
     problem.validate()?;
     let name = format!(
@@ -482,6 +486,10 @@ pub fn run() -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&name));
+    // Refuse an earlier run's files before searching, not after.
+    for f in ["design.toml", "summary.json"] {
+        crate::files::check_new(&dir.join(f))?;
+    }
     let observer = BarObserver::default();
     let outcome = design(&problem, &observer)?;
     observer.clear();
@@ -522,8 +530,7 @@ pub fn run() -> Result<()> {
     };
     let summary = summary_json(&problem, &a, &outcome, &written, &verification, &name, &cut);
     let summary_path = dir.join("summary.json");
-    std::fs::write(&summary_path, &summary)
-        .with_context(|| format!("{}: cannot write", summary_path.display()))?;
+    crate::files::write(&summary_path, &summary)?;
     files.push(summary_path);
     let csv_path = dir.join("evaluations.csv");
     write_evaluations(&csv_path, &problem, &outcome)?;
@@ -692,8 +699,8 @@ fn summary_json(
 
 fn write_evaluations(path: &Path, problem: &DesignProblem, outcome: &DesignOutcome) -> Result<()> {
     let n_max = outcome.layouts.iter().map(|l| l.n).max().unwrap_or(0);
-    let mut w = csv::Writer::from_path(path)
-        .with_context(|| format!("{}: cannot write", path.display()))?;
+    crate::files::check_new(path)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = [
         "id",
         "origin",
@@ -763,14 +770,12 @@ fn write_evaluations(path: &Path, problem: &DesignProblem, outcome: &DesignOutco
         }
         w.write_record(&row)?;
     }
-    w.flush()
-        .with_context(|| format!("{}: cannot write", path.display()))?;
-    Ok(())
+    crate::files::write_csv(path, w)
 }
 
 fn write_pareto(path: &Path, outcome: &DesignOutcome, front: &[usize]) -> Result<()> {
-    let mut w = csv::Writer::from_path(path)
-        .with_context(|| format!("{}: cannot write", path.display()))?;
+    crate::files::check_new(path)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
         "evaluation_id",
         "n",
@@ -801,9 +806,7 @@ fn write_pareto(path: &Path, outcome: &DesignOutcome, front: &[usize]) -> Result
             dims.join(" "),
         ])?;
     }
-    w.flush()
-        .with_context(|| format!("{}: cannot write", path.display()))?;
-    Ok(())
+    crate::files::write_csv(path, w)
 }
 
 /// Forces from rest to the end force at which the figures draw the tube.
@@ -906,6 +909,7 @@ fn design_figure(
         problem.target_rad.to_degrees(),
         num(problem.lumen_mm)
     );
+    crate::files::check_figure(base)?;
     Ok(sidenotch_plot::shapes_with_guides_and_curve(
         base, &title, &shapes, &guides, &chart,
     )?)
@@ -966,6 +970,7 @@ fn envelope_figure(
         )],
         y_log: false,
     };
+    crate::files::check_figure(base)?;
     Ok(sidenotch_plot::chart(base, &chart)?)
 }
 
@@ -1032,6 +1037,7 @@ fn pareto_figures(dir: &Path, outcome: &DesignOutcome, front: &[usize]) -> Resul
             hlines: Vec::new(),
             y_log: false,
         };
+        crate::files::check_figure(&dir.join(name))?;
         files.extend(sidenotch_plot::chart(&dir.join(name), &chart)?);
     }
     Ok(files)

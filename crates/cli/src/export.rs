@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
 use sidenotch_export::{Compensation, CutSettings, Dialect, Format, Profile, export};
@@ -174,8 +174,7 @@ pub fn write_cut_files(
     let mut files = Vec::new();
     for f in &e.files {
         let path = dir.join(&f.name);
-        std::fs::write(&path, &f.bytes)
-            .with_context(|| format!("{}: cannot write", path.display()))?;
+        crate::files::write(&path, &f.bytes)?;
         files.push(path.display().to_string());
     }
     let d = &e.deviation;

@@ -128,6 +128,7 @@ pub fn simulate_figure(
         hlines: Vec::new(),
     };
     let title = format!("{}: shapes under wire tension", model.spec.name);
+    crate::files::check_figure(base)?;
     Ok(sidenotch_plot::shapes_and_curve(
         base, &title, &shapes, &chart,
     )?)
@@ -258,6 +259,7 @@ pub fn compare_figure(
         model.spec.name,
         file_name(&data.file)
     );
+    crate::files::check_figure(base)?;
     Ok(sidenotch_plot::shapes_and_curve(
         base, &title, &shapes, &chart,
     )?)
@@ -320,6 +322,7 @@ pub fn residual_map(base: &Path, data: &Measurements, c: &Comparison) -> Result<
     if maps.is_empty() {
         return Ok(Vec::new());
     }
+    crate::files::check_figure(base)?;
     Ok(sidenotch_plot::heatmaps(
         base,
         "Residual map: mean corner distance, model − measured",
@@ -363,6 +366,7 @@ pub fn ladder_figure(base: &Path, steps: &[(String, f64)], floor_mm: f64) -> Res
         y_log: true,
         hlines: Vec::new(),
     };
+    crate::files::check_figure(base)?;
     Ok(sidenotch_plot::chart(base, &chart)?)
 }
 

@@ -12,6 +12,7 @@ pub mod diagnose;
 pub mod error;
 pub mod export;
 pub mod figures;
+pub mod files;
 pub mod fit;
 pub mod info;
 pub mod output;

@@ -111,5 +111,5 @@ pub fn write(
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
     }
-    std::fs::write(path, h).with_context(|| format!("{}: cannot write", path.display()))
+    crate::files::write(path, h)
 }

@@ -90,8 +90,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let dir = output_dir(a.out.as_deref(), "simulate", &model.spec.name);
     create_dir(&dir)?;
     let table_path = dir.join(file);
-    std::fs::write(&table_path, &text)
-        .with_context(|| format!("{}: cannot write", table_path.display()))?;
+    crate::files::write(&table_path, &text)?;
     let mut written = vec![table_path];
     if !a.no_plot {
         written.extend(figures::simulate_figure(

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use sidenotch_optimizer::{Axis, SweepParam, SweepPoint, sweep};
 use sidenotch_plot::{Chart, Heatmap, Series, Style};
@@ -138,8 +138,8 @@ pub fn run(a: SweepArgs) -> Result<()> {
 }
 
 fn write_csv(path: &Path, axes: &[Axis], points: &[SweepPoint], n: usize) -> Result<()> {
-    let mut w = csv::Writer::from_path(path)
-        .with_context(|| format!("{}: cannot write", path.display()))?;
+    crate::files::check_new(path)?;
+    let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = axes.iter().map(|a| a.param.name()).collect();
     header.extend(
         [
@@ -197,9 +197,7 @@ fn write_csv(path: &Path, axes: &[Axis], points: &[SweepPoint], n: usize) -> Res
         }
         w.write_record(&row)?;
     }
-    w.flush()
-        .with_context(|| format!("{}: cannot write", path.display()))?;
-    Ok(())
+    crate::files::write_csv(path, w)
 }
 
 fn series(label: &str, color: usize, points: Vec<(f64, f64)>) -> Series {
@@ -229,6 +227,7 @@ fn line_chart(
         hlines: Vec::new(),
         y_log: false,
     };
+    crate::files::check_figure(&dir.join(name))?;
     Ok(sidenotch_plot::chart(&dir.join(name), &chart)?)
 }
 
@@ -314,6 +313,7 @@ fn figures(
             let rows: Vec<String> = ra.values.iter().map(|&v| num(v)).collect();
             let cols: Vec<String> = rb.values.iter().map(|&v| num(v)).collect();
             let title = format!("rows: {}, columns: {}", ra.param.name(), rb.param.name());
+            crate::files::check_figure(&dir.join("sweep-force"))?;
             files.extend(sidenotch_plot::heatmaps(
                 &dir.join("sweep-force"),
                 &title,
@@ -325,6 +325,7 @@ fn figures(
                     values: grid(&|p| p.force_to_target_n),
                 }],
             )?);
+            crate::files::check_figure(&dir.join("sweep-tip-first"))?;
             files.extend(sidenotch_plot::heatmaps(
                 &dir.join("sweep-tip-first"),
                 &title,

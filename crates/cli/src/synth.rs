@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use clap::Args;
 use sidenotch_measure::{SynthSettings, synth};
 
@@ -65,7 +65,7 @@ pub fn run(a: SynthArgs) -> Result<()> {
                     input(format!("{}: cannot create the folder: {e}", dir.display()))
                 })?;
             }
-            std::fs::write(p, &text).with_context(|| format!("{}: cannot write", p.display()))?;
+            crate::files::write(p, &text)?;
             let rows = text.lines().count() - 1;
             eprintln!(
                 "{}: {rows} rows ({} tensions × {} trials) from {} with noise {} mm / {}°, seed {}",

@@ -315,7 +315,7 @@ fn the_dxf_reads_back_as_the_same_geometry_on_the_layers_of_the_spec() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(5), ..ProptestConfig::default() })]
     #[test]
     fn random_cuttable_designs_export_and_inspect_clean(
         n in 1usize..9,

@@ -157,13 +157,34 @@ pub struct Measurements {
 
 const COLUMNS: [&str; 6] = ["phase", "trial", "force_N", "quantity", "notch", "value"];
 
+/// Most rows a measurement file may have (bench data sets have hundreds to thousands;
+/// beyond this a comparison would take minutes and gigabytes).
+pub const MAX_ROWS: usize = 200_000;
+
+/// Largest measurement file read \[bytes\] (checked before reading).
+pub const MAX_FILE_BYTES: u64 = 32 << 20;
+
 impl Measurements {
     /// Read a measurement CSV file.
     pub fn load(path: &Path) -> Result<Measurements> {
-        let text = std::fs::read_to_string(path).map_err(|cause| MeasureError::Io {
+        let io = |cause| MeasureError::Io {
             path: path.display().to_string(),
             cause,
-        })?;
+        };
+        let size = std::fs::metadata(path).map_err(io)?.len();
+        if size > MAX_FILE_BYTES {
+            return Err(MeasureError::Data {
+                file: path.display().to_string(),
+                line: 0,
+                column: None,
+                message: format!(
+                    "{} MB: a measurement file may be at most {} MB (about {MAX_ROWS} rows)",
+                    size >> 20,
+                    MAX_FILE_BYTES >> 20
+                ),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(io)?;
         Measurements::parse(&path.display().to_string(), &text)
     }
 
@@ -236,6 +257,15 @@ impl Measurements {
                 }
             })?;
             let line = record.position().map(|p| p.line()).unwrap_or(0);
+            if rows + ignored.iter().map(|i| i.rows).sum::<usize>() >= MAX_ROWS {
+                return Err(err(
+                    line,
+                    None,
+                    format!(
+                        "more than {MAX_ROWS} rows: a measurement file may have at most {MAX_ROWS}"
+                    ),
+                ));
+            }
             let cell = |k: usize| record.get(col[k]).unwrap_or("");
             let phase = match cell(0) {
                 "load" => Phase::Load,

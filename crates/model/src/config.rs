@@ -220,6 +220,10 @@ impl MaterialChoice {
     }
 }
 
+/// Largest config file read \[bytes\] (checked before reading; a config of the largest
+/// supported notch count is a few tens of kB).
+pub const MAX_CONFIG_BYTES: u64 = 4 << 20;
+
 /// A validated instrument config.
 #[derive(Debug, Clone)]
 pub struct Instrument {
@@ -286,10 +290,22 @@ fn toml_message(e: &toml::de::Error) -> String {
 impl Instrument {
     /// Read and validate a config file.
     pub fn load(path: &Path) -> Result<Instrument> {
-        let text = std::fs::read_to_string(path).map_err(|cause| ModelError::Io {
+        let io = |cause| ModelError::Io {
             path: path.to_path_buf(),
             cause,
-        })?;
+        };
+        let size = std::fs::metadata(path).map_err(io)?.len();
+        if size > MAX_CONFIG_BYTES {
+            return Err(ModelError::Config {
+                file: path.display().to_string(),
+                field: ".".into(),
+                message: format!(
+                    "{size} bytes: a config may be at most {} MB",
+                    MAX_CONFIG_BYTES >> 20
+                ),
+            });
+        }
+        let text = std::fs::read_to_string(path).map_err(io)?;
         let base = path.parent().unwrap_or(Path::new("."));
         let stem = path
             .file_stem()

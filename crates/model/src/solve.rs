@@ -500,6 +500,15 @@ fn no_solution_note(f: f64) -> String {
 }
 
 fn too_high(path: &Path, force: f64) -> ModelError {
+    if let Some(why) = path.stopped() {
+        return ModelError::NonConvergence {
+            context: format!(
+                "{force} N is beyond the traced equilibrium path, which stops at {:.6} N: {}",
+                path.max_tension(),
+                why.trim_start_matches("solver did not converge: ")
+            ),
+        };
+    }
     ModelError::request(
         "force",
         format!(

@@ -677,3 +677,28 @@ fn regression_reopening_inside_the_step_after_a_closure() {
     let at = solver.loading(0.17).unwrap();
     assert!(at.residuals.ok() && at.theta_deg() > 160.0);
 }
+
+#[test]
+fn regression_a_tracer_failure_far_above_the_asked_tensions_keeps_the_path_below() {
+    let m = regression("tracer-stops-early.toml");
+    let mut s = Solver::new(&m);
+    let path = s.loading_path().unwrap();
+    let why = path.stopped().expect("this path stops early").to_string();
+    let stop = path.max_tension();
+    assert!(why.contains("corrector"), "{why}");
+    assert!(stop > 1.0, "stops at {stop} N");
+    let states = s.loading_curve(&[1e-6, 2e-6, 0.5 * stop]).unwrap();
+    for st in &states {
+        assert!(st.residuals.ok());
+    }
+    let e = s.loading(2.0 * stop).unwrap_err();
+    assert!(matches!(
+        e,
+        sidenotch_model::ModelError::NonConvergence { .. }
+    ));
+    assert!(
+        e.to_string()
+            .contains("beyond the traced equilibrium path, which stops at"),
+        "{e}"
+    );
+}

@@ -144,8 +144,37 @@ pub struct Chart {
 }
 
 /// The files of a figure written under `base` (`base.svg`, `base.png`).
-fn outputs(base: &Path) -> (PathBuf, PathBuf) {
-    (base.with_extension("svg"), base.with_extension("png"))
+/// Write the SVG and the PNG of `base` atomically: `draw` renders into temporary files
+/// beside the final ones (same extensions, for the encoders), which are renamed over the
+/// final names only when both are complete; on failure they are removed. A reader never
+/// sees a partial figure.
+fn atomically(base: &Path, draw: impl FnOnce(&Path, &Path) -> Result<()>) -> Result<Vec<PathBuf>> {
+    let (svg, png) = (base.with_extension("svg"), base.with_extension("png"));
+    let stem = base
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "figure".into());
+    let tmp =
+        |ext: &str| base.with_file_name(format!(".{stem}.{}.partial.{ext}", std::process::id()));
+    let (tsvg, tpng) = (tmp("svg"), tmp("png"));
+    let cleanup = || {
+        let _ = std::fs::remove_file(&tsvg);
+        let _ = std::fs::remove_file(&tpng);
+    };
+    if let Err(e) = draw(&tsvg, &tpng) {
+        cleanup();
+        return Err(e);
+    }
+    for (t, f) in [(&tsvg, &svg), (&tpng, &png)] {
+        if let Err(e) = std::fs::rename(t, f) {
+            cleanup();
+            return Err(PlotError::Draw {
+                path: f.clone(),
+                message: format!("cannot write: {e}"),
+            });
+        }
+    }
+    Ok(vec![svg, png])
 }
 
 fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
@@ -176,39 +205,35 @@ pub fn shapes_with_guides_and_curve(
     chart: &Chart,
 ) -> Result<Vec<PathBuf>> {
     register_font();
-    let (svg, png) = outputs(base);
     let size = (1500, 700);
-    {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
-        draw_shapes_and_curve(&root, title, shapes, guides, chart).map_err(draw_err(&svg))?;
-        root.present().map_err(draw_err(&svg))?;
-    }
-    {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        draw_shapes_and_curve(&root, title, shapes, guides, chart).map_err(draw_err(&png))?;
-        root.present().map_err(draw_err(&png))?;
-    }
-    Ok(vec![svg, png])
+    atomically(base, |svg, png| {
+        {
+            let root = SVGBackend::new(svg, size).into_drawing_area();
+            draw_shapes_and_curve(&root, title, shapes, guides, chart).map_err(draw_err(svg))?;
+            root.present().map_err(draw_err(svg))?;
+        }
+        let root = BitMapBackend::new(png, size).into_drawing_area();
+        draw_shapes_and_curve(&root, title, shapes, guides, chart).map_err(draw_err(png))?;
+        root.present().map_err(draw_err(png))
+    })
 }
 
 /// A single chart, as SVG and PNG. Returns the files written.
 pub fn chart(base: &Path, chart: &Chart) -> Result<Vec<PathBuf>> {
     register_font();
-    let (svg, png) = outputs(base);
     let size = (900, 600);
-    {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_err(&svg))?;
-        draw_chart(&root, chart).map_err(draw_err(&svg))?;
-        root.present().map_err(draw_err(&svg))?;
-    }
-    {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        root.fill(&WHITE).map_err(draw_err(&png))?;
-        draw_chart(&root, chart).map_err(draw_err(&png))?;
-        root.present().map_err(draw_err(&png))?;
-    }
-    Ok(vec![svg, png])
+    atomically(base, |svg, png| {
+        {
+            let root = SVGBackend::new(svg, size).into_drawing_area();
+            root.fill(&WHITE).map_err(draw_err(svg))?;
+            draw_chart(&root, chart).map_err(draw_err(svg))?;
+            root.present().map_err(draw_err(svg))?;
+        }
+        let root = BitMapBackend::new(png, size).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err(png))?;
+        draw_chart(&root, chart).map_err(draw_err(png))?;
+        root.present().map_err(draw_err(png))
+    })
 }
 
 /// A map of values over a grid (e.g. residual per notch × tension), one panel per entry.
@@ -227,19 +252,17 @@ pub struct Heatmap {
 /// Heatmaps side by side on one colour scale, as SVG and PNG. Returns the files written.
 pub fn heatmaps(base: &Path, title: &str, unit: &str, maps: &[Heatmap]) -> Result<Vec<PathBuf>> {
     register_font();
-    let (svg, png) = outputs(base);
     let size = (500 * maps.len().max(1) as u32 + 120, 520);
-    {
-        let root = SVGBackend::new(&svg, size).into_drawing_area();
-        draw_heatmaps(&root, title, unit, maps).map_err(draw_err(&svg))?;
-        root.present().map_err(draw_err(&svg))?;
-    }
-    {
-        let root = BitMapBackend::new(&png, size).into_drawing_area();
-        draw_heatmaps(&root, title, unit, maps).map_err(draw_err(&png))?;
-        root.present().map_err(draw_err(&png))?;
-    }
-    Ok(vec![svg, png])
+    atomically(base, |svg, png| {
+        {
+            let root = SVGBackend::new(svg, size).into_drawing_area();
+            draw_heatmaps(&root, title, unit, maps).map_err(draw_err(svg))?;
+            root.present().map_err(draw_err(svg))?;
+        }
+        let root = BitMapBackend::new(png, size).into_drawing_area();
+        draw_heatmaps(&root, title, unit, maps).map_err(draw_err(png))?;
+        root.present().map_err(draw_err(png))
+    })
 }
 
 fn draw_heatmaps<DB: DrawingBackend>(

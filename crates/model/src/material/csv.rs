@@ -29,12 +29,32 @@ enum Branch {
     Unload,
 }
 
+/// Most points a stress–strain curve may have (both branches).
+pub const MAX_CURVE_POINTS: usize = 100_000;
+
+/// Largest curve file read \[bytes\] (checked before reading).
+pub const MAX_CURVE_BYTES: u64 = 8 << 20;
+
 /// Read and validate a stress–strain CSV file.
 pub fn read_curve_csv(path: &Path) -> Result<CurveData> {
-    let text = std::fs::read_to_string(path).map_err(|cause| ModelError::Io {
+    let io = |cause| ModelError::Io {
         path: path.to_path_buf(),
         cause,
-    })?;
+    };
+    let size = std::fs::metadata(path).map_err(io)?.len();
+    if size > MAX_CURVE_BYTES {
+        return Err(ModelError::Curve {
+            file: path.display().to_string(),
+            line: 0,
+            column: None,
+            message: format!(
+                "{} MB: a curve file may be at most {} MB ({MAX_CURVE_POINTS} points)",
+                size >> 20,
+                MAX_CURVE_BYTES >> 20
+            ),
+        });
+    }
+    let text = std::fs::read_to_string(path).map_err(io)?;
     parse_curve_csv(&path.display().to_string(), &text)
 }
 
@@ -100,6 +120,15 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
 
     let mut rows: Vec<(u64, f64, f64, Option<Branch>)> = Vec::new();
     for record in reader.records() {
+        if rows.len() >= MAX_CURVE_POINTS {
+            return Err(err(
+                rows.len() as u64 + 2,
+                None,
+                format!(
+                    "more than {MAX_CURVE_POINTS} points: a curve may have at most {MAX_CURVE_POINTS}"
+                ),
+            ));
+        }
         let record = record.map_err(|e| {
             let line = e.position().map(|p| p.line()).unwrap_or(0);
             err(line, None, format!("malformed row: {e}"))

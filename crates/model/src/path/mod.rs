@@ -114,6 +114,8 @@ pub struct Path {
     runmax: Vec<f64>,
     sufmin: Vec<f64>,
     complete: bool,
+    /// Why the tracer stopped before closure, if it failed on the way.
+    pub(crate) stopped: Option<String>,
     steps: usize,
     evaluations: usize,
 }
@@ -165,6 +167,7 @@ impl Path {
             runmax: Vec::new(),
             sufmin: Vec::new(),
             complete: false,
+            stopped: None,
             steps: 0,
             evaluations: 0,
         }
@@ -210,6 +213,12 @@ impl Path {
     /// True when traced up to the all-closed tail (every later tension is reached once).
     pub fn is_complete(&self) -> bool {
         self.complete
+    }
+
+    /// Why the trace stopped early, when the tracer failed on the way (the path up to
+    /// there is valid; `multiple_equilibria` and snap-throughs cover that part only).
+    pub fn stopped(&self) -> Option<&str> {
+        self.stopped.as_deref()
     }
 
     /// Tension at point k \[N\].

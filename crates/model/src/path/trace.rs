@@ -74,15 +74,32 @@ impl Continuation<'_, '_> {
         CONTACT_NOISE_NMM.max(10.0 * self.settings.tol_moment_nmm)
     }
 
-    /// Trace the path from rest to full closure (or to the force ceiling).
+    /// Trace the path from rest to full closure (or to the force ceiling). If the tracer
+    /// fails on the way (a corrector that does not converge at some state), the path up
+    /// to there is kept with the reason ([`Path::stopped`]): every tension below the
+    /// furthest one reached is still answered exactly, and a query beyond it reports the
+    /// failure. A failure before the first step is an error.
     pub fn trace(&mut self) -> Result<Path> {
+        let mut path = Path::with_capacity(self.n, 128);
+        match self.trace_into(&mut path) {
+            Ok(()) => Ok(path),
+            Err(e @ ModelError::NonConvergence { .. }) if path.len() >= 2 => {
+                path.stopped = Some(e.to_string());
+                path.evaluations = self.ev.evaluations;
+                path.finish();
+                Ok(path)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    fn trace_into(&mut self, path: &mut Path) -> Result<()> {
         let n = self.n;
         let dim = n + 1;
         let s = self.settings;
         let noise = self.contact_noise();
         let chain = self.chain;
         let theta_max: Vec<f64> = chain.model.notches.iter().map(|nm| nm.theta_max).collect();
-        let mut path = Path::with_capacity(n, 128);
         self.set_closed(0);
         let mut y = vec![0.0; dim];
         for j in 0..n {
@@ -96,7 +113,7 @@ impl Continuation<'_, '_> {
         let mut t = vec![0.0; dim];
         self.tangent(&y, &e0, &mut t)?;
         let mut here = self.here(&t);
-        self.push_point(&mut path, &y, here.f_t, PointKind::Rest);
+        self.push_point(path, &y, here.f_t, PointKind::Rest);
         let mut h = s.step_initial;
         let mut y_new = vec![0.0; dim];
         let mut y_pred = vec![0.0; dim];
@@ -311,8 +328,8 @@ impl Continuation<'_, '_> {
                 None => {
                     // The chain is still evaluated at y_new, the new current point.
                     fresh = true;
-                    self.push_segment(&mut path, h, &t, &t_new);
-                    self.push_point(&mut path, &y_new, next.f_t, PointKind::Step);
+                    self.push_segment(path, h, &t, &t_new);
+                    self.push_point(path, &y_new, next.f_t, PointKind::Step);
                     std::mem::swap(&mut y, &mut y_new);
                     t_prev.copy_from_slice(&t);
                     h_prev = Some(h);
@@ -328,8 +345,8 @@ impl Continuation<'_, '_> {
                     self.tangent(&y_best, &t, &mut t_ev)?;
                     let h_ev: f64 = (0..dim).map(|i| t[i] * (y_best[i] - y[i])).sum();
                     let f_t = self.ev.tension();
-                    self.push_segment(&mut path, h_ev.max(0.0), &t, &t_ev);
-                    self.push_point(&mut path, &y_best, f_t, kind);
+                    self.push_segment(path, h_ev.max(0.0), &t, &t_ev);
+                    self.push_point(path, &y_best, f_t, kind);
                     y.copy_from_slice(&y_best);
                     match kind {
                         PointKind::Closure(_) | PointKind::Reopen(_) => {
@@ -371,7 +388,7 @@ impl Continuation<'_, '_> {
         }
         path.evaluations = self.ev.evaluations;
         path.finish();
-        Ok(path)
+        Ok(())
     }
 
     /// The rest state under an external load at zero wire tension. With `F_app1 = 0` the

@@ -1,0 +1,273 @@
+//! The harnesses behind the fuzz targets (`fuzz/`) and the replay of their regression
+//! inputs (`fuzz/regressions/`): each takes arbitrary bytes, runs one reader or the solver,
+//! and checks what a result must satisfy. A bad input must give an error with a message;
+//! an `Ok` must carry no NaN or infinity and meet its invariants. A violated invariant
+//! panics, which is what the fuzzer looks for (so do panics inside the code under test).
+
+use std::path::Path;
+
+use sidenotch_model::{Instrument, Phase, Solver};
+
+/// The targets, by name (the fuzz target and regression folder of each).
+pub const TARGETS: [&str; 6] = [
+    "config",
+    "measurements",
+    "curve",
+    "units",
+    "solver",
+    "gcode",
+];
+
+/// Run the harness `name` on `data`; `false` for an unknown name.
+pub fn run(name: &str, data: &[u8]) -> bool {
+    match name {
+        "config" => config(data),
+        "measurements" => measurements(data),
+        "curve" => curve(data),
+        "units" => units(data),
+        "solver" => solver(data),
+        "gcode" => gcode(data),
+        _ => return false,
+    }
+    true
+}
+
+fn text(data: &[u8]) -> String {
+    String::from_utf8_lossy(data).into_owned()
+}
+
+fn refused<E: std::fmt::Display>(e: &E) {
+    let m = e.to_string();
+    assert!(!m.trim().is_empty(), "an error without a message");
+}
+
+fn finite(what: &str, v: f64) {
+    assert!(v.is_finite(), "{what} = {v} in an Ok result");
+}
+
+/// The instrument TOML reader and its validation, then the model built from it.
+pub fn config(data: &[u8]) {
+    let t = text(data);
+    match Instrument::from_toml_str(&t, "fuzz.toml", Path::new("/nonexistent"), "fuzz") {
+        Err(e) => refused(&e),
+        Ok(inst) => {
+            finite("outer diameter", inst.outer_diameter_mm);
+            finite("inner diameter", inst.inner_diameter_mm);
+            assert!(inst.inner_diameter_mm < inst.outer_diameter_mm);
+            match inst.model() {
+                Err(e) => refused(&e),
+                Ok(m) => {
+                    finite("theta_max", m.theta_max_total());
+                    for n in &m.notches {
+                        finite("l_c", n.section.l_c_mm);
+                        finite("inertia", n.section.inertia_mm4);
+                        assert!(n.section.inertia_mm4 > 0.0 && n.theta_max > 0.0);
+                    }
+                    // What it writes, it reads back.
+                    let again = inst.to_toml_string();
+                    if let Err(e) = Instrument::from_toml_str(
+                        &again,
+                        "again.toml",
+                        Path::new("/nonexistent"),
+                        "fuzz",
+                    ) {
+                        panic!("a validated config does not read back: {e}\n{again}");
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The measurement CSV reader.
+pub fn measurements(data: &[u8]) {
+    let t = text(data);
+    match sidenotch_measure::Measurements::parse("fuzz.csv", &t) {
+        Err(e) => refused(&e),
+        Ok(m) => {
+            for g in &m.groups {
+                finite("force", g.force_n);
+                assert!(g.force_n >= 0.0);
+            }
+            let again = m.to_csv();
+            if let Err(e) = sidenotch_measure::Measurements::parse("again.csv", &again) {
+                panic!("accepted measurements do not read back: {e}");
+            }
+        }
+    }
+}
+
+/// The stress–strain curve CSV reader, then the material built from it.
+pub fn curve(data: &[u8]) {
+    let t = text(data);
+    match sidenotch_model::material::parse_curve_csv("fuzz.csv", &t) {
+        Err(e) => refused(&e),
+        Ok(c) => {
+            for (e, s) in c.loading.iter() {
+                finite("strain", *e);
+                finite("stress", *s);
+            }
+            let m = sidenotch_model::Material::from_curve("fuzz.csv".into(), &c, 1.0);
+            for k in 0..=20 {
+                let eps = 0.005 * k as f64;
+                finite("E_eq", m.equivalent_modulus_mpa(eps));
+            }
+        }
+    }
+}
+
+/// The unit parsers of the command line (forces, angles, lengths, tubes, counts, lists).
+pub fn units(data: &[u8]) {
+    let t = text(data);
+    use sidenotch_cli::{args, design, sweep};
+    if let Ok(f) = args::parse_forces(&t) {
+        assert!(!f.is_empty() && f.len() <= 1_000_000);
+        f.iter().for_each(|v| finite("force", *v));
+    }
+    if let Ok(v) = design::parse_angle(&t, "--target") {
+        finite("angle", v);
+    }
+    if let Ok(v) = design::parse_length(&t, "--lumen") {
+        finite("length", v);
+    }
+    if let Ok((od, id)) = design::parse_tube(&t) {
+        finite("od", od);
+        finite("id", id);
+    }
+    let _ = design::parse_count_range(&t);
+    if let Ok(v) = sweep::parse_values(&t, "--vary") {
+        v.iter().for_each(|x| finite("value", *x));
+    }
+}
+
+/// Numbers from bytes: each pair of bytes a fraction in [0, 1].
+struct Fractions<'a>(std::slice::Iter<'a, u8>);
+
+impl Fractions<'_> {
+    fn next(&mut self) -> f64 {
+        let a = *self.0.next().unwrap_or(&0) as f64;
+        let b = *self.0.next().unwrap_or(&0) as f64;
+        (a * 256.0 + b) / 65535.0
+    }
+}
+
+/// A config from arbitrary numbers inside the validated ranges.
+pub fn solver_config(data: &[u8]) -> (String, f64) {
+    let mut f = Fractions(data.iter());
+    let n = 1 + (f.next() * 11.0).round() as usize;
+    let od = 1.0 + 3.0 * f.next();
+    let id = od * (0.3 + 0.65 * f.next());
+    let t = 0.5 * (od - id);
+    let mut toml =
+        format!("name = \"fuzz\"\n[tube]\nouter_diameter_mm = {od}\ninner_diameter_mm = {id}\n");
+    for _ in 0..n {
+        let g = t + (od - t) * (0.001 + 0.998 * f.next());
+        let l = 0.05 + 2.5 * f.next();
+        let h = 0.05 + 3.0 * f.next();
+        toml +=
+            &format!("[[notches]]\ndepth_mm = {g}\nbeam_length_mm = {l}\ntooth_height_mm = {h}\n");
+    }
+    let superelastic = f.next() < 0.6;
+    if superelastic {
+        toml += &format!(
+            "[material]\nkind = \"superelastic\"\npreset = \"niti-annealed\"\nplateau_scale = {}\n",
+            0.3 + 1.7 * f.next()
+        );
+    } else {
+        toml += &format!(
+            "[material]\nkind = \"linear\"\nyoungs_modulus_mpa = {}\n",
+            1e3 + 2e5 * f.next()
+        );
+    }
+    toml += "[effects]\n";
+    if f.next() < 0.8 {
+        toml += &format!("friction = {{ mu = {} }}\n", f.next());
+    }
+    if superelastic && f.next() < 0.5 {
+        toml += "hysteresis = {}\n";
+    }
+    let f_max = 10f64.powf(-9.0 + 11.0 * f.next());
+    (toml, f_max)
+}
+
+/// The solver on a 100-force load curve and back, from arbitrary numbers inside the
+/// validated ranges (1–12 notches, any depth strictly inside the wall, μ ≤ 1, tensions
+/// from 10⁻⁹ N to 100 N).
+pub fn solver(data: &[u8]) {
+    let (toml, f_max) = solver_config(data);
+    let inst = match Instrument::from_toml_str(&toml, "fuzz.toml", Path::new("."), "fuzz") {
+        Ok(i) => i,
+        Err(e) => panic!("a config inside the validated ranges is refused: {e}\n{toml}"),
+    };
+    let model = match inst.model() {
+        Ok(m) => m,
+        Err(e) => panic!("a valid config builds no model: {e}\n{toml}"),
+    };
+    let mut series: Vec<(Phase, f64)> = (0..=50)
+        .map(|k| (Phase::Load, f_max * k as f64 / 50.0))
+        .collect();
+    series.extend(
+        (0..50)
+            .rev()
+            .map(|k| (Phase::Unload, f_max * k as f64 / 50.0)),
+    );
+    let mut solver = Solver::new(&model);
+    match solver.history_phased(&series) {
+        Err(e) => refused(&e),
+        Ok(points) => {
+            for p in points {
+                let Some(s) = p.state else { continue };
+                finite("theta", s.theta_deg());
+                finite("f_app1", s.f_app1_n);
+                for (j, nt) in s.notches.iter().enumerate() {
+                    finite("theta_j", nt.theta_rad);
+                    let max = model.notches[j].theta_max;
+                    assert!(
+                        nt.theta_rad <= max * (1.0 + 1e-9) + 1e-12,
+                        "notch {} beyond closure: {} > {max}\n{toml}",
+                        j + 1,
+                        nt.theta_rad
+                    );
+                    for v in [nt.o0, nt.o1, nt.o2, nt.o3].iter().flatten() {
+                        finite("point", *v);
+                    }
+                }
+                assert!(
+                    s.residuals.ok(),
+                    "residuals {:?} at {} N\n{toml}",
+                    s.residuals,
+                    p.force_n
+                );
+            }
+        }
+    }
+}
+
+/// The G-code reader, then the inspection of what it read against sample 2.
+pub fn gcode(data: &[u8]) {
+    let t = text(data);
+    let m = sidenotch_export::Machine::new()
+        .with_offset(1, 0.145)
+        .with_offset(2, 0.05);
+    match m.run(&t) {
+        Err(e) => refused(&e),
+        Ok(run) => {
+            for mv in &run.moves {
+                for p in [mv.seg.start(), mv.seg.end()] {
+                    finite("x", p.x);
+                    finite("y", p.y);
+                }
+            }
+            let short = run.moves.len() < 2000
+                && run.moves.iter().map(|m| m.seg.length()).sum::<f64>() < 1e3;
+            if short
+                && let Some(inst) = sidenotch_model::samples::instrument("sample-2")
+                && let Ok(p) =
+                    sidenotch_export::Profile::new(&inst, &sidenotch_export::CutSettings::default())
+            {
+                let ins = sidenotch_export::inspect::inspect(&p, &run);
+                finite("cut length", ins.cut_length_mm);
+            }
+        }
+    }
+}

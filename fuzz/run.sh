@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# The fuzz campaign of sidenotch: every target under fuzz_targets/ with libFuzzer
+# (cargo-fuzz, nightly toolchain), seeded from the project's committed inputs.
+#
+#   fuzz/run.sh                 # every target, the default budgets below
+#   fuzz/run.sh config 60       # one target for 60 s
+#
+# A run stops at RUNS executions or SECONDS seconds, whichever comes first. A crash, a
+# panic or a hang (> 2 s for one input: -timeout=2) stops the target; its input is left
+# in fuzz/artifacts/<target>/. Keep a found input as a regression: copy it to
+# fuzz/regressions/<target>/ (the ordinary tests replay that folder,
+# crates/harness/tests/replay.rs), fix the bug, rerun. Results: fuzz/results.md.
+set -euo pipefail
+cd "$(dirname "$0")"
+
+command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
+TOOLCHAIN=${TOOLCHAIN:-nightly}
+
+readers=(config measurements curve units gcode)
+declare -A runs=([config]=2000000 [measurements]=2000000 [curve]=2000000 [units]=3000000 [gcode]=2000000 [solver]=1000000)
+declare -A seconds=([config]=240 [measurements]=150 [curve]=150 [units]=90 [gcode]=150 [solver]=600)
+
+seed() {
+    local t=$1 dir=corpus/$1
+    mkdir -p "$dir"
+    case $t in
+        config) cp ../configs/*.toml ../configs/examples/*.toml ../tests/corpus/*.toml "$dir"/ 2>/dev/null || true ;;
+        measurements) cp ../docs/tutorial/*.csv "$dir"/ 2>/dev/null || true; cp ../tests/corpus/*.csv "$dir"/ 2>/dev/null || true ;;
+        curve) cp ../configs/examples/*.csv ../tests/corpus/curve-*.csv "$dir"/ 2>/dev/null || true ;;
+        units) for u in 0:2:0.05 2N 500mN 180deg 3.14rad 12mm 1.2cm 2.3x2.0mm 4..10 -0.2:0.2:0.02 1,2,3; do printf '%s' "$u" > "$dir/$(echo "$u" | tr -c 'a-zA-Z0-9' _)"; done ;;
+        gcode) cp ../results/export/*/*.nc "$dir"/ 2>/dev/null || true ;;
+        solver) head -c 64 /dev/zero > "$dir/zero" ;;
+    esac
+}
+
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then targets=("${readers[@]}" solver); fi
+if [ ${#targets[@]} -eq 2 ] && [[ ${targets[1]} =~ ^[0-9]+$ ]]; then
+    seconds[${targets[0]}]=${targets[1]}; targets=("${targets[0]}")
+fi
+
+cargo +"$TOOLCHAIN" fuzz build -O
+out=results.md
+{
+    echo "# Fuzz campaign"
+    echo
+    echo "Command: \`fuzz/run.sh\` ($(cargo +"$TOOLCHAIN" --version), libFuzzer via cargo-fuzz, -timeout=2 s per input, $(nproc) cores, one target at a time)."
+    echo
+    echo "| target | executions | seconds | executions/s | crashes or hangs | corpus entries |"
+    echo "|---|---:|---:|---:|---:|---:|"
+} > "$out.new"
+for t in "${targets[@]}"; do
+    seed "$t"
+    log=$(mktemp)
+    set +e
+    cargo +"$TOOLCHAIN" fuzz run -O "$t" "corpus/$t" -- \
+        -runs="${runs[$t]}" -max_total_time="${seconds[$t]}" -timeout=2 -rss_limit_mb=4096 \
+        -max_len=4096 -print_final_stats=1 >"$log" 2>&1
+    rc=$?
+    set -e
+    execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    secs=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    crashes=$(ls artifacts/"$t" 2>/dev/null | wc -l)
+    entries=$(ls "corpus/$t" | wc -l)
+    elapsed=$(( ${execs:-0} / ( ${secs:-1} > 0 ? ${secs:-1} : 1 ) ))
+    echo "| $t | ${execs:-?} | ${elapsed} | ${secs:-?} | ${crashes} (exit $rc) | ${entries} |" >> "$out.new"
+    echo "$t: ${execs:-?} executions, exit $rc, artifacts: ${crashes}"
+    tail -5 "$log"
+    rm -f "$log"
+done
+mv "$out.new" "$out"
+echo "wrote fuzz/$out"
