@@ -18,7 +18,7 @@ TOOLCHAIN=${TOOLCHAIN:-nightly}
 
 readers=(config measurements curve units gcode)
 declare -A runs=([config]=2000000 [measurements]=2000000 [curve]=2000000 [units]=3000000 [gcode]=2000000 [solver]=1000000)
-declare -A seconds=([config]=240 [measurements]=150 [curve]=150 [units]=90 [gcode]=150 [solver]=600)
+declare -A seconds=([config]=240 [measurements]=600 [curve]=450 [units]=200 [gcode]=300 [solver]=600)
 
 seed() {
     local t=$1 dir=corpus/$1
@@ -41,14 +41,15 @@ fi
 
 cargo +"$TOOLCHAIN" fuzz build -O
 out=results.md
-{
+header() {
     echo "# Fuzz campaign"
     echo
-    echo "Command: \`fuzz/run.sh\` ($(cargo +"$TOOLCHAIN" --version), libFuzzer via cargo-fuzz, -timeout=2 s per input, $(nproc) cores, one target at a time)."
+    echo "Command: \`fuzz/run.sh\` (libFuzzer via cargo-fuzz on $(cargo +"$TOOLCHAIN" --version | cut -d' ' -f1-2), -timeout=2 s per input, one target at a time on a $(nproc)-core machine). One row per target: its latest run (date, executions, time, crashes or hangs, corpus size)."
     echo
-    echo "| target | executions | seconds | executions/s | crashes or hangs | corpus entries |"
-    echo "|---|---:|---:|---:|---:|---:|"
-} > "$out.new"
+    echo "| target | date | executions | seconds | executions/s | crashes or hangs | corpus entries |"
+    echo "|---|---|---:|---:|---:|---:|---:|"
+}
+[ -f "$out" ] || header > "$out"
 for t in "${targets[@]}"; do
     seed "$t"
     log=$(mktemp)
@@ -59,14 +60,14 @@ for t in "${targets[@]}"; do
     rc=$?
     set -e
     execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-    secs=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+    rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
     crashes=$(ls artifacts/"$t" 2>/dev/null | wc -l)
     entries=$(ls "corpus/$t" | wc -l)
-    elapsed=$(( ${execs:-0} / ( ${secs:-1} > 0 ? ${secs:-1} : 1 ) ))
-    echo "| $t | ${execs:-?} | ${elapsed} | ${secs:-?} | ${crashes} (exit $rc) | ${entries} |" >> "$out.new"
+    elapsed=$(( ${execs:-0} / ( ${rate:-1} > 0 ? ${rate:-1} : 1 ) ))
+    row="| $t | $(date -u +%Y-%m-%d) | ${execs:-?} | ${elapsed} | ${rate:-?} | ${crashes} (exit $rc) | ${entries} |"
+    { grep -v "^| $t |" "$out"; echo "$row"; } > "$out.new" && mv "$out.new" "$out"
     echo "$t: ${execs:-?} executions, exit $rc, artifacts: ${crashes}"
     tail -5 "$log"
     rm -f "$log"
 done
-mv "$out.new" "$out"
 echo "wrote fuzz/$out"

@@ -420,6 +420,7 @@ fn the_same_seed_gives_the_same_design_and_table() {
                 "--seed",
                 seed,
                 "--no-plot",
+                "--reproducible",
                 "--out",
                 out.to_str().unwrap(),
             ],
@@ -428,6 +429,8 @@ fn the_same_seed_gives_the_same_design_and_table() {
         (
             std::fs::read(out.join("design.toml")).unwrap(),
             std::fs::read(out.join("evaluations.csv")).unwrap(),
+            std::fs::read(out.join("summary.json")).unwrap(),
+            std::fs::read(out.join("cut").join("design-150deg-10mm.nc")).unwrap(),
         )
     };
     let a = run("a", "7");
@@ -439,6 +442,17 @@ fn the_same_seed_gives_the_same_design_and_table() {
     assert!(
         a.1 == b.1,
         "evaluations.csv differs between two runs with one seed"
+    );
+    assert!(
+        a.2 == b.2,
+        "summary.json differs between two --reproducible runs"
+    );
+    assert!(a.3 == b.3, "the cut program differs between two runs");
+    let summary: serde_json::Value = serde_json::from_slice(&a.2).unwrap();
+    assert!(summary["run_time_s"].is_null() && summary["stages"].is_null());
+    assert_eq!(
+        summary["cut_files"]["files"][0],
+        "cut/design-150deg-10mm.dxf"
     );
     let c = run("c", "8");
     assert!(a.1 != c.1, "another seed explores other candidates");

@@ -214,6 +214,10 @@ pub struct DesignArgs {
     /// Overwrite files of an earlier run in the output folder.
     #[arg(long)]
     pub force: bool,
+    /// Leave the run's own timings out of summary.json (null), so that the same inputs and
+    /// seed give the same bytes.
+    #[arg(long)]
+    pub reproducible: bool,
 }
 
 const ANGLE_UNITS: &[(&str, f64)] = &[
@@ -452,9 +456,9 @@ struct Summary<'a> {
     verification: &'a Verification,
     search: SearchOut,
     candidates_evaluated: u64,
-    run_time_s: f64,
-    candidates_per_second: f64,
-    stages: &'a [sidenotch_optimizer::StageTiming],
+    run_time_s: Option<f64>,
+    candidates_per_second: Option<f64>,
+    stages: Option<&'a [sidenotch_optimizer::StageTiming]>,
     /// The wire-EDM files written into `cut/` (or why they could not be).
     cut_files: &'a serde_json::Value,
 }
@@ -519,8 +523,14 @@ pub fn run() -> Result<()> {
         &sidenotch_export::Format::ALL,
         &dir.join("cut"),
     ) {
-        Ok(s) => {
+        Ok(mut s) => {
             files.extend(s.files.iter().map(PathBuf::from));
+            // In the summary, relative to the output folder (the same for any --out).
+            for f in &mut s.files {
+                if let Ok(rel) = Path::new(f.as_str()).strip_prefix(&dir) {
+                    *f = rel.display().to_string();
+                }
+            }
             serde_json::to_value(&s)?
         }
         Err(e) => {
@@ -689,9 +699,10 @@ fn summary_json(
             threads: outcome.threads,
         },
         candidates_evaluated: outcome.evaluations,
-        run_time_s: outcome.seconds,
-        candidates_per_second: outcome.evaluations as f64 / outcome.seconds.max(1e-9),
-        stages: &outcome.stages,
+        run_time_s: (!a.reproducible).then_some(outcome.seconds),
+        candidates_per_second: (!a.reproducible)
+            .then(|| outcome.evaluations as f64 / outcome.seconds.max(1e-9)),
+        stages: (!a.reproducible).then_some(outcome.stages.as_slice()),
         cut_files: cut,
     };
     serde_json::to_string_pretty(&summary).expect("the summary serializes")

@@ -258,8 +258,9 @@ pub fn gcode(data: &[u8]) {
                     finite("y", p.y);
                 }
             }
-            let short = run.moves.len() < 2000
-                && run.moves.iter().map(|m| m.seg.length()).sum::<f64>() < 1e3;
+            // The inspection samples every 0.2 µm: only programs of a tube's size.
+            let short = run.moves.len() < 500
+                && run.moves.iter().map(|m| m.seg.length()).sum::<f64>() < 60.0;
             if short
                 && let Some(inst) = sidenotch_model::samples::instrument("sample-2")
                 && let Ok(p) =
