@@ -364,6 +364,8 @@ impl Measurements {
                 }
             };
             let pkey = if phase == Phase::Load { 0u8 } else { 1u8 };
+            // −0 and 0 are one tension (they would print alike and group apart).
+            let force = force + 0.0;
             let fkey = force.to_bits();
             if let Some(first) = seen.insert((pkey, fkey, trial, q), line) {
                 let (name, j) = q.csv();
@@ -617,6 +619,22 @@ load,2,0.5,stiffness_guess,,7
             assert!(e.starts_with("d.csv: "), "{e}");
             assert!(e.contains(needle), "`{needle}` not in `{e}`");
         }
+    }
+
+    #[test]
+    fn minus_zero_is_the_same_tension_as_zero() {
+        // Found by the fuzzer: `-0` and `0` made two groups that printed alike, so the
+        // written file did not read back.
+        let m = parse(
+            "phase,trial,force_N,quantity,notch,value\nload,1,0,theta_deg,,1\nload,1,-0,theta_deg,,2\n",
+        );
+        let e = m.unwrap_err().to_string();
+        assert!(e.contains("duplicate row"), "{e}");
+        let m = parse("phase,trial,force_N,quantity,notch,value\nload,1,-0,theta_deg,,1\nload,1,0.5,theta_deg,,2\n").unwrap();
+        assert_eq!(m.groups.len(), 2);
+        assert!(m.groups[0].force_n.is_sign_positive());
+        let again = m.to_csv();
+        assert!(parse(&again).is_ok());
     }
 
     #[test]
