@@ -94,7 +94,6 @@ fn centre_path(p: &Profile) -> Toolpath {
     let od = p.outer_diameter_mm;
     let r = p.kerf_radius_mm();
     let rho = p.corner_radius_mm();
-    let q = rho - r;
     let s = &p.settings;
     let y_air = od + s.clearance_mm;
     let first = &p.notches[0];
@@ -123,37 +122,31 @@ fn centre_path(p: &Profile) -> Toolpath {
         let note = Some(notch_note(p, k));
         let down = Pt::new(xl, yb + rho);
         push(&mut blocks, Motion::Cut, Segment::line(above, down), note);
-        let mut here = down;
-        if q > 1e-12 {
-            let c = Pt::new(n.start_mm + rho, yb + rho);
-            let to = Pt::new(c.x, yb + r);
-            push(
-                &mut blocks,
-                Motion::Cut,
-                Segment::arc(here, to, c, Turn::Ccw),
-                None,
-            );
-            here = to;
-        }
+        // The corner arcs have radius ρ − r: zero with the minimum corner, and `push`
+        // leaves zero-length pieces out (the centre then turns sharply).
+        let c1 = Pt::new(n.start_mm + rho, yb + rho);
+        let bottom_start = Pt::new(c1.x, yb + r);
+        push(
+            &mut blocks,
+            Motion::Cut,
+            Segment::arc(down, bottom_start, c1, Turn::Ccw),
+            None,
+        );
         let bottom_end = Pt::new(n.end_mm - rho, yb + r);
         push(
             &mut blocks,
             Motion::Cut,
-            Segment::line(here, bottom_end),
+            Segment::line(bottom_start, bottom_end),
             None,
         );
-        here = bottom_end;
-        if q > 1e-12 {
-            let c = Pt::new(n.end_mm - rho, yb + rho);
-            let to = Pt::new(xr, c.y);
-            push(
-                &mut blocks,
-                Motion::Cut,
-                Segment::arc(here, to, c, Turn::Ccw),
-                None,
-            );
-            here = to;
-        }
+        let c2 = Pt::new(n.end_mm - rho, yb + rho);
+        let here = Pt::new(xr, c2.y);
+        push(
+            &mut blocks,
+            Motion::Cut,
+            Segment::arc(bottom_end, here, c2, Turn::Ccw),
+            None,
+        );
         let up = Pt::new(xr, y_air);
         push(&mut blocks, Motion::Cut, Segment::line(here, up), None);
         at = up;

@@ -179,19 +179,8 @@ fn the_reader_finds_a_program_that_is_wrong() {
         .unwrap()
         .to_string();
     let low = format!("{air}2.0000");
-    let ins = read(
-        &p,
-        &good
-            .replace(&line, &low)
-            .replace(&line.replace("G00", "G01"), "")
-            .replace(
-                &format!(
-                    "G01 X{:.4} Y2.8000",
-                    p.notches[1].start_mm + p.kerf_radius_mm()
-                ),
-                "",
-            ),
-    );
+    assert_ne!(good.replace(&line, &low), good);
+    let ins = read(&p, &good.replace(&line, &low));
     assert!(!ins.rapids_in_tube.is_empty(), "{low}");
     // A notch left out is counted.
     let p5 = Profile::new(&inst, &CutSettings::default()).unwrap();

@@ -1,5 +1,5 @@
 //! How the solver harness fares on pseudo-random inputs: `cargo run --release -p sidenotch-harness --example solver_stats -- 2000`.
-use sidenotch_model::{Instrument, Phase, Solver};
+use sidenotch_model::Solver;
 fn main() {
     let n: usize = std::env::args()
         .nth(1)
@@ -18,31 +18,22 @@ fn main() {
             })
             .collect();
         let t = std::time::Instant::now();
-        let (toml, f_max) = sidenotch_harness::solver_config(&data);
-        let inst =
-            Instrument::from_toml_str(&toml, "f.toml", std::path::Path::new("."), "f").unwrap();
-        let model = inst.model().unwrap();
-        let mut series: Vec<(Phase, f64)> = (0..=50)
-            .map(|k| (Phase::Load, f_max * k as f64 / 50.0))
-            .collect();
-        series.extend(
-            (0..50)
-                .rev()
-                .map(|k| (Phase::Unload, f_max * k as f64 / 50.0)),
-        );
-        match Solver::new(&model).history_phased(&series) {
-            Ok(_) => ok += 1,
+        let case = sidenotch_harness::solver_case(&data);
+        match Solver::new(&case.model).history_phased(&case.series) {
+            Ok(points) => {
+                ok += 1;
+                sidenotch_harness::check_history(&case, &points);
+            }
             Err(e) => {
                 err += 1;
                 let s = e.to_string();
                 let key: String = s.chars().take(60).collect();
                 *errors.entry(key).or_insert(0) += 1;
                 if err <= 3 && std::env::var_os("SHOW").is_some() {
-                    println!("---- {s}\nF_max {f_max}\n{toml}");
+                    println!("---- {s}\n{}", case.toml);
                 }
             }
         }
-        sidenotch_harness::solver(&data);
         worst = worst.max(t.elapsed().as_secs_f64());
     }
     println!("ok {ok}, err {err}, slowest {worst:.3} s");

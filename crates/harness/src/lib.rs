@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use sidenotch_model::{Instrument, Phase, Solver};
+use sidenotch_model::{Instrument, LoadPoint, Model, Phase, Solver};
 
 /// The targets, by name (the fuzz target and regression folder of each).
 pub const TARGETS: [&str; 6] = [
@@ -194,6 +194,26 @@ pub fn solver_config(data: &[u8]) -> (String, f64) {
 /// validated ranges (1–12 notches, any depth strictly inside the wall, μ ≤ 1, tensions
 /// from 10⁻⁹ N to 100 N).
 pub fn solver(data: &[u8]) {
+    let case = solver_case(data);
+    match Solver::new(&case.model).history_phased(&case.series) {
+        Err(e) => refused(&e),
+        Ok(points) => check_history(&case, &points),
+    }
+}
+
+/// An instrument of the solver target with its load history.
+pub struct SolverCase {
+    /// The config, for messages.
+    pub toml: String,
+    /// Its model.
+    pub model: Model,
+    /// Loading 0 → F_max in 50 steps, then unloading back to 0.
+    pub series: Vec<(Phase, f64)>,
+}
+
+/// The instrument and history that `data` stands for (a config inside the validated
+/// ranges that is refused, or builds no model, is a bug).
+pub fn solver_case(data: &[u8]) -> SolverCase {
     let (toml, f_max) = solver_config(data);
     let inst = match Instrument::from_toml_str(&toml, "fuzz.toml", Path::new("."), "fuzz") {
         Ok(i) => i,
@@ -203,43 +223,43 @@ pub fn solver(data: &[u8]) {
         Ok(m) => m,
         Err(e) => panic!("a valid config builds no model: {e}\n{toml}"),
     };
-    let mut series: Vec<(Phase, f64)> = (0..=50)
-        .map(|k| (Phase::Load, f_max * k as f64 / 50.0))
-        .collect();
-    series.extend(
-        (0..50)
-            .rev()
-            .map(|k| (Phase::Unload, f_max * k as f64 / 50.0)),
-    );
-    let mut solver = Solver::new(&model);
-    match solver.history_phased(&series) {
-        Err(e) => refused(&e),
-        Ok(points) => {
-            for p in points {
-                let Some(s) = p.state else { continue };
-                finite("theta", s.theta_deg());
-                finite("f_app1", s.f_app1_n);
-                for (j, nt) in s.notches.iter().enumerate() {
-                    finite("theta_j", nt.theta_rad);
-                    let max = model.notches[j].theta_max;
-                    assert!(
-                        nt.theta_rad <= max * (1.0 + 1e-9) + 1e-12,
-                        "notch {} beyond closure: {} > {max}\n{toml}",
-                        j + 1,
-                        nt.theta_rad
-                    );
-                    for v in [nt.o0, nt.o1, nt.o2, nt.o3].iter().flatten() {
-                        finite("point", *v);
-                    }
-                }
-                assert!(
-                    s.residuals.ok(),
-                    "residuals {:?} at {} N\n{toml}",
-                    s.residuals,
-                    p.force_n
-                );
+    let step = |k: usize| f_max * k as f64 / 50.0;
+    let mut series: Vec<(Phase, f64)> = (0..=50).map(|k| (Phase::Load, step(k))).collect();
+    series.extend((0..50).rev().map(|k| (Phase::Unload, step(k))));
+    SolverCase {
+        toml,
+        model,
+        series,
+    }
+}
+
+/// The invariants of every solved state of a history: finite, θ_j ≤ θ_max,j, the
+/// residuals of spec §5.
+pub fn check_history(case: &SolverCase, points: &[LoadPoint]) {
+    let toml = &case.toml;
+    for p in points {
+        let Some(s) = &p.state else { continue };
+        finite("theta", s.theta_deg());
+        finite("f_app1", s.f_app1_n);
+        for (j, nt) in s.notches.iter().enumerate() {
+            finite("theta_j", nt.theta_rad);
+            let max = case.model.notches[j].theta_max;
+            assert!(
+                nt.theta_rad <= max * (1.0 + 1e-9) + 1e-12,
+                "notch {} beyond closure: {} > {max}\n{toml}",
+                j + 1,
+                nt.theta_rad
+            );
+            for v in [nt.o0, nt.o1, nt.o2, nt.o3].iter().flatten() {
+                finite("point", *v);
             }
         }
+        assert!(
+            s.residuals.ok(),
+            "residuals {:?} at {} N\n{toml}",
+            s.residuals,
+            p.force_n
+        );
     }
 }
 

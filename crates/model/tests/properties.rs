@@ -75,6 +75,14 @@ impl Case {
     }
 }
 
+/// Cases per property: 96, or `PROPTEST_CASES` (e.g. 3000 for a long run).
+fn case_count() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(96)
+}
+
 /// Friction up to which Θ(F) is non-decreasing for every instrument generated here
 /// (3 000 cases; a counter-example at μ = 0.27 is pinned below).
 const MONOTONE_MU: f64 = 0.1;
@@ -119,11 +127,8 @@ fn cases() -> impl Strategy<Value = Case> {
 fn force_range(model: &Model) -> Result<f64, ModelError> {
     let mut s = Solver::new(model);
     let path = s.loading_path()?;
-    let top = (0..path.len())
-        .map(|i| path.tension(i))
-        .fold(0.0, f64::max)
-        .max(1e-3);
-    let range = if s.loading(1.2 * top).is_ok() {
+    let top = path.max_tension().max(1e-3);
+    let range = if path.is_complete() {
         1.2 * top
     } else {
         top * (1.0 - 1e-9)
@@ -153,7 +158,7 @@ fn check_state(model: &Model, s: &State, what: &str) -> Result<(), TestCaseError
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, max_global_rejects: 200, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261213), ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: case_count(), max_global_rejects: 200, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261213), ..ProptestConfig::default() })]
 
     #[test]
     fn loading_is_monotone_capped_and_in_equilibrium(case in cases()) {

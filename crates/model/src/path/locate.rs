@@ -32,12 +32,42 @@ impl Continuation<'_, '_> {
                 })
             }
             Crossing::Segment(k) => {
-                // Scratch vectors of the workspace (no allocation on this path).
-                let mut bufs = std::mem::take(&mut self.query);
-                let r = self.state_in_segment(path, k, target, &mut bufs);
-                self.query = bufs;
-                r
+                self.with_query(|c, bufs| c.state_in_segment(path, k, target, bufs))
             }
+        }
+    }
+
+    /// Run `f` with the workspace's scratch vectors (no allocation on the query path).
+    fn with_query<R>(&mut self, f: impl FnOnce(&mut Self, &mut [Vec<f64>; 4]) -> R) -> R {
+        let mut bufs = std::mem::take(&mut self.query);
+        let r = f(self, &mut bufs);
+        self.query = bufs;
+        r
+    }
+
+    /// The equilibrium at arclength `sigma = w·h` of a segment with ends `(ya, ta, yb, tb)`:
+    /// the Hermite guess corrected onto the curve with the segment's arclength constraint.
+    fn on_arc(&mut self, ends: Ends<'_>, h: f64, w: f64, sigma: f64, y: &mut [f64]) -> Result<()> {
+        let (ya, ta, yb, tb) = ends;
+        hermite(ya, ta, yb, tb, h, w, y);
+        self.pin_closed(y);
+        self.correct(
+            y,
+            Constraint::Arc {
+                t: ta,
+                y0: ya,
+                sigma,
+            },
+        )?;
+        Ok(())
+    }
+
+    /// The located state of scaled coordinates `y` on a segment with closed set `closed`.
+    fn path_state(&self, y: &[f64], closed: u64) -> PathState {
+        PathState {
+            f_app1_n: y[0] * self.f_scale,
+            theta: y[1..].to_vec(),
+            closed,
         }
     }
 
@@ -59,37 +89,19 @@ impl Continuation<'_, '_> {
         hermite(ya, ta, yb, tb, h, w, y);
         self.pin_closed(y);
         natural.copy_from_slice(y);
-        let good = match self.correct(natural, Constraint::Tension { target }) {
-            Ok(_) => {
-                let sig: f64 = (0..dim).map(|i| ta[i] * (natural[i] - ya[i])).sum();
-                let dist = (0..dim)
-                    .map(|i| (natural[i] - y[i]).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                sig >= -1e-9 * h.max(1e-9)
-                    && sig <= h * (1.0 + 1e-9)
-                    && dist <= 0.5 * h.max(1e-12) + 1e-12
-            }
-            Err(_) => false,
-        };
+        let good = self
+            .correct(natural, Constraint::Tension { target })
+            .is_ok()
+            && inside_segment(ta, ya, y, natural, h);
         if good {
             y.copy_from_slice(natural);
         } else {
             // Bracketed root of F_t(σ) − target on the monotone segment.
+            let ends = (&ya[..], ta, &yb[..], tb);
             let mut yy = vec![0.0; dim];
             let sigma = brent(
                 |sig| {
-                    let w = sig / h;
-                    hermite(ya, ta, yb, tb, h, w, &mut yy);
-                    self.pin_closed(&mut yy);
-                    self.correct(
-                        &mut yy,
-                        Constraint::Arc {
-                            t: ta,
-                            y0: ya,
-                            sigma: sig,
-                        },
-                    )?;
+                    self.on_arc(ends, h, sig / h, sig, &mut yy)?;
                     self.load(&yy);
                     Ok::<f64, ModelError>(self.ev.tension() - target)
                 },
@@ -97,37 +109,46 @@ impl Continuation<'_, '_> {
                 1e-15 * h.max(1e-9),
                 200,
             )?;
-            hermite(ya, ta, yb, tb, h, sigma / h, y);
-            self.pin_closed(y);
-            self.correct(
-                y,
-                Constraint::Arc {
-                    t: ta,
-                    y0: ya,
-                    sigma,
-                },
-            )?;
+            self.on_arc(ends, h, sigma / h, sigma, y)?;
             // Polish the tension with the natural system from there.
             let mut polished = y.to_vec();
             if self
                 .correct(&mut polished, Constraint::Tension { target })
                 .is_ok()
+                && distance(&polished, y) < 1e-6
             {
-                let dist = (0..dim)
-                    .map(|i| (polished[i] - y[i]).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                if dist < 1e-6 {
-                    y.copy_from_slice(&polished);
-                }
+                y.copy_from_slice(&polished);
             }
         }
-        Ok(PathState {
-            f_app1_n: y[0] * self.f_scale,
-            theta: y[1..].to_vec(),
-            closed: seg.closed,
-        })
+        Ok(self.path_state(y, seg.closed))
     }
+}
+
+/// Where a state is given by its slot in a segment: the end points and end tangents.
+type Ends<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64]);
+
+/// Euclidean distance of two states.
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// True when the Newton solution `natural` from the guess `y` lies within the segment
+/// (arclength 0 ≤ σ ≤ h along the start tangent `ta` from `ya`) and near its guess: the
+/// natural system converged to this segment's point, not to another part of the curve.
+fn inside_segment(ta: &[f64], ya: &[f64], y: &[f64], natural: &[f64], h: f64) -> bool {
+    let sig: f64 = ta
+        .iter()
+        .zip(natural)
+        .zip(ya)
+        .map(|((t, n), a)| t * (n - a))
+        .sum();
+    sig >= -1e-9 * h.max(1e-9)
+        && sig <= h * (1.0 + 1e-9)
+        && distance(natural, y) <= 0.5 * h.max(1e-12) + 1e-12
 }
 
 impl Continuation<'_, '_> {
@@ -136,10 +157,7 @@ impl Continuation<'_, '_> {
     /// system closed by `Σ θ_j = target` from a Hermite guess, with a bracketed root on
     /// arclength as the fallback.
     pub fn state_at_angle(&mut self, path: &Path, k: usize, target_rad: f64) -> Result<PathState> {
-        let mut bufs = std::mem::take(&mut self.query);
-        let r = self.angle_in_segment(path, k, target_rad, &mut bufs);
-        self.query = bufs;
-        r
+        self.with_query(|c, bufs| c.angle_in_segment(path, k, target_rad, bufs))
     }
 
     fn angle_in_segment(
@@ -168,88 +186,40 @@ impl Continuation<'_, '_> {
             sigma: target,
         };
         let mut natural = y.clone();
-        let good = match self.correct(&mut natural, angle) {
-            Ok(_) => {
-                let sig: f64 = (0..dim).map(|i| ta[i] * (natural[i] - ya[i])).sum();
-                let dist = (0..dim)
-                    .map(|i| (natural[i] - y[i]).powi(2))
-                    .sum::<f64>()
-                    .sqrt();
-                sig >= -1e-9 * h.max(1e-9)
-                    && sig <= h * (1.0 + 1e-9)
-                    && dist <= 0.5 * h.max(1e-12) + 1e-12
-            }
-            Err(_) => false,
-        };
+        let good =
+            self.correct(&mut natural, angle).is_ok() && inside_segment(ta, ya, y, &natural, h);
         if good {
             y.copy_from_slice(&natural);
         } else {
+            let ends = (&ya[..], ta, &yb[..], tb);
             let mut yy = vec![0.0; dim];
             let sigma = brent(
                 |sig| {
-                    hermite(ya, ta, yb, tb, h, sig / h, &mut yy);
-                    self.pin_closed(&mut yy);
-                    self.correct(
-                        &mut yy,
-                        Constraint::Arc {
-                            t: ta,
-                            y0: ya,
-                            sigma: sig,
-                        },
-                    )?;
+                    self.on_arc(ends, h, sig / h, sig, &mut yy)?;
                     Ok::<f64, ModelError>(yy[1..].iter().sum::<f64>() - target)
                 },
                 Bracket::new(0.0, pa - target, h, pb - target),
                 1e-15 * h.max(1e-9),
                 200,
             )?;
-            hermite(ya, ta, yb, tb, h, sigma / h, y);
-            self.pin_closed(y);
-            self.correct(
-                y,
-                Constraint::Arc {
-                    t: ta,
-                    y0: ya,
-                    sigma,
-                },
-            )?;
+            self.on_arc(ends, h, sigma / h, sigma, y)?;
         }
-        Ok(PathState {
-            f_app1_n: y[0] * self.f_scale,
-            theta: y[1..].to_vec(),
-            closed: seg.closed,
-        })
+        Ok(self.path_state(y, seg.closed))
     }
 
     /// The exact equilibrium of segment `k` of `path` at `w ∈ [0, 1]` of its arclength
     /// parameter: the Hermite guess corrected onto the curve with the segment's
     /// arclength constraint (for searches along the path, e.g. the largest lateral reach).
     pub fn point_on_segment(&mut self, path: &Path, k: usize, w: f64) -> Result<PathState> {
-        let mut bufs = std::mem::take(&mut self.query);
-        let r = (|| {
-            let [ya, yb, y, _] = &mut bufs;
+        self.with_query(|c, bufs| {
+            let [ya, yb, y, _] = bufs;
             let seg = path.segs[k];
-            let (ta, tb) = self.segment_ends(path, k, ya, yb);
+            let (ta, tb) = c.segment_ends(path, k, ya, yb);
             let h = seg.h;
             let w = w.clamp(0.0, 1.0);
-            hermite(ya, ta, yb, tb, h, w, y);
-            self.pin_closed(y);
-            self.correct(
-                y,
-                Constraint::Arc {
-                    t: ta,
-                    y0: ya,
-                    sigma: w * h,
-                },
-            )?;
-            Ok(PathState {
-                f_app1_n: y[0] * self.f_scale,
-                theta: y[1..].to_vec(),
-                closed: seg.closed,
-            })
-        })();
-        self.query = bufs;
-        r
+            c.on_arc((&ya[..], ta, &yb[..], tb), h, w, w * h, y)?;
+            Ok(c.path_state(y, seg.closed))
+        })
     }
 
     /// Tension `F_t` of a located state \[N\].
