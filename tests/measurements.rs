@@ -12,6 +12,36 @@ fn ok(dir: &std::path::Path, args: &[&str]) -> String {
     stdout(&o)
 }
 
+/// Write `truth.toml` (a sample with one text replaced) and `data.csv` synthesized from it
+/// (loading and unloading over `forces`, seeded) into `d`.
+fn synth_truth(
+    d: &std::path::Path,
+    sample: &str,
+    (old, new): (&str, &str),
+    forces: &str,
+    seed: &str,
+) {
+    let truth = std::fs::read_to_string(root().join(format!("configs/{sample}.toml")))
+        .unwrap()
+        .replace(old, new);
+    std::fs::write(d.join("truth.toml"), truth).unwrap();
+    ok(
+        d,
+        &[
+            "synth",
+            "--config",
+            "truth.toml",
+            "--forces",
+            forces,
+            "--unload",
+            "--seed",
+            seed,
+            "--out",
+            "data.csv",
+        ],
+    );
+}
+
 #[test]
 fn a_simulation_compared_with_itself_has_no_error() {
     let tmp = tempfile::tempdir().unwrap();
@@ -123,25 +153,7 @@ fn metrics_follow_the_definitions_of_the_paper() {
 fn compare_writes_tables_plots_and_a_self_contained_report() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let truth = std::fs::read_to_string(root().join("configs/sample-1.toml"))
-        .unwrap()
-        .replace("mu = 0.31", "mu = 0.2");
-    std::fs::write(d.join("truth.toml"), truth).unwrap();
-    ok(
-        d,
-        &[
-            "synth",
-            "--config",
-            "truth.toml",
-            "--forces",
-            "0:2:0.2",
-            "--unload",
-            "--seed",
-            "4",
-            "--out",
-            "data.csv",
-        ],
-    );
+    synth_truth(d, "sample-1", ("mu = 0.31", "mu = 0.2"), "0:2:0.2", "4");
     let mut data = std::fs::read_to_string(d.join("data.csv")).unwrap();
     data += "load,1,0.2,tip_temperature_c,,37\n";
     std::fs::write(d.join("data.csv"), data).unwrap();
@@ -203,25 +215,7 @@ fn compare_writes_tables_plots_and_a_self_contained_report() {
 fn fit_recovers_a_parameter_and_writes_a_config_that_runs() {
     let tmp = tempfile::tempdir().unwrap();
     let d = tmp.path();
-    let truth = std::fs::read_to_string(root().join("configs/sample-2.toml"))
-        .unwrap()
-        .replace("mu = 0.42", "mu = 0.25");
-    std::fs::write(d.join("truth.toml"), truth).unwrap();
-    ok(
-        d,
-        &[
-            "synth",
-            "--config",
-            "truth.toml",
-            "--forces",
-            "0:1.2:0.1",
-            "--unload",
-            "--seed",
-            "9",
-            "--out",
-            "data.csv",
-        ],
-    );
+    synth_truth(d, "sample-2", ("mu = 0.42", "mu = 0.25"), "0:1.2:0.1", "9");
     let cfg = root().join("configs/sample-2.toml");
     let v: Value = serde_json::from_str(&ok(
         d,

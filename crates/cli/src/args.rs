@@ -62,6 +62,14 @@ pub fn parse_quantity(text: &str, units: &[(&str, f64)], what: &str) -> Result<f
 
 const FORCE_UNITS: &[(&str, f64)] = &[("N", 1.0), ("mN", 1e-3)];
 
+/// Length units accepted by every length option.
+pub const LENGTH_UNITS: &[(&str, f64)] = &[("mm", 1.0), ("cm", 10.0), ("um", 1e-3), ("µm", 1e-3)];
+
+/// A length \[mm\]: `2.3`, `2.3mm`, `1.2cm`, `15um`.
+pub fn parse_length(text: &str, what: &str) -> Result<f64> {
+    parse_quantity(text, LENGTH_UNITS, what)
+}
+
 /// Most forces one series may have.
 const MAX_FORCES: usize = 1_000_000;
 

@@ -12,7 +12,7 @@ use sidenotch_optimizer::{
     Verification, YieldEstimate, base_instrument, constraint_names, design, verify,
 };
 
-use crate::args::{create_dir, parse_quantity};
+use crate::args::{LENGTH_UNITS, create_dir, parse_length, parse_quantity};
 use crate::config_out::write_config;
 use crate::error::input;
 use crate::figures::shape_of;
@@ -226,7 +226,6 @@ const ANGLE_UNITS: &[(&str, f64)] = &[
     ("rad", 1.0),
     ("", std::f64::consts::PI / 180.0),
 ];
-const LENGTH_UNITS: &[(&str, f64)] = &[("mm", 1.0), ("cm", 10.0), ("um", 1e-3), ("µm", 1e-3)];
 const FORCE_UNITS: &[(&str, f64)] = &[("N", 1.0), ("mN", 1e-3)];
 const SHARE_UNITS: &[(&str, f64)] = &[("%", 0.01)];
 
@@ -236,11 +235,6 @@ pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
     let bare = t.parse::<f64>().is_ok();
     let v = parse_quantity(t, ANGLE_UNITS, what)?;
     Ok(if bare { v.to_radians() } else { v })
-}
-
-/// A length \[mm\].
-pub fn parse_length(text: &str, what: &str) -> Result<f64> {
-    parse_quantity(text, LENGTH_UNITS, what)
 }
 
 /// `ODxID` with an optional length unit, e.g. `2.3x2.0mm` → (2.3, 2.0).

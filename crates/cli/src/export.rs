@@ -9,8 +9,7 @@ use serde::Serialize;
 use sidenotch_export::{Compensation, CutSettings, Dialect, Format, Profile, export};
 use sidenotch_model::Instrument;
 
-use crate::args::{create_dir, load_instrument, output_dir};
-use crate::design::parse_length;
+use crate::args::{create_dir, load_instrument, output_dir, parse_length};
 use crate::error::input;
 
 /// Arguments of `export`.

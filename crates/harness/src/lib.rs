@@ -127,7 +127,7 @@ pub fn units(data: &[u8]) {
     if let Ok(v) = design::parse_angle(&t, "--target") {
         finite("angle", v);
     }
-    if let Ok(v) = design::parse_length(&t, "--lumen") {
+    if let Ok(v) = args::parse_length(&t, "--lumen") {
         finite("length", v);
     }
     if let Ok((od, id)) = design::parse_tube(&t) {
