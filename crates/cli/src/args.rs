@@ -76,29 +76,40 @@ const MAX_FORCES: usize = 1_000_000;
 /// `A:B:STEP` (B included; a last shorter step if STEP does not divide B − A) or a
 /// comma-separated list, in N (`N`/`mN` suffixes accepted).
 pub fn parse_forces(text: &str) -> Result<Vec<f64>> {
-    let what = "--forces";
-    let forces = if text.contains(':') {
+    parse_series(text, FORCE_UNITS, "--forces", "N")
+}
+
+/// `--stroke A:B:STEP` or a list, in mm (`mm`, `um`, `cm` suffixes accepted).
+pub fn parse_strokes(text: &str) -> Result<Vec<f64>> {
+    parse_series(text, LENGTH_UNITS, "--stroke", "mm")
+}
+
+/// A series `A:B:STEP` (B included) or a list of non-negative values in `units`.
+fn parse_series(text: &str, units: &[(&str, f64)], what: &str, unit: &str) -> Result<Vec<f64>> {
+    let values = if text.contains(':') {
         let parts: Vec<&str> = text.split(':').collect();
         if parts.len() != 3 {
             return Err(input(format!(
                 "{what}: `{text}` must be A:B:STEP (e.g. 0:2:0.05) or a list 0,0.5,1"
             )));
         }
-        let a = parse_quantity(parts[0], FORCE_UNITS, what)?;
-        let b = parse_quantity(parts[1], FORCE_UNITS, what)?;
-        let step = parse_quantity(parts[2], FORCE_UNITS, what)?;
+        let a = parse_quantity(parts[0], units, what)?;
+        let b = parse_quantity(parts[1], units, what)?;
+        let step = parse_quantity(parts[2], units, what)?;
         if a < 0.0 {
-            return Err(input(format!("{what}: A = {a} N must be ≥ 0")));
+            return Err(input(format!("{what}: A = {a} {unit} must be ≥ 0")));
         }
         if b < a {
-            return Err(input(format!("{what}: B = {b} N must be ≥ A = {a} N")));
+            return Err(input(format!(
+                "{what}: B = {b} {unit} must be ≥ A = {a} {unit}"
+            )));
         }
         if step <= 0.0 {
-            return Err(input(format!("{what}: STEP = {step} N must be > 0")));
+            return Err(input(format!("{what}: STEP = {step} {unit} must be > 0")));
         }
         let n = ((b - a) / step * (1.0 + 1e-12)).floor();
         if n > MAX_FORCES as f64 {
-            return Err(input(format!("{what}: {n} forces; at most {MAX_FORCES}")));
+            return Err(input(format!("{what}: {n} values; at most {MAX_FORCES}")));
         }
         let n = n as usize;
         let mut v: Vec<f64> = (0..=n).map(|k| a + k as f64 * step).collect();
@@ -114,17 +125,17 @@ pub fn parse_forces(text: &str) -> Result<Vec<f64>> {
     } else {
         let v = text
             .split(',')
-            .map(|p| parse_quantity(p, FORCE_UNITS, what))
+            .map(|p| parse_quantity(p, units, what))
             .collect::<Result<Vec<f64>>>()?;
         if v.iter().any(|f| *f < 0.0) {
-            return Err(input(format!("{what}: `{text}`: forces must be ≥ 0")));
+            return Err(input(format!("{what}: `{text}`: values must be ≥ 0")));
         }
         v
     };
-    if forces.is_empty() {
-        return Err(input(format!("{what}: `{text}` gives no force")));
+    if values.is_empty() {
+        return Err(input(format!("{what}: `{text}` gives no value")));
     }
-    Ok(forces)
+    Ok(values)
 }
 
 /// The output folder: the given one, or `out/<command>-<name>/`.
@@ -179,6 +190,14 @@ mod tests {
         );
         assert_eq!(parse_forces("0.1, 0.4,1").unwrap(), vec![0.1, 0.4, 1.0]);
         assert_eq!(parse_forces("1:1:0.1").unwrap(), vec![1.0]);
+    }
+
+    #[test]
+    fn stroke_ranges_take_length_units() {
+        assert_eq!(parse_strokes("0:1mm:0.5").unwrap(), vec![0.0, 0.5, 1.0]);
+        assert_eq!(parse_strokes("500um,1.5").unwrap(), vec![0.5, 1.5]);
+        let e = parse_strokes("0:1:-1").unwrap_err().to_string();
+        assert!(e.starts_with("--stroke: STEP = -1 mm"), "{e}");
     }
 
     #[test]

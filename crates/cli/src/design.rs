@@ -78,6 +78,11 @@ pub struct DesignArgs {
     /// --tube, --material and --mu are then not used).
     #[arg(long, value_name = "CONFIG")]
     pub like: Option<PathBuf>,
+    /// Temperature of use, e.g. 37C (body) or 310.15K: the preset's plateaus move by
+    /// stress_rate_mpa_per_k per kelvin from the law's reference temperature (a bench
+    /// calibration at 20 °C by default). Default: the reference temperature.
+    #[arg(long, value_name = "TEMP", allow_hyphen_values = true)]
+    pub temperature: Option<String>,
     /// Largest wire force, e.g. 5N, 500mN.
     #[arg(
         long,
@@ -279,6 +284,21 @@ fn parse_share(text: &str, what: &str) -> Result<f64> {
     parse_quantity(text, SHARE_UNITS, what)
 }
 
+/// A temperature \[°C\]: `37`, `37C`, `37°C`, `310.15K`.
+fn parse_temperature(text: &str) -> Result<f64> {
+    let t = text.trim();
+    if let Some(k) = t.strip_suffix('K') {
+        let k = parse_quantity(k, &[], "--temperature")?;
+        return Ok(k - 273.15);
+    }
+    let c = t
+        .strip_suffix("°C")
+        .or_else(|| t.strip_suffix("degC"))
+        .or_else(|| t.strip_suffix('C'))
+        .unwrap_or(t);
+    parse_quantity(c, &[], "--temperature")
+}
+
 /// The material option.
 fn parse_material(text: &str) -> Result<BaseMaterial> {
     let t = text.trim();
@@ -330,6 +350,18 @@ impl DesignArgs {
                 base_instrument(od, id, &parse_material(&self.material)?, self.mu)?
             }
         };
+        let mut base = base;
+        if let Some(t) = &self.temperature {
+            let t = parse_temperature(t)?;
+            if !base.material.is_preset() {
+                return Err(input(
+                    "--temperature: only a built-in preset moves with temperature (a measured curve belongs to the temperature it was measured at; a linear material has no plateau)",
+                ));
+            }
+            base.thermal.temperature_c = Some(t);
+            base.model()
+                .map_err(|e| input(format!("--temperature: {e}")))?;
+        }
         let mut p = DesignProblem::new(target, lumen, base);
         p.max_force_n = parse_quantity(&self.max_force, FORCE_UNITS, "--max-force")?;
         let strain = parse_share(&self.strain_limit, "--strain-limit")?;

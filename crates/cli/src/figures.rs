@@ -5,7 +5,9 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use sidenotch_measure::data::{Corner, Quantity};
 use sidenotch_measure::{Comparison, Measurements};
-use sidenotch_model::{LoadPoint, Model, Outline, Phase, Solver, State};
+use sidenotch_model::{
+    LoadPoint, Model, Outline, Phase, SnapThrough, Solver, State, StrokePoint, StrokeProfile,
+};
 use sidenotch_plot::{Chart, Heatmap, Series, Shape, Style};
 
 /// Tension samples of the smooth Θ(F) curves.
@@ -128,6 +130,109 @@ pub fn simulate_figure(
         hlines: Vec::new(),
     };
     let title = format!("{}: shapes under wire tension", model.spec.name);
+    crate::files::check_figure(base)?;
+    Ok(sidenotch_plot::shapes_and_curve(
+        base, &title, &shapes, &chart,
+    )?)
+}
+
+/// Shapes at several strokes beside the tension the stroke needs, F_t(u), with the jumps
+/// force control would make at the same tension.
+pub fn stroke_figure(
+    base: &Path,
+    model: &Model,
+    profile: &StrokeProfile,
+    snaps: &[SnapThrough],
+    solved: &[StrokePoint],
+) -> Result<Vec<PathBuf>> {
+    let umax = solved
+        .iter()
+        .map(|p| p.stroke_mm)
+        .fold(0.0f64, f64::max)
+        .max(1e-9);
+    let shapes: Vec<Shape> = spread(solved.len(), 7)
+        .into_iter()
+        .map(|i| {
+            let p = &solved[i];
+            let label = format!(
+                "{:.3} mm: {:.3} N, Θ = {:.1}°",
+                p.stroke_mm,
+                p.state.force_n,
+                p.state.theta_deg()
+            );
+            shape_of(model, &p.state, p.stroke_mm / umax, label, false)
+        })
+        .collect();
+    let within: Vec<(f64, f64)> = profile
+        .samples
+        .iter()
+        .filter(|s| s.0 <= umax * (1.0 + 1e-9))
+        .map(|s| (s.0, s.1))
+        .collect();
+    let mut series = vec![Series {
+        label: "stroke control (the path)".into(),
+        points: within.clone(),
+        style: Style::Line,
+        color: 0,
+        ..Series::default()
+    }];
+    // Force control: the same path while the tension is at a record, a jump at constant
+    // tension from each fold to where the path regains that tension.
+    let mut record = f64::NEG_INFINITY;
+    let mut jump: Option<(f64, f64)> = None;
+    let mut jumps = 0;
+    for &(u, f) in &within {
+        if let Some((u0, f0)) = jump
+            && f >= f0
+        {
+            series.push(Series {
+                label: if jumps == 0 {
+                    "force control snaps (same tension)".into()
+                } else {
+                    String::new()
+                },
+                points: vec![(u0, f0), (u, f0)],
+                style: Style::LineMarkers,
+                color: 1,
+                ..Series::default()
+            });
+            jumps += 1;
+            jump = None;
+        }
+        if jump.is_none() && f < record {
+            jump = Some(
+                within
+                    .iter()
+                    .rev()
+                    .find(|s| s.0 <= u && s.1 >= record)
+                    .map_or((u, record), |s| (s.0, record)),
+            );
+        }
+        record = record.max(f);
+    }
+    series.push(Series {
+        label: "table".into(),
+        points: solved
+            .iter()
+            .map(|p| (p.stroke_mm, p.state.force_n))
+            .collect(),
+        style: Style::Markers,
+        color: 2,
+        ..Series::default()
+    });
+    let chart = Chart {
+        title: format!(
+            "tension under stroke control; {} snap-through(s) under force control",
+            snaps.len()
+        ),
+        x_label: "wire stroke u [mm]".into(),
+        y_label: "wire tension F_t [N]".into(),
+        series,
+        vlines: Vec::new(),
+        y_log: false,
+        hlines: Vec::new(),
+    };
+    let title = format!("{}: shapes under wire stroke", model.spec.name);
     crate::files::check_figure(base)?;
     Ok(sidenotch_plot::shapes_and_curve(
         base, &title, &shapes, &chart,

@@ -13,10 +13,15 @@ fn closed_list(s: &State) -> String {
         .join(";")
 }
 
-/// The per-force table: Θ, every θ_j, every point O0–O3, F_app1, closed notches.
-pub fn table_csv(model: &Model, points: &[LoadPoint]) -> String {
+/// The per-force table: Θ, every θ_j, every point O0–O3, F_app1, closed notches; with
+/// `strokes` (one per point) a first column `stroke_mm`.
+pub fn table_csv(model: &Model, points: &[LoadPoint], strokes: Option<&[f64]>) -> String {
     let n = model.len();
-    let mut head = vec![
+    let mut head = Vec::new();
+    if strokes.is_some() {
+        head.push("stroke_mm".to_string());
+    }
+    head.extend([
         "phase".to_string(),
         "force_N".into(),
         "status".into(),
@@ -25,7 +30,7 @@ pub fn table_csv(model: &Model, points: &[LoadPoint]) -> String {
         "closed".into(),
         "multiple_equilibria".into(),
         "stuck".into(),
-    ];
+    ]);
     head.extend((1..=n).map(|j| format!("theta_{j}_deg")));
     for j in 1..=n {
         for p in ["O0", "O1", "O2", "O3"] {
@@ -35,8 +40,13 @@ pub fn table_csv(model: &Model, points: &[LoadPoint]) -> String {
     }
     let mut out = head.join(",");
     out.push('\n');
-    for lp in points {
-        let mut row = vec![lp.phase.as_str().to_string(), num(lp.force_n)];
+    for (i, lp) in points.iter().enumerate() {
+        let mut row = Vec::with_capacity(head.len());
+        if let Some(u) = strokes {
+            row.push(num(u[i]));
+        }
+        row.push(lp.phase.as_str().to_string());
+        row.push(num(lp.force_n));
         match &lp.state {
             Some(s) => {
                 row.push("ok".into());
@@ -96,6 +106,9 @@ struct NotchJson {
     beam_moment_nmm: f64,
     contact_moment_nmm: f64,
     strain: f64,
+    neutral_axis_mm: f64,
+    peak_tension_strain: f64,
+    peak_compression_strain: f64,
     e_eq_mpa: f64,
     beta_rad: f64,
     normal_force_n: f64,
@@ -110,6 +123,8 @@ struct NotchJson {
 
 #[derive(Serialize)]
 struct StateJson {
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stroke_mm: Option<f64>,
     phase: &'static str,
     force_n: f64,
     status: &'static str,
@@ -145,18 +160,22 @@ struct ReportJson<'a> {
     states: Vec<StateJson>,
 }
 
-/// The machine-readable report of `simulate --json`.
+/// The machine-readable report of `simulate --json` (with `strokes`, one per point, each
+/// state also carries its `stroke_mm`).
 pub fn table_json(
     model: &Model,
     config: &str,
     snaps: &[SnapThrough],
     points: &[LoadPoint],
+    strokes: Option<&[f64]>,
 ) -> String {
     let states = points
         .iter()
-        .map(|lp| {
+        .enumerate()
+        .map(|(i, lp)| {
             let s = lp.state.as_ref();
             StateJson {
+                stroke_mm: strokes.map(|u| u[i]),
                 phase: lp.phase.as_str(),
                 force_n: lp.force_n,
                 status: if s.is_some() { "ok" } else { "no_solution" },
@@ -180,6 +199,9 @@ pub fn table_json(
                                 beam_moment_nmm: n.beam_moment_nmm,
                                 contact_moment_nmm: n.contact_moment_nmm,
                                 strain: n.strain,
+                                neutral_axis_mm: n.neutral_axis_mm,
+                                peak_tension_strain: n.peak_tension_strain,
+                                peak_compression_strain: n.peak_compression_strain,
                                 e_eq_mpa: n.e_eq_mpa,
                                 beta_rad: n.beta_rad,
                                 normal_force_n: n.normal_force_n,

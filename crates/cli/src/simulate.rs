@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use sidenotch_model::{Phase, Solver};
+use sidenotch_model::{LoadPoint, Phase, Solver};
 
-use crate::args::{create_dir, load_instrument, output_dir, parse_forces};
+use crate::args::{create_dir, load_instrument, output_dir, parse_forces, parse_strokes};
 use crate::error::input;
 use crate::{figures, output};
 
@@ -30,6 +30,11 @@ pub struct SimulateArgs {
     /// Default: from 0 to the tension that closes every notch, 40 steps.
     #[arg(long, value_name = "A:B:STEP", allow_hyphen_values = true)]
     pub forces: Option<String>,
+    /// Wire strokes instead of tensions (position control): A:B:STEP or a list, in mm
+    /// (`mm`/`um`/`cm` accepted). Each row gives the stroke, the tension it needs and the
+    /// shape; the pull wire's stretch comes from `[wire]` of the config.
+    #[arg(long, value_name = "A:B:STEP", allow_hyphen_values = true, conflicts_with_all = ["forces", "unload"])]
+    pub stroke: Option<String>,
     /// Append the unloading series from B back to A (after the loading series).
     #[arg(long)]
     pub unload: bool,
@@ -48,6 +53,9 @@ pub struct SimulateArgs {
 }
 
 pub fn run(a: SimulateArgs) -> Result<()> {
+    if a.stroke.is_some() {
+        return run_stroke(a);
+    }
     let inst = load_instrument(a.config.as_deref())?;
     let model = inst.model()?;
     let mut solver = Solver::new(&model);
@@ -78,12 +86,12 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         .unwrap_or_else(|| "<embedded sample-1>".into());
     let (text, file) = if a.json {
         (
-            output::table_json(&model, &source, &snaps, &points),
+            output::table_json(&model, &source, &snaps, &points, None),
             "table.json",
         )
     } else {
         match a.format {
-            Format::Table => (output::table_csv(&model, &points), "table.csv"),
+            Format::Table => (output::table_csv(&model, &points, None), "table.csv"),
             Format::Measurements => (output::measurements_csv(&points), "measurements.csv"),
         }
     };
@@ -104,6 +112,83 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     // A closed pipe (e.g. `| head`) is not an error.
     let _ = stdout.write_all(text.as_bytes());
     summary(&model, &points, &snaps, &written);
+    Ok(())
+}
+
+/// `simulate --stroke`: the loading path under position control.
+fn run_stroke(a: SimulateArgs) -> Result<()> {
+    let inst = load_instrument(a.config.as_deref())?;
+    let model = inst.model()?;
+    let mut solver = Solver::new(&model);
+    let strokes = parse_strokes(a.stroke.as_deref().unwrap_or_default())?;
+    let solved = solver
+        .stroke_curve(&strokes)
+        .with_context(|| inst.source.clone())?;
+    let profile = solver
+        .stroke_profile()
+        .with_context(|| format!("{}: solving", inst.source))?;
+    let snaps = solver.snap_throughs().unwrap_or_default();
+    let points: Vec<LoadPoint> = solved
+        .iter()
+        .map(|p| LoadPoint {
+            phase: Phase::Load,
+            force_n: p.state.force_n,
+            state: Some(p.state.clone()),
+            note: None,
+        })
+        .collect();
+    let source = a
+        .config
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "<embedded sample-1>".into());
+    let (text, file) = if a.json {
+        (
+            output::table_json(&model, &source, &snaps, &points, Some(&strokes)),
+            "table.json",
+        )
+    } else {
+        match a.format {
+            Format::Table => (
+                output::table_csv(&model, &points, Some(&strokes)),
+                "table.csv",
+            ),
+            Format::Measurements => (output::measurements_csv(&points), "measurements.csv"),
+        }
+    };
+    let dir = output_dir(a.out.as_deref(), "simulate", &model.spec.name);
+    create_dir(&dir)?;
+    let table_path = dir.join(file);
+    crate::files::write(&table_path, &text)?;
+    let mut written = vec![table_path];
+    if !a.no_plot {
+        written.extend(figures::stroke_figure(
+            &dir.join("shapes"),
+            &model,
+            &profile,
+            &snaps,
+            &solved,
+        )?);
+    }
+    let mut stdout = std::io::stdout().lock();
+    let _ = stdout.write_all(text.as_bytes());
+    let name = &model.spec.name;
+    if let Some(last) = solved.last() {
+        eprintln!(
+            "{name}: stroke {:.4} mm needs {:.4} N and bends Θ = {:.1}° (Θ_max = {:.1}°)",
+            last.stroke_mm,
+            last.state.force_n,
+            last.state.theta_deg(),
+            model.theta_max_total().to_degrees()
+        );
+    }
+    for (u0, u1, f0, low) in profile.falling_tension() {
+        eprintln!(
+            "{name}: under stroke control the tension falls from {f0:.4} N to {low:.4} N between {u0:.4} and {u1:.4} mm of stroke, where force control snaps through"
+        );
+    }
+    let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
+    eprintln!("wrote {}", files.join(", "));
     Ok(())
 }
 

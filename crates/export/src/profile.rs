@@ -4,7 +4,7 @@
 //! removes X ∈ [start_j, start_j + L_j], Y ∈ [OD − g_j, OD], with its bottom corners
 //! rounded by the wire.
 
-use sidenotch_model::{Instrument, MaterialChoice};
+use sidenotch_model::{Cut, Instrument, MaterialChoice};
 
 use crate::error::{ExportError, Result};
 use crate::geometry::{Pt, Segment, Turn};
@@ -59,6 +59,12 @@ impl Profile {
     /// drawn (an opening narrower than the cut, a depth shallower than the corner radius).
     pub fn new(inst: &Instrument, settings: &CutSettings) -> Result<Profile> {
         settings.validate()?;
+        if inst.cut == Cut::OnAxis {
+            return Err(ExportError::Input {
+                field: format!("{}: tube.cut", inst.source),
+                message: "\"on-axis\" notches have radial cut faces (a laser pointing at the tube axis); a wire-EDM cut is a plane through the tube, so these files would cut a different beam: export a planar design (cut = \"planar\"), or send the laser shop the notch table of `sidenotch info`".into(),
+            });
+        }
         let od = inst.outer_diameter_mm;
         let rho = settings.corner_radius_mm();
         let r = settings.kerf_radius_mm();

@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use rayon::prelude::*;
 use serde::Serialize;
-use sidenotch_model::{Instrument, MaterialChoice, effects, material};
+use sidenotch_model::{Compression, Instrument, MaterialChoice, SectionLaw, effects, material};
 
 use crate::compare::{Comparison, compare_model};
 use crate::data::Measurements;
@@ -34,6 +34,15 @@ pub const FLOOR_FACTOR: f64 = 1.5;
 
 /// Name of the material candidate: a linear material replaced by the superelastic preset.
 pub const SUPERELASTIC: &str = "superelastic";
+/// Name of the candidate that switches to the fiber law and fits `compression_ratio`.
+pub const ASYMMETRY: &str = "asymmetry";
+/// Name of the candidate that fits the preset's `temperature_c`.
+pub const TEMPERATURE: &str = "temperature";
+
+/// Residual pattern of `asymmetry`.
+const ASYMMETRY_SIGNATURE: &str = "on the plateau the tube bends less than the model, the more so the further it bends (the real beam section, with a compressive plateau above the tensile one, carries more moment at large strain, most near closure); the elastic start fits";
+/// Residual pattern of `temperature`.
+const TEMPERATURE_SIGNATURE: &str = "once the beams reach the plateau the whole curve is shifted in tension (warmer: the tube needs more tension to bend; colder: less), and the unloading branch returns at a shifted tension too; the elastic start fits";
 
 /// Progress callback: (candidates done, candidates in all, the one just finished).
 pub type Progress<'a> = &'a (dyn Fn(usize, usize, &str) + Sync);
@@ -76,6 +85,8 @@ pub struct Candidate {
     pub std_errors: BTreeMap<String, Option<f64>>,
     /// Parameters that ended on an end of their range.
     pub at_bound: Vec<String>,
+    /// Parameters set from the data's zero-tension readings, not fitted (in `params` too).
+    pub pinned: Vec<String>,
     /// Metrics with the effect.
     pub metrics: Metrics,
     /// χ² with the effect.
@@ -134,6 +145,8 @@ struct Spec {
     name: String,
     instrument: Instrument,
     params: Vec<ParamRef>,
+    /// Parameters set from the data (rest angles read at zero tension).
+    pinned: Vec<crate::rest::Pinned>,
     signature: String,
 }
 
@@ -165,16 +178,19 @@ fn specs(base: &Instrument, data: &Measurements, exclude: &[String]) -> (Vec<Spe
             }
         }
         let mut inst = base.clone();
-        let effect = (entry.make)();
-        let params: Vec<ParamRef> = effect
+        let effect = (entry.make)(base.notches.len());
+        let all: Vec<ParamRef> = effect
             .params()
             .iter()
+            .filter(|p| !(entry.name == "tip_wrench" && p.name == "m_nmm"))
             .map(|p| ParamRef::Effect {
                 effect: entry.name,
-                param: p.name,
+                param: p.name.clone().into_owned(),
             })
             .collect();
         inst.effects.push(effect);
+        // Rest angles the data read at zero tension are set, not fitted.
+        let (params, pinned) = crate::rest::pin(&mut inst, data, &all);
         if let Err(e) = inst.model() {
             skip(entry.name, &format!("cannot be added: {e}"));
             continue;
@@ -183,26 +199,92 @@ fn specs(base: &Instrument, data: &Measurements, exclude: &[String]) -> (Vec<Spe
             name: entry.name.to_string(),
             instrument: inst,
             params,
+            pinned,
             signature: entry.signature.to_string(),
         });
     }
-    if let MaterialChoice::Linear { .. } = base.material {
-        if exclude.iter().any(|e| e == SUPERELASTIC) {
-            skip(SUPERELASTIC, "excluded");
-        } else {
-            let mut inst = base.clone();
-            inst.material = MaterialChoice::Preset {
-                name: material::PRESET_NITI_ANNEALED.to_string(),
-                plateau_scale: 1.0,
-            };
-            out.push(Spec {
-                name: SUPERELASTIC.to_string(),
-                instrument: inst,
-                params: vec![ParamRef::PlateauScale],
-                signature: "a linear law cannot follow the plateau: the tube bends far more than the model once the beams reach the plateau strain".into(),
+    let mut material = |name: &str,
+                        why_not: Option<&str>,
+                        make: &dyn Fn(&mut Instrument),
+                        param: ParamRef,
+                        signature: &str| {
+        if exclude.iter().any(|e| e == name) {
+            skipped.push(Skipped {
+                effect: name.to_string(),
+                reason: "excluded".into(),
             });
+            return;
         }
+        if let Some(why) = why_not {
+            skipped.push(Skipped {
+                effect: name.to_string(),
+                reason: why.to_string(),
+            });
+            return;
+        }
+        let mut inst = base.clone();
+        make(&mut inst);
+        match inst.model() {
+            Ok(_) => out.push(Spec {
+                name: name.to_string(),
+                instrument: inst,
+                params: vec![param],
+                pinned: Vec::new(),
+                signature: signature.to_string(),
+            }),
+            Err(e) => skipped.push(Skipped {
+                effect: name.to_string(),
+                reason: format!("cannot be added: {e}"),
+            }),
+        }
+    };
+    let linear = matches!(base.material, MaterialChoice::Linear { .. });
+    if linear {
+        material(
+            SUPERELASTIC,
+            None,
+            &|inst| {
+                inst.material = MaterialChoice::Preset {
+                    name: material::PRESET_NITI_ANNEALED.to_string(),
+                    plateau_scale: 1.0,
+                }
+            },
+            ParamRef::PlateauScale,
+            "a linear law cannot follow the plateau: the tube bends far more than the model once the beams reach the plateau strain",
+        );
     }
+    let fiber = base.options.section_law == SectionLaw::Fiber;
+    material(
+        ASYMMETRY,
+        if linear {
+            Some("a linear material is the same in tension and compression")
+        } else if fiber {
+            Some("the config already uses section_law = \"fiber\" (fit material.compression_ratio)")
+        } else {
+            None
+        },
+        &|inst| {
+            inst.options.section_law = SectionLaw::Fiber;
+            inst.compression = Compression::Ratio(1.0);
+        },
+        ParamRef::CompressionRatio,
+        ASYMMETRY_SIGNATURE,
+    );
+    material(
+        TEMPERATURE,
+        if !base.material.is_preset() {
+            Some(
+                "only a built-in preset moves with temperature (a measured curve belongs to its own temperature; a linear material has no plateau)",
+            )
+        } else if base.thermal.temperature_c.is_some() {
+            Some("the config already gives material.temperature_c")
+        } else {
+            None
+        },
+        &|_| {},
+        ParamRef::Temperature,
+        TEMPERATURE_SIGNATURE,
+    );
     (out, skipped)
 }
 
@@ -231,39 +313,45 @@ fn evaluate(
 ) -> Result<Candidate> {
     let mut params: Vec<ParamRef> = refit.to_vec();
     params.extend(spec.params.iter().cloned());
-    let (inst, values, std_errors, at_bound, evaluations) = if params.is_empty() {
-        (
-            spec.instrument.clone(),
-            BTreeMap::new(),
-            BTreeMap::new(),
-            Vec::new(),
-            1,
-        )
+    let (inst, fitted, evaluations) = if params.is_empty() {
+        (spec.instrument.clone(), Vec::new(), 1)
     } else {
         let r = fit(&spec.instrument, data, noise, &params, *settings)?;
-        (
-            r.instrument,
-            r.params.iter().map(|p| (p.name.clone(), p.value)).collect(),
-            r.params
-                .iter()
-                .map(|p| (p.name.clone(), p.std_error))
-                .collect(),
-            r.params
-                .iter()
-                .filter(|p| p.at_bound)
-                .map(|p| p.name.clone())
-                .collect(),
-            r.evaluations,
-        )
+        (r.instrument, r.params, r.evaluations)
     };
+    let mut values: BTreeMap<String, f64> =
+        fitted.iter().map(|p| (p.name.clone(), p.value)).collect();
+    let mut std_errors: BTreeMap<String, Option<f64>> = fitted
+        .iter()
+        .map(|p| (p.name.clone(), p.std_error))
+        .collect();
+    let at_bound = fitted
+        .iter()
+        .filter(|p| p.at_bound)
+        .map(|p| p.name.clone())
+        .collect();
+    let mut pinned: Vec<String> = fitted
+        .iter()
+        .filter(|p| p.pinned)
+        .map(|p| p.name.clone())
+        .collect();
+    for p in &spec.pinned {
+        values.insert(p.name.clone(), p.value);
+        std_errors.insert(p.name.clone(), None);
+        pinned.push(p.name.clone());
+    }
+    pinned.sort();
+    pinned.dedup();
+    let k = fitted.iter().filter(|p| !p.pinned).count();
     let model = inst.model()?;
     let c = compare_model(&model, data, noise)?;
-    let b = bic(c.chi2, params.len(), c.residual_count);
+    let b = bic(c.chi2, k, c.residual_count);
     Ok(Candidate {
         effect: spec.name.clone(),
         params: values,
         std_errors,
         at_bound,
+        pinned,
         metrics: c.metrics,
         chi2: c.chi2,
         bic: b,

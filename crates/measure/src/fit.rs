@@ -71,6 +71,9 @@ pub struct FittedParam {
     pub range: [f64; 2],
     /// True when the optimum sits on an end of the range.
     pub at_bound: bool,
+    /// True when the data set it (a rest angle pinned by a zero-tension reading) rather
+    /// than the fit.
+    pub pinned: bool,
 }
 
 /// The result of a fit.
@@ -326,8 +329,41 @@ impl Hessian for Bounded<'_, '_> {
     }
 }
 
-/// Fit `params` of `base` to `data`, every parameter inside its feasible range.
+/// Fit `params` of `base` to `data`, every parameter inside its feasible range. Rest
+/// angles the data read at zero tension are pinned to those readings, not fitted
+/// ([`crate::rest::pin`]).
 pub fn fit(
+    base: &Instrument,
+    data: &Measurements,
+    noise: &Noise,
+    params: &[ParamRef],
+    settings: FitSettings,
+) -> Result<FitResult> {
+    let mut pinned_base = base.clone();
+    let (free, pinned) = crate::rest::pin(&mut pinned_base, data, params);
+    let mut r = fit_free(&pinned_base, data, noise, &free, settings)?;
+    let before = Objective::new(base, data, noise, &[]);
+    r.chi2_start = before.chi2(&[]);
+    r.evaluations += 1;
+    r.params.extend(pinned.into_iter().map(|p| {
+        FittedParam {
+            start: params
+                .iter()
+                .find(|q| q.name() == p.name)
+                .map_or(0.0, |q| q.get(base)),
+            name: p.name,
+            value: p.value,
+            std_error: None,
+            range: [p.value, p.value],
+            at_bound: false,
+            pinned: true,
+        }
+    }));
+    Ok(r)
+}
+
+/// [`fit`] of parameters that are all free.
+fn fit_free(
     base: &Instrument,
     data: &Measurements,
     noise: &Noise,
@@ -396,6 +432,7 @@ pub fn fit(
                 start: start[i],
                 range: [ranges[i].0, ranges[i].1],
                 at_bound: (p[i] - ranges[i].0) < 1e-6 * span || (ranges[i].1 - p[i]) < 1e-6 * span,
+                pinned: false,
             }
         })
         .collect();

@@ -15,6 +15,7 @@ pub mod metrics;
 pub mod noise;
 pub mod params;
 pub mod predict;
+pub mod rest;
 pub mod signature;
 pub mod summary;
 pub mod synth;

@@ -1,8 +1,11 @@
 //! Fittable parameters by name: `<effect>.<param>` for every parameter of every library
-//! effect (`friction.mu`, `depth_offset.dg_mm`, …), `material.plateau_scale` and
-//! `material.youngs_modulus_mpa`.
+//! effect (`friction.mu`, `depth_offset.dg_mm`, `notch_set.theta0_deg[2]`, …; a list
+//! parameter by its name alone, `notch_set.theta0_deg`, stands for all its entries),
+//! `material.plateau_scale`, `material.youngs_modulus_mpa`, `material.compression_ratio`
+//! (fiber law) and `material.temperature_c` (presets).
 
-use sidenotch_model::{Instrument, MaterialChoice, effects};
+use sidenotch_model::config::{Compression, MaterialChoice};
+use sidenotch_model::{Instrument, SectionLaw, effects};
 
 use crate::error::{MeasureError, Result};
 
@@ -13,14 +16,25 @@ pub enum ParamRef {
     Effect {
         /// Effect name.
         effect: &'static str,
-        /// Parameter name.
-        param: &'static str,
+        /// Parameter name (`theta0_deg[2]` for one entry of a list).
+        param: String,
     },
     /// `material.plateau_scale` of a superelastic material.
     PlateauScale,
     /// `material.youngs_modulus_mpa` of a linear material.
     YoungsModulus,
+    /// `material.compression_ratio` of the fiber law.
+    CompressionRatio,
+    /// `material.temperature_c` of a preset.
+    Temperature,
 }
+
+/// Allowed and fitted range of `material.compression_ratio` (beyond.md: fit in [0.8, 2.0]).
+pub const COMPRESSION_RATIO_RANGES: (f64, f64, f64, f64) = (0.1, 10.0, 0.8, 2.0);
+/// Allowed and fitted range of `material.temperature_c` \[°C\] (beyond.md: fit in [−20, 80]).
+pub const TEMPERATURE_RANGES: (f64, f64, f64, f64) = (-100.0, 200.0, -20.0, 80.0);
+
+const MATERIAL_PARAMS: &str = "material parameters: plateau_scale (superelastic), youngs_modulus_mpa (linear), compression_ratio (fiber law), temperature_c (presets)";
 
 impl ParamRef {
     /// The dotted name.
@@ -29,11 +43,30 @@ impl ParamRef {
             ParamRef::Effect { effect, param } => format!("{effect}.{param}"),
             ParamRef::PlateauScale => "material.plateau_scale".into(),
             ParamRef::YoungsModulus => "material.youngs_modulus_mpa".into(),
+            ParamRef::CompressionRatio => "material.compression_ratio".into(),
+            ParamRef::Temperature => "material.temperature_c".into(),
         }
     }
 
-    /// Resolve a dotted name against an instrument.
+    /// Resolve a dotted name naming one parameter against an instrument.
     pub fn parse(inst: &Instrument, name: &str) -> Result<ParamRef> {
+        let mut all = ParamRef::parse_list(inst, name)?;
+        if all.len() != 1 {
+            return Err(MeasureError::request(
+                format!("--params {name}"),
+                format!(
+                    "names {} parameters; give one, e.g. {}",
+                    all.len(),
+                    all.first().map(|p| p.name()).unwrap_or_default()
+                ),
+            ));
+        }
+        Ok(all.remove(0))
+    }
+
+    /// Resolve a dotted name against an instrument: one parameter, or every entry of a
+    /// list parameter named without its index (`notch_set.theta0_deg`).
+    pub fn parse_list(inst: &Instrument, name: &str) -> Result<Vec<ParamRef>> {
         let bad = |m: String| MeasureError::request(format!("--params {name}"), m);
         let (head, tail) = name.split_once('.').ok_or_else(|| {
             bad(
@@ -42,15 +75,7 @@ impl ParamRef {
             )
         })?;
         if head == "material" {
-            return match (tail, &inst.material) {
-                ("plateau_scale", MaterialChoice::Linear { .. }) => Err(bad(
-                    "the material is linear; fit material.youngs_modulus_mpa, or make it superelastic".into(),
-                )),
-                ("plateau_scale", _) => Ok(ParamRef::PlateauScale),
-                ("youngs_modulus_mpa", MaterialChoice::Linear { .. }) => Ok(ParamRef::YoungsModulus),
-                ("youngs_modulus_mpa", _) => Err(bad("only a linear material has youngs_modulus_mpa; fit material.plateau_scale".into())),
-                _ => Err(bad("material parameters: plateau_scale (superelastic), youngs_modulus_mpa (linear)".into())),
-            };
+            return Ok(vec![material_param(inst, tail).map_err(bad)?]);
         }
         let entry = effects::lookup(head).ok_or_else(|| {
             bad(format!(
@@ -58,27 +83,35 @@ impl ParamRef {
                 effects::names().join(", ")
             ))
         })?;
-        let e = (entry.make)();
-        let p = e
-            .params()
+        let e = (entry.make)(inst.notches.len());
+        let params = e.params();
+        let list: Vec<&str> = params
+            .iter()
+            .map(|p| p.name.as_ref())
+            .filter(|n| n.strip_prefix(tail).is_some_and(|r| r.starts_with('[')))
+            .collect();
+        let chosen: Vec<String> = if params.iter().any(|p| p.name == tail) {
+            vec![tail.to_string()]
+        } else if !list.is_empty() {
+            list.iter().map(|s| s.to_string()).collect()
+        } else {
+            let known: Vec<String> = params
+                .iter()
+                .map(|p| format!("{head}.{}", p.name))
+                .collect();
+            return Err(bad(if known.is_empty() {
+                format!("{head} has no parameter")
+            } else {
+                format!("{head} has {}", known.join(", "))
+            }));
+        };
+        Ok(chosen
             .into_iter()
-            .find(|p| p.name == tail)
-            .ok_or_else(|| {
-                let known: Vec<String> = e
-                    .params()
-                    .iter()
-                    .map(|p| format!("{head}.{}", p.name))
-                    .collect();
-                bad(if known.is_empty() {
-                    format!("{head} has no parameter")
-                } else {
-                    format!("{head} has {}", known.join(", "))
-                })
-            })?;
-        Ok(ParamRef::Effect {
-            effect: entry.name,
-            param: p.name,
-        })
+            .map(|param| ParamRef::Effect {
+                effect: entry.name,
+                param,
+            })
+            .collect())
     }
 
     /// Current value (an absent effect: its starting value).
@@ -88,12 +121,15 @@ impl ParamRef {
                 let from = |e: &dyn effects::Effect| {
                     e.params()
                         .into_iter()
-                        .find(|p| p.name == *param)
+                        .find(|p| p.name == param.as_str())
                         .map(|p| p.value)
                 };
                 inst.effect(effect)
                     .and_then(from)
-                    .or_else(|| effects::lookup(effect).and_then(|en| from((en.make)().as_ref())))
+                    .or_else(|| {
+                        effects::lookup(effect)
+                            .and_then(|en| from((en.make)(inst.notches.len()).as_ref()))
+                    })
                     .unwrap_or(0.0)
             }
             ParamRef::PlateauScale => inst.material.plateau_scale().unwrap_or(1.0),
@@ -101,6 +137,8 @@ impl ParamRef {
                 MaterialChoice::Linear { youngs_modulus_mpa } => youngs_modulus_mpa,
                 _ => 0.0,
             },
+            ParamRef::CompressionRatio => inst.compression.ratio().unwrap_or(1.0),
+            ParamRef::Temperature => inst.thermal.temperature_c(),
         }
     }
 
@@ -111,7 +149,7 @@ impl ParamRef {
                 if inst.effect(effect).is_none()
                     && let Some(en) = effects::lookup(effect)
                 {
-                    inst.effects.push((en.make)());
+                    inst.effects.push((en.make)(inst.notches.len()));
                 }
                 if let Some(e) = inst.effects.iter_mut().find(|e| e.name() == *effect) {
                     e.set_param(param, value);
@@ -125,6 +163,8 @@ impl ParamRef {
                     *youngs_modulus_mpa = value;
                 }
             }
+            ParamRef::CompressionRatio => inst.compression = Compression::Ratio(value),
+            ParamRef::Temperature => inst.thermal.temperature_c = Some(value),
         }
     }
 
@@ -132,7 +172,12 @@ impl ParamRef {
     pub fn ranges(&self, inst: &Instrument) -> (f64, f64, f64, f64) {
         match self {
             ParamRef::Effect { effect, param } => effects::lookup(effect)
-                .and_then(|en| (en.make)().params().into_iter().find(|p| p.name == *param))
+                .and_then(|en| {
+                    (en.make)(inst.notches.len())
+                        .params()
+                        .into_iter()
+                        .find(|p| p.name == param.as_str())
+                })
                 .map(|p| (p.min, p.max, p.fit_range.0, p.fit_range.1))
                 .unwrap_or((f64::MIN, f64::MAX, -1.0, 1.0)),
             ParamRef::PlateauScale => (1e-3, 10.0, 0.5, 1.6),
@@ -140,6 +185,8 @@ impl ParamRef {
                 let e = self.get(inst);
                 (1.0, 1e7, 0.3 * e, 3.0 * e)
             }
+            ParamRef::CompressionRatio => COMPRESSION_RATIO_RANGES,
+            ParamRef::Temperature => TEMPERATURE_RANGES,
         }
     }
 
@@ -165,6 +212,38 @@ impl ParamRef {
             good
         };
         (edge(lo), edge(hi))
+    }
+}
+
+/// `material.<tail>` of `inst`, or why it does not apply.
+fn material_param(inst: &Instrument, tail: &str) -> std::result::Result<ParamRef, String> {
+    let linear = matches!(inst.material, MaterialChoice::Linear { .. });
+    match tail {
+        "plateau_scale" if linear => Err(
+            "the material is linear; fit material.youngs_modulus_mpa, or make it superelastic"
+                .into(),
+        ),
+        "plateau_scale" => Ok(ParamRef::PlateauScale),
+        "youngs_modulus_mpa" if linear => Ok(ParamRef::YoungsModulus),
+        "youngs_modulus_mpa" => Err(
+            "only a linear material has youngs_modulus_mpa; fit material.plateau_scale".into(),
+        ),
+        "compression_ratio" if inst.options.section_law != SectionLaw::Fiber => Err(
+            "applies to the fiber law: set [model] section_law = \"fiber\" (diagnose tries it as the candidate `asymmetry`)".into(),
+        ),
+        "compression_ratio" if linear => {
+            Err("a linear material is the same in tension and compression".into())
+        }
+        "compression_ratio" if matches!(inst.compression, Compression::Curve { .. }) => Err(
+            "the config gives a measured compression_curve_csv; leave it out to fit the ratio"
+                .into(),
+        ),
+        "compression_ratio" => Ok(ParamRef::CompressionRatio),
+        "temperature_c" if !inst.material.is_preset() => Err(
+            "only a built-in preset moves with temperature (a measured curve belongs to the temperature it was measured at; a linear material has no plateau)".into(),
+        ),
+        "temperature_c" => Ok(ParamRef::Temperature),
+        _ => Err(MATERIAL_PARAMS.into()),
     }
 }
 
@@ -194,10 +273,37 @@ mod tests {
             ("magic.x", "unknown effect `magic`"),
             ("material.youngs_modulus_mpa", "only a linear material"),
             ("hysteresis.x", "hysteresis has no parameter"),
+            ("material.compression_ratio", "section_law = \"fiber\""),
+            ("material.nu", "material parameters"),
+            ("notch_set.theta0_deg", "names 6 parameters"),
         ] {
             let e = ParamRef::parse(&inst, bad).unwrap_err().to_string();
             assert!(e.contains(needle), "{bad}: {e}");
         }
+    }
+
+    #[test]
+    fn list_parameters_expand_and_round_trip() {
+        let mut inst = samples::instrument("sample-2").unwrap();
+        let n = inst.notches.len();
+        let all = ParamRef::parse_list(&inst, "notch_set.theta0_deg").unwrap();
+        assert_eq!(all.len(), n);
+        assert_eq!(all[1].name(), "notch_set.theta0_deg[2]");
+        all[1].set(&mut inst, 2.5);
+        let one = ParamRef::parse(&inst, "notch_set.theta0_deg[2]").unwrap();
+        assert_eq!(one.get(&inst), 2.5);
+        let m = inst.model().unwrap();
+        assert!((m.notches[1].theta_rest - 2.5f64.to_radians()).abs() < 1e-12);
+        assert_eq!(m.notches[0].theta_rest, 0.0);
+        let t = ParamRef::parse(&inst, "material.temperature_c").unwrap();
+        assert_eq!(t.get(&inst), 20.0);
+        t.set(&mut inst, 37.0);
+        assert!(inst.model().unwrap().spec.material.stress_mpa(0.03) > 420.0 + 100.0);
+        // The temperature where the lower plateau starts at zero strain bounds the fit.
+        let (lo, hi) = t.feasible_range(&inst);
+        assert_eq!(hi, 80.0);
+        let delta = -0.0052941 * 420.0 / 0.012353;
+        assert!((lo - (20.0 + delta / 6.5)).abs() < 1e-6, "{lo}");
     }
 
     #[test]

@@ -29,7 +29,8 @@ fn main() {
             } else {
                 Law::Loading
             };
-            let chain = Chain::new(&model, Phase::Unload, law);
+            let chain =
+                Chain::new(&model, Phase::Unload, law).expect("the unloading law tabulates");
             unload_path = Continuation::new(&chain, PathSettings::default()).trace();
             unload_path.as_ref().map_err(|e| e.to_string())
         }

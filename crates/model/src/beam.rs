@@ -1,5 +1,8 @@
 //! The moment–curvature law of one flexible beam (Eqs. 16–18, 24), with the hooks the
-//! effects use: a stress-free initial curvature and an inserted device in parallel.
+//! effects use: a stress-free initial curvature and an inserted device in parallel; or the
+//! tabulated fiber law of the real section (beyond.md B1) with the same hooks.
+
+use crate::fiber::FiberTable;
 
 /// Bending law of beam j.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,6 +52,23 @@ impl BeamLaw {
         (
             gv * self.inertia_mm4 / self.y_max_mm + self.insert_ei_nmm2 * kappa,
             (dg * self.inertia_mm4 + self.insert_ei_nmm2) / self.length_mm,
+        )
+    }
+}
+
+impl BeamLaw {
+    /// The fiber law with the effects' terms (beyond.md B1):
+    ///
+    /// ```text
+    /// M(θ) = M_fiber(κ − κ0) + EI_ins κ,   dM/dθ = (M'_fiber(κ − κ0) + EI_ins) / L
+    /// ```
+    #[inline]
+    pub fn fiber_moment(&self, theta: f64, table: &FiberTable) -> (f64, f64) {
+        let kappa = self.curvature(theta);
+        let (m, dm) = table.moment(kappa - self.kappa0_per_mm);
+        (
+            m + self.insert_ei_nmm2 * kappa,
+            (dm + self.insert_ei_nmm2) / self.length_mm,
         )
     }
 }

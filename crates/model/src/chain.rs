@@ -2,6 +2,11 @@
 //! (Eqs. 25–27, 35–43), its residuals and their exact derivatives, and the full state
 //! (Eqs. 29–34) at a solution.
 
+use std::sync::Arc;
+
+use crate::error::Result;
+use crate::external::Shape;
+use crate::fiber::{FiberTable, Reversal};
 use crate::friction::{Phase, wrap_angle};
 use crate::kinematics::{Pose, next_frame, tooth_point};
 use crate::model::Model;
@@ -33,7 +38,11 @@ pub struct Chain<'m> {
     /// Unloading law only: for a notch that unloads from closure (ε_bu = ε_close), the
     /// unloading moment function continued straight beyond ε_bu, `(ε_bu, g, g')`: there the
     /// loading law would put a kink exactly at θ_max, where the notch closes anyway.
+    /// (Fiber law: `(κ_bu, M, M')` of the unloading table.)
     beyond_closure: Vec<Option<[f64; 3]>>,
+    /// Fiber law, unloading: the law from each notch's largest curvature, tabulated over
+    /// `[0, κ_bu]` (None where the notch never bent forwards).
+    fiber_unload: Vec<Option<Arc<FiberTable>>>,
 }
 
 /// Everything evaluated along the chain at one configuration; reused without allocation.
@@ -55,10 +64,12 @@ pub struct ChainEval {
     pub lever: Vec<f64>,
     /// F_app1 of the evaluation \[N\].
     pub f_app1: f64,
-    /// Moment of the external tip load at beam j \[N·mm\] (0 without one).
+    /// Moment of the external loads at beam j \[N·mm\] (0 without one).
     pub external: Vec<f64>,
-    /// `∂(external_j)/∂θ_i`, row-major n × n, nonzero for i < j only.
+    /// `∂(external_j)/∂θ_i`, row-major n × n (only i < j for follower loads).
     pub dexternal: Vec<f64>,
+    /// The shape in the base frame, for the external loads.
+    pub shape: Shape,
     /// Chain evaluations done with this workspace.
     pub evaluations: usize,
 }
@@ -77,18 +88,19 @@ impl ChainEval {
             f_app1: 0.0,
             external: vec![0.0; n],
             dexternal: vec![0.0; n * n],
+            shape: Shape::new(n),
             evaluations: 0,
         }
     }
 
-    /// Moment at the top of beam j: the wire's `F_app1 m_j` (Eqs. 25, 27) plus that of an
-    /// external tip load \[N·mm\].
+    /// Moment at the top of beam j: the wire's `F_app1 m_j` (Eqs. 25, 27) plus that of the
+    /// external loads \[N·mm\].
     #[inline]
     pub fn moment(&self, j: usize) -> f64 {
         self.f_app1 * self.lever[j] + self.external[j]
     }
 
-    /// `∂M_j/∂θ_i` of the external load (i < j; 0 otherwise).
+    /// `∂M_j/∂θ_i` of the external loads.
     #[inline]
     pub fn dexternal(&self, j: usize, i: usize) -> f64 {
         self.dexternal[j * self.external.len() + i]
@@ -108,14 +120,36 @@ impl ChainEval {
 }
 
 impl<'m> Chain<'m> {
-    /// The chain of `model` for `phase` with material law `law`.
-    pub fn new(model: &'m Model, phase: Phase, law: Law) -> Chain<'m> {
+    /// The chain of `model` for `phase` with material law `law` (the fiber law's
+    /// unloading tables are built here).
+    pub fn new(model: &'m Model, phase: Phase, law: Law) -> Result<Chain<'m>> {
+        let fiber_unload = match &law {
+            Law::Unloading(eps_bu) if model.notches.iter().any(|nm| nm.fiber.is_some()) => {
+                unloading_tables(model, eps_bu)?
+            }
+            _ => vec![None; model.notches.len()],
+        };
+        Ok(Chain::build(model, phase, law, fiber_unload))
+    }
+
+    /// The chain of the loading law for `phase` (nothing to tabulate: it cannot fail).
+    pub fn loading(model: &'m Model, phase: Phase) -> Chain<'m> {
+        Chain::build(model, phase, Law::Loading, vec![None; model.notches.len()])
+    }
+
+    fn build(
+        model: &'m Model,
+        phase: Phase,
+        law: Law,
+        fiber_unload: Vec<Option<Arc<FiberTable>>>,
+    ) -> Chain<'m> {
         let sign_mu = phase.sign() * model.spec.wire.mu;
         let lever_sum = model
             .notches
             .iter()
             .map(|n| 0.5 * n.spec.tooth_height_mm + sign_mu * n.lever_mm)
             .collect();
+        let n = model.notches.len();
         let mut chain = Chain {
             model,
             phase,
@@ -124,24 +158,32 @@ impl<'m> Chain<'m> {
             lever_sum,
             at_closure: Vec::new(),
             beyond_closure: Vec::new(),
+            fiber_unload,
         };
-        chain.beyond_closure = (0..model.notches.len())
+        chain.beyond_closure = (0..n)
             .map(|j| match &chain.law {
                 Law::Unloading(eps_bu) => {
                     let nm = &model.notches[j];
                     let eps_close = nm.law.strain(nm.theta_max);
-                    (eps_bu[j] >= eps_close * (1.0 - 1e-12)).then(|| {
-                        let (g, dg) = model
-                            .spec
-                            .material
-                            .unloading_moment_function(eps_bu[j], eps_bu[j]);
-                        [eps_bu[j], g, dg]
+                    (eps_bu[j] >= eps_close * (1.0 - 1e-12)).then(|| match &chain.fiber_unload[j] {
+                        Some(t) => {
+                            let k = t.kappa_max();
+                            let (m, dm) = t.moment(k);
+                            [k, m, dm]
+                        }
+                        None => {
+                            let (g, dg) = model
+                                .spec
+                                .material
+                                .unloading_moment_function(eps_bu[j], eps_bu[j]);
+                            [eps_bu[j], g, dg]
+                        }
                     })
                 }
                 Law::Loading => None,
             })
             .collect();
-        chain.at_closure = (0..model.notches.len())
+        chain.at_closure = (0..n)
             .map(|j| {
                 let tm = model.notches[j].theta_max;
                 let (b, db) = chain.wrap(j, tm);
@@ -182,11 +224,48 @@ impl<'m> Chain<'m> {
         }
     }
 
-    /// `(M_beam,j(θ), dM_beam,j/dθ)` (Eq. 24 with the effects' terms).
+    /// `(M_beam,j(θ), dM_beam,j/dθ)` (Eq. 24 with the effects' terms, or the fiber law).
     #[inline]
     pub fn beam_moment(&self, j: usize, theta: f64) -> (f64, f64) {
-        let law = &self.model.notches[j].law;
-        law.moment(theta, self.moment_function(j, law.strain(theta)))
+        let nm = &self.model.notches[j];
+        let law = &nm.law;
+        match &nm.fiber {
+            None => law.moment(theta, self.moment_function(j, law.strain(theta))),
+            Some(loading) => {
+                let Law::Unloading(eps_bu) = &self.law else {
+                    return law.fiber_moment(theta, loading);
+                };
+                let k = law.curvature(theta) - law.kappa0_per_mm;
+                let kappa_bu = eps_bu[j] / law.y_max_mm;
+                let (m, dm) = match (self.beyond_closure[j], &self.fiber_unload[j]) {
+                    (Some([kb, mb, dmb]), _) if k > kb => (mb + dmb * (k - kb), dmb),
+                    (_, Some(t)) if k > 0.0 && k <= kappa_bu => t.moment(k),
+                    _ => loading.moment(k),
+                };
+                let kappa = law.curvature(theta);
+                (
+                    m + law.insert_ei_nmm2 * kappa,
+                    (dm + law.insert_ei_nmm2) / law.length_mm,
+                )
+            }
+        }
+    }
+
+    /// Neutral axis of beam j at angle θ on this chain's law \[mm\] (the centroid for the
+    /// paper's law).
+    pub fn neutral_axis_mm(&self, j: usize, theta: f64) -> f64 {
+        let nm = &self.model.notches[j];
+        match (&self.law, &self.fiber_unload[j]) {
+            (Law::Unloading(eps_bu), Some(t)) => {
+                let k = nm.law.curvature(theta) - nm.law.kappa0_per_mm;
+                if k > 0.0 && k <= eps_bu[j] / nm.law.y_max_mm {
+                    t.neutral_axis_mm(k)
+                } else {
+                    nm.neutral_axis_mm(theta)
+                }
+            }
+            _ => nm.neutral_axis_mm(theta),
+        }
     }
 
     /// Wrap angle of tooth j and its derivative (Eqs. 39–42).
@@ -239,66 +318,12 @@ impl<'m> Chain<'m> {
             ev.lever[j] = first_lever + w;
         }
         ev.f_app1 = f_app1;
-        if self.model.tip_force_n != 0.0 {
-            self.tip_load(theta, ev);
+        let loads = &self.model.spec.loads;
+        if !loads.is_empty() {
+            ev.shape.update(self.model, theta);
+            loads.evaluate(&ev.shape, &mut ev.external, &mut ev.dexternal);
         }
         ev.evaluations += 1;
-    }
-
-    /// Moment of a follower force `P` at the tip (normal to tooth 1, against the bend,
-    /// applied at the tooth's distal end on the neutral-axis line, `(h_1, 0)` in {1,1}):
-    ///
-    /// ```text
-    /// M_ext,j = (r_j × F) = −P (h_1 − x_j)
-    /// ```
-    ///
-    /// with `x_j` the x coordinate of the top of beam j in the tip frame {1,1}. Walking
-    /// from the tip: `{1,j+1}` in `{1,j}` is `A_j⁻¹ ∘ T(−h_{j+1}, 0)`, `A_j = [R(θ_j) | D_j]`,
-    /// so `o_{j+1} = o_j + R(φ_j) b_j`, `φ_{j+1} = φ_j − θ_j`,
-    /// `b_j = −R(−θ_j) (D_j + (h_{j+1}, 0))`. It depends on θ_1..θ_{j−1} only.
-    fn tip_load(&self, theta: &[f64], ev: &mut ChainEval) {
-        let n = self.len();
-        let p = self.model.tip_force_n;
-        let notches = &self.model.notches;
-        let h1 = notches[0].spec.tooth_height_mm;
-        // Origin of {1,j} in the tip frame, its rotation φ_j, and ∂o_j/∂θ_i (i < j).
-        let mut o = [0.0f64; 2];
-        let mut phi = 0.0f64;
-        ev.dexternal.iter_mut().for_each(|v| *v = 0.0);
-        // do_dtheta[i] = ∂o/∂θ_i for the current j.
-        let mut dox = vec![0.0f64; n];
-        for j in 0..n {
-            ev.external[j] = -p * (h1 - o[0]);
-            for i in 0..j {
-                ev.dexternal[j * n + i] = p * dox[i];
-            }
-            if j + 1 == n {
-                break;
-            }
-            let nm = &notches[j];
-            let bend = crate::kinematics::Bend::new(theta[j]);
-            let (d, dd) = bend.beam_top(nm.spec.beam_length_mm);
-            let h_next = notches[j + 1].spec.tooth_height_mm;
-            let (s, c) = (bend.sin, bend.cos);
-            // R(−θ) = [[c, s], [−s, c]]
-            let v = [d[0] + h_next, d[1]];
-            let b = [-(c * v[0] + s * v[1]), -(-s * v[0] + c * v[1])];
-            // ∂b/∂θ_j = −R'(−θ)(−1) v − R(−θ) D';  R'(x) = [[−sin x, −cos x], [cos x, −sin x]] at x = −θ
-            let db = [
-                -((-s) * v[0] + c * v[1]) - (c * dd[0] + s * dd[1]),
-                -((-c) * v[0] + (-s) * v[1]) - (-s * dd[0] + c * dd[1]),
-            ];
-            let (sp, cp) = phi.sin_cos();
-            let rb = [cp * b[0] - sp * b[1], sp * b[0] + cp * b[1]];
-            // ∂(R(φ) b)/∂θ_i for i < j: φ decreases with θ_i: −R'(φ) b; x part only is needed.
-            let drb_dphi_x = -sp * b[0] - cp * b[1];
-            for i in 0..j {
-                dox[i] += -drb_dphi_x;
-            }
-            dox[j] += cp * db[0] - sp * db[1];
-            o = [o[0] + rb[0], o[1] + rb[1]];
-            phi -= theta[j];
-        }
     }
 
     /// `∂M_j/∂θ_i / F_app1 = ∂m_j/∂θ_i` for `i ≤ j` (0 above):
@@ -340,11 +365,27 @@ impl<'m> Chain<'m> {
             let nm = &model.notches[j];
             let is_closed = closed >> j & 1 == 1;
             let eps = nm.law.strain(theta[j]);
-            let (g, _) = self.moment_function(j, eps);
-            let e_eq = if eps == 0.0 {
-                model.spec.material.initial_modulus_mpa()
-            } else {
-                g / eps
+            let axis = self.neutral_axis_mm(j, theta[j]);
+            let (peak_t, peak_c) = nm.peak_strains(theta[j], axis);
+            let e_eq = match &nm.fiber {
+                // The secant bending modulus M_fiber / (I_CA κ_e).
+                Some(_) => {
+                    let k = nm.law.curvature(theta[j]) - nm.law.kappa0_per_mm;
+                    let m = ev.beam_moment[j] - nm.law.insert_ei_nmm2 * nm.law.curvature(theta[j]);
+                    if k == 0.0 {
+                        model.spec.material.initial_modulus_mpa()
+                    } else {
+                        m / (nm.law.inertia_mm4 * k)
+                    }
+                }
+                None => {
+                    let (g, _) = self.moment_function(j, eps);
+                    if eps == 0.0 {
+                        model.spec.material.initial_modulus_mpa()
+                    } else {
+                        g / eps
+                    }
+                }
             };
             let tension = f_app1 * ev.capstan[j];
             let normal = tension * ev.beta[j];
@@ -362,6 +403,9 @@ impl<'m> Chain<'m> {
                 beam_moment_nmm: ev.beam_moment[j],
                 contact_moment_nmm: if is_closed { -r } else { 0.0 },
                 strain: eps,
+                neutral_axis_mm: axis,
+                peak_tension_strain: peak_t,
+                peak_compression_strain: peak_c,
                 e_eq_mpa: e_eq,
                 beta_rad: ev.beta[j],
                 normal_force_n: normal,
@@ -405,4 +449,36 @@ impl<'m> Chain<'m> {
             residuals: res,
         }
     }
+}
+
+/// The fiber law of every notch unloading from its largest strain before unloading
+/// (`eps_bu` as outer-fibre strains `(κ − κ0) y_max`, so `κ_bu = ε_bu / y_max`), one table
+/// per notch that bent forwards.
+fn unloading_tables(model: &Model, eps_bu: &[f64]) -> Result<Vec<Option<Arc<FiberTable>>>> {
+    model
+        .notches
+        .iter()
+        .zip(eps_bu)
+        .map(|(nm, &e)| {
+            let Some(loading) = &nm.fiber else {
+                return Ok(None);
+            };
+            let kappa_bu = e / nm.law.y_max_mm;
+            if !(kappa_bu > 0.0) || !model.spec.hysteresis {
+                return Ok(None);
+            }
+            let rev = Reversal {
+                kappa_per_mm: kappa_bu,
+                neutral_axis_mm: loading.direct(kappa_bu)?.neutral_axis_mm,
+            };
+            // Joined to the loading table's value at κ_bu, so that the law is continuous
+            // to the last bit where the notch passes from one to the other.
+            let join = loading.moment(kappa_bu).0;
+            Ok(Some(Arc::new(FiberTable::unloading(
+                loading.law().clone(),
+                rev,
+                join,
+            )?)))
+        })
+        .collect()
 }

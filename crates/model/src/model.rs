@@ -1,12 +1,29 @@
 //! The validated model: per-notch sections, beam laws and wire geometry, precomputed
 //! once and shared by every solve.
 
+use std::collections::HashMap;
+use std::sync::Arc;
+
 use crate::beam::BeamLaw;
+use crate::config::WireFile;
 use crate::error::{ModelError, Result, short};
+use crate::external::{Coupling, Loads};
+use crate::fiber::{FiberLaw, FiberTable};
 use crate::friction::{BetaMode, WrapGeometry};
 use crate::material::{Material, MaterialKind};
 use crate::roots::{Bracket, brent};
-use crate::section::{Section, SectionInertia, SegmentSeries};
+use crate::section::{Cut, Section, SectionInertia, SegmentSeries};
+
+/// Which moment–curvature law the beams follow (`[model] section_law`, beyond.md B1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SectionLaw {
+    /// Eq. (24): `M = E_eq(ε) I_CA ε / y_max`, a rectangle-like section, tension =
+    /// compression (reproduces the paper).
+    #[default]
+    Paper,
+    /// The real section integrated fibre by fibre, with its own compression law.
+    Fiber,
+}
 
 /// Which moment a beam below a closed notch receives in the sequential algorithm
 /// (`[model] contact_moment`).
@@ -32,6 +49,8 @@ pub enum SolverKind {
 /// Options of the model (the `[model]` table).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct ModelOptions {
+    /// Moment–curvature law of the beams.
+    pub section_law: SectionLaw,
     /// Second moment of area used for bending.
     pub section_inertia: SectionInertia,
     /// Moment below a closed notch (sequential solver).
@@ -68,6 +87,80 @@ pub struct WireSpec {
     pub offset_mm: f64,
 }
 
+/// The pull wire from the actuator to the wrist base (`[wire]`, beyond.md B5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PullWire {
+    /// Free length from the capstan or motor to the wrist base \[mm\] (0: inextensible).
+    pub length_mm: f64,
+    /// Diameter \[mm\] (0 when not given).
+    pub diameter_mm: f64,
+    /// Young's modulus \[MPa\].
+    pub modulus_mpa: f64,
+}
+
+impl Default for PullWire {
+    fn default() -> Self {
+        PullWire {
+            length_mm: 0.0,
+            diameter_mm: 0.0,
+            modulus_mpa: PullWire::DEFAULT_MODULUS_MPA,
+        }
+    }
+}
+
+impl PullWire {
+    /// Steel \[MPa\].
+    pub const DEFAULT_MODULUS_MPA: f64 = 200_000.0;
+
+    /// Check `[wire]` of a config.
+    pub fn validate(w: &WireFile, source: &str) -> Result<()> {
+        let bad = |field: &str, message: String| Err(ModelError::config(source, field, message));
+        if let Some(l) = w.length_mm
+            && !(l.is_finite() && (0.0..=1e5).contains(&l))
+        {
+            return bad("wire.length_mm", format!("{l} must lie in [0, 100000] mm"));
+        }
+        if let Some(d) = w.diameter_mm
+            && !(d.is_finite() && d > 0.0 && d <= 10.0)
+        {
+            return bad(
+                "wire.diameter_mm",
+                format!("{d} must lie in (0, 10] mm (a wire of zero diameter has no stiffness)"),
+            );
+        }
+        if let Some(e) = w.modulus_mpa
+            && !(e.is_finite() && e > 0.0 && e <= 1e7)
+        {
+            return bad("wire.modulus_mpa", format!("{e} must lie in (0, 1e7] MPa"));
+        }
+        if w.length_mm.is_some_and(|l| l > 0.0) && w.diameter_mm.is_none() {
+            return bad(
+                "wire.diameter_mm",
+                "missing: a wire of length_mm > 0 stretches by F·length/(E·A), which needs its diameter".into(),
+            );
+        }
+        Ok(())
+    }
+
+    /// The wire of a validated `[wire]`.
+    pub fn from_file(w: &WireFile) -> PullWire {
+        PullWire {
+            length_mm: w.length_mm.unwrap_or(0.0),
+            diameter_mm: w.diameter_mm.unwrap_or(0.0),
+            modulus_mpa: w.modulus_mpa.unwrap_or(PullWire::DEFAULT_MODULUS_MPA),
+        }
+    }
+
+    /// Stretch per unit tension, `length / (E_w A_w)` \[mm/N\] (0: inextensible).
+    pub fn compliance_mm_per_n(&self) -> f64 {
+        if self.length_mm == 0.0 {
+            return 0.0;
+        }
+        let area = std::f64::consts::PI / 4.0 * self.diameter_mm * self.diameter_mm;
+        self.length_mm / (self.modulus_mpa * area)
+    }
+}
+
 /// Everything a model is built from; effects edit it before the model is built.
 #[derive(Debug, Clone)]
 pub struct ModelSpec {
@@ -79,17 +172,22 @@ pub struct ModelSpec {
     pub outer_radius_mm: f64,
     /// Inner radius `R_i` \[mm\].
     pub inner_radius_mm: f64,
+    /// How the notches are cut.
+    pub cut: Cut,
     /// Notches, j = 1 (distal) first.
     pub notches: Vec<NotchSpec>,
-    /// Material law.
+    /// Material law (in tension for the fiber law), at the temperature of use.
     pub material: Material,
+    /// Compression law of the fiber law (None: the tension law, `r_c = 1`).
+    pub compression: Option<Material>,
     /// Wire.
     pub wire: WireSpec,
+    /// The pull wire between actuator and wrist (stroke input).
+    pub pull_wire: PullWire,
     /// Unloading follows the material's unloading branch.
     pub hysteresis: bool,
-    /// Follower force on the tip, normal to tooth 1 and against the bend \[N\]
-    /// (effect `tip_load`; 0 otherwise).
-    pub tip_force_n: f64,
+    /// External loads (effects `tip_load`, `tip_wrench`, …); their moments add.
+    pub loads: Loads,
     /// Options of the paper's model.
     pub options: ModelOptions,
 }
@@ -111,6 +209,59 @@ pub struct NotchModel {
     pub theta_rest: f64,
     /// Lever arm of the wire forces `l_c − dw` \[mm\].
     pub lever_mm: f64,
+    /// The fiber law tabulated (loading), `section_law = "fiber"` only.
+    pub fiber: Option<Arc<FiberTable>>,
+}
+
+impl NotchModel {
+    /// `(M_beam(θ), dM_beam/dθ)` under the loading law \[N·mm, N·mm/rad\].
+    #[inline]
+    pub fn loading_moment(&self, material: &Material, theta: f64) -> (f64, f64) {
+        match &self.fiber {
+            None => self
+                .law
+                .moment(theta, material.moment_function(self.law.strain(theta))),
+            Some(table) => self.law.fiber_moment(theta, table),
+        }
+    }
+
+    /// Peak tension and compression strains at angle θ with neutral axis `u_n`
+    /// (beyond.md B1): `κ_e (R_o − u_n)` and `κ_e (u_n − u_min)`, κ_e = κ − κ0; for
+    /// the paper's law u_n is the centroid C_A. Under backward bending the sides swap and
+    /// both are reported as magnitudes.
+    pub fn peak_strains(&self, theta: f64, neutral_axis_mm: f64) -> (f64, f64) {
+        let k = self.law.curvature(theta) - self.law.kappa0_per_mm;
+        let r_o = self.section.outer_radius_mm;
+        let beam_side = k.abs() * (r_o - neutral_axis_mm);
+        let cut_side = k.abs() * (neutral_axis_mm - self.section.u_min_mm());
+        if k >= 0.0 {
+            (beam_side, cut_side)
+        } else {
+            (cut_side, beam_side)
+        }
+    }
+
+    /// Neutral axis at angle θ under the loading law \[mm\] (the centroid for the paper's law).
+    pub fn neutral_axis_mm(&self, theta: f64) -> f64 {
+        match &self.fiber {
+            None => self.section.centroid_mm,
+            Some(t) => t.neutral_axis_mm(self.law.curvature(theta) - self.law.kappa0_per_mm),
+        }
+    }
+
+    /// The largest strain of the beam at closure (the design tool's closure-strain
+    /// limit): `ε_close = y_max / l_c` for the paper's law, the larger peak strain of the
+    /// fiber law.
+    pub fn closure_strain(&self) -> f64 {
+        match &self.fiber {
+            None => self.section.closure_strain(),
+            Some(_) => {
+                let (t, c) =
+                    self.peak_strains(self.theta_max, self.neutral_axis_mm(self.theta_max));
+                t.max(c)
+            }
+        }
+    }
 }
 
 /// A validated model, ready to solve.
@@ -122,8 +273,6 @@ pub struct Model {
     pub notches: Vec<NotchModel>,
     /// Force scale: the largest frictionless tension that closes one notch alone \[N\].
     pub force_scale_n: f64,
-    /// External follower force on the tip \[N\] (from the spec).
-    pub tip_force_n: f64,
 }
 
 /// Most notches a model may have.
@@ -231,11 +380,23 @@ impl Model {
             ));
         }
 
+        if spec.options.solver == SolverKind::Sequential
+            && spec.loads.coupling() == Some(Coupling::Full)
+        {
+            return Err(bad(
+                "model.solver".into(),
+                format!(
+                    "the sequential algorithm solves the notches from the tip one by one, which {} does not allow (its moments depend on the proximal angles too); use solver = \"path\"",
+                    spec.loads.keys()
+                ),
+            ));
+        }
         let sections: Vec<Section> = spec
             .notches
             .iter()
             .map(|nt| {
-                Section::new(
+                Section::of_cut(
+                    spec.cut,
                     r_o,
                     r_i,
                     nt.depth_mm,
@@ -244,6 +405,10 @@ impl Model {
                 )
             })
             .collect();
+        let fiber = match spec.options.section_law {
+            SectionLaw::Paper => vec![None; n],
+            SectionLaw::Fiber => fiber_tables(&spec, &sections)?,
+        };
         let mut notches = Vec::with_capacity(n);
         for j in 0..n {
             let nt = spec.notches[j];
@@ -283,7 +448,22 @@ impl Model {
                 insert_ei_nmm2: nt.insert_ei_nmm2,
             };
             let theta_max = nt.beam_length_mm / section.l_c_mm;
-            let theta_rest = rest_angle(&law, &spec.material)
+            let mut nm = NotchModel {
+                spec: nt,
+                section,
+                law,
+                wrap: WrapGeometry {
+                    beam_length_mm: nt.beam_length_mm,
+                    tooth_mm: nt.tooth_height_mm,
+                    wire_height_mm: lever_mm,
+                    corner_below: [-h_below, lever_below],
+                },
+                theta_max,
+                theta_rest: 0.0,
+                lever_mm,
+                fiber: fiber[j].clone(),
+            };
+            let theta_rest = rest_angle(&nm, &spec.material)
                 .map_err(|e| bad(format!("notches[{}]", j + 1), format!("no rest angle: {e}")))?;
             if theta_rest >= theta_max {
                 return Err(bad(
@@ -296,45 +476,32 @@ impl Model {
                     ),
                 ));
             }
-            notches.push(NotchModel {
-                spec: nt,
-                section,
-                law,
-                wrap: WrapGeometry {
-                    beam_length_mm: nt.beam_length_mm,
-                    tooth_mm: nt.tooth_height_mm,
-                    wire_height_mm: lever_mm,
-                    corner_below: [-h_below, lever_below],
-                },
-                theta_max,
-                theta_rest,
-                lever_mm,
-            });
+            nm.theta_rest = theta_rest;
+            notches.push(nm);
         }
         // Force scale: the largest tension that closes one notch alone, without friction.
         let force_scale_n = notches
             .iter()
-            .map(|nm| {
-                let eps = nm.law.strain(nm.theta_max);
-                nm.law
-                    .moment(nm.theta_max, spec.material.moment_function(eps))
-                    .0
-                    / nm.lever_mm
-            })
+            .map(|nm| nm.loading_moment(&spec.material, nm.theta_max).0 / nm.lever_mm)
             .fold(1e-6, f64::max);
-        if !spec.tip_force_n.is_finite() {
-            return Err(bad(
-                "effects.tip_load.force_n".into(),
-                "must be finite".into(),
-            ));
+        if !force_scale_n.is_finite() {
+            return Err(ModelError::NonConvergence {
+                context: format!(
+                    "{}: the moment of a closed notch is not finite",
+                    spec.source
+                ),
+            });
         }
-        let tip_force_n = spec.tip_force_n;
         Ok(Model {
             spec,
             notches,
             force_scale_n,
-            tip_force_n,
         })
+    }
+
+    /// Stretch of the pull wire per unit tension \[mm/N\] (0: inextensible).
+    pub fn wire_compliance_mm_per_n(&self) -> f64 {
+        self.spec.pull_wire.compliance_mm_per_n()
     }
 
     /// Number of notches n.
@@ -363,21 +530,19 @@ impl Model {
 
     /// Closure strain `ε_close,j = y_max,j / l_c,j` of every notch.
     pub fn closure_strains(&self) -> Vec<f64> {
-        self.notches
-            .iter()
-            .map(|n| n.section.closure_strain())
-            .collect()
+        self.notches.iter().map(|n| n.closure_strain()).collect()
     }
 }
 
 /// Angle at which the beam carries no moment under the loading law: `κ0 L` without an
 /// insert; with one, the root of `M(θ) = 0` between 0 and `κ0 L`.
-fn rest_angle(law: &BeamLaw, material: &Material) -> Result<f64> {
+fn rest_angle(nm: &NotchModel, material: &Material) -> Result<f64> {
+    let law = &nm.law;
     let theta0 = law.kappa0_per_mm * law.length_mm;
     if law.insert_ei_nmm2 == 0.0 || theta0 == 0.0 {
         return Ok(theta0);
     }
-    let m = |t: f64| law.moment(t, material.moment_function(law.strain(t))).0;
+    let m = |t: f64| nm.loading_moment(material, t).0;
     let (a, b) = if theta0 > 0.0 {
         (0.0, theta0)
     } else {
@@ -390,4 +555,34 @@ fn rest_angle(law: &BeamLaw, material: &Material) -> Result<f64> {
         200,
     )?;
     Ok(root)
+}
+
+/// Margin of a fiber table beyond the largest elastic curvature an open notch reaches.
+const FIBER_TABLE_MARGIN: f64 = 1.2;
+
+/// The loading fiber law of every notch, tabulated once per distinct depth.
+fn fiber_tables(spec: &ModelSpec, sections: &[Section]) -> Result<Vec<Option<Arc<FiberTable>>>> {
+    let mut by_depth: HashMap<u64, Arc<FiberTable>> = HashMap::new();
+    let mut out = Vec::with_capacity(sections.len());
+    for (j, section) in sections.iter().enumerate() {
+        let key = spec.notches[j].depth_mm.to_bits();
+        if let Some(t) = by_depth.get(&key) {
+            out.push(Some(t.clone()));
+            continue;
+        }
+        // Largest elastic curvature of any notch of this depth while open.
+        let reach = spec
+            .notches
+            .iter()
+            .filter(|nt| nt.depth_mm.to_bits() == key)
+            .map(|nt| (1.0 / section.l_c_mm - nt.kappa0_per_mm).max(1.0 / section.l_c_mm))
+            .fold(0.0, f64::max);
+        let pos = FIBER_TABLE_MARGIN * reach;
+        let neg = if spec.loads.is_empty() { 0.0 } else { pos };
+        let law = FiberLaw::new(section, &spec.material, spec.compression.as_ref());
+        let table = Arc::new(FiberTable::loading(law, pos, neg)?);
+        by_depth.insert(key, table.clone());
+        out.push(Some(table));
+    }
+    Ok(out)
 }

@@ -3,9 +3,21 @@
 //!
 //! Coordinates: `u` is measured from the tube centre towards the beam side
 //! (away from the wire). A notch of depth `g` (from the wire-side outer wall)
-//! leaves the material `u ≥ d` with `d = g − R_o`.
+//! leaves the material `u ≥ d` with `d = g − R_o` (a wire-EDM cut, `[tube] cut =
+//! "planar"`), or the annular sector `|φ| ≤ α`, `α = acos(d/R_o)`, of a laser cut whose
+//! faces point at the tube axis (`cut = "on-axis"`, beyond.md B6).
 
 use std::f64::consts::FRAC_PI_4;
+
+/// How the notches are cut (`[tube] cut`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Cut {
+    /// A plane at depth g (wire-EDM; model.md §2).
+    #[default]
+    Planar,
+    /// Radial cut faces (laser pointing at the tube axis): the beam is an annular sector.
+    OnAxis,
+}
 
 /// Which second moment of area the bending stiffness uses (`[model] section_inertia`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -130,9 +142,17 @@ pub fn segment_inertia_series(a: f64) -> f64 {
 /// Everything the model needs of one beam's cross-section.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Section {
-    /// Outer segment (radius `R_o`).
+    /// How the notch is cut.
+    pub cut: Cut,
+    /// Outer radius `R_o` \[mm\].
+    pub outer_radius_mm: f64,
+    /// Inner radius `R_i` \[mm\].
+    pub inner_radius_mm: f64,
+    /// Offset of the cut from the tube centre towards the beam, `d = g − R_o` \[mm\].
+    pub offset_mm: f64,
+    /// Outer segment (radius `R_o`; empty for an on-axis cut).
     pub outer: Segment,
-    /// Inner segment (radius `R_i`), empty when `g ≥ R_o + R_i`.
+    /// Inner segment (radius `R_i`), empty when `g ≥ R_o + R_i` or for an on-axis cut.
     pub inner: Segment,
     /// `A_T = A_o − A_i` \[mm²\] (Eq. 14).
     pub area_mm2: f64,
@@ -179,6 +199,10 @@ impl Section {
             SectionInertia::PaperEq15 => outer.inertia_mm4 - inner.inertia_mm4,
         };
         Section {
+            cut: Cut::Planar,
+            outer_radius_mm: r_o_mm,
+            inner_radius_mm: r_i_mm,
+            offset_mm: d,
             outer,
             inner,
             area_mm2,
@@ -187,6 +211,79 @@ impl Section {
             inertia_centre_mm4,
             l_c_mm: r_o_mm + centroid_mm,
             y_max_mm: r_o_mm - centroid_mm,
+        }
+    }
+
+    /// Section of an on-axis (laser) cut of depth `g_mm`: the annular sector of half-angle
+    /// `α = acos((g − R_o)/R_o)` (beyond.md B6), always with its centroidal second moment.
+    ///
+    /// ```text
+    /// A_T = α (R_o² − R_i²),   C_A = 2 sin α (R_o³ − R_i³) / (3 α (R_o² − R_i²))
+    /// I_centre = (R_o⁴ − R_i⁴)/4 · (α + sin α cos α),   I_CA = I_centre − A_T C_A²
+    /// ```
+    pub fn on_axis(r_o_mm: f64, r_i_mm: f64, g_mm: f64) -> Section {
+        let d = g_mm - r_o_mm;
+        let alpha = (d / r_o_mm).clamp(-1.0, 1.0).acos();
+        let (s, c) = alpha.sin_cos();
+        let (r2, r3, r4) = (
+            r_o_mm.powi(2) - r_i_mm.powi(2),
+            r_o_mm.powi(3) - r_i_mm.powi(3),
+            r_o_mm.powi(4) - r_i_mm.powi(4),
+        );
+        let area_mm2 = alpha * r2;
+        let centroid_mm = 2.0 * s * r3 / (3.0 * alpha * r2);
+        let inertia_centre_mm4 = 0.25 * r4 * (alpha + s * c);
+        Section {
+            cut: Cut::OnAxis,
+            outer_radius_mm: r_o_mm,
+            inner_radius_mm: r_i_mm,
+            offset_mm: d,
+            outer: Segment::EMPTY,
+            inner: Segment::EMPTY,
+            area_mm2,
+            centroid_mm,
+            inertia_mm4: inertia_centre_mm4 - area_mm2 * centroid_mm.powi(2),
+            inertia_centre_mm4,
+            l_c_mm: r_o_mm + centroid_mm,
+            y_max_mm: r_o_mm - centroid_mm,
+        }
+    }
+
+    /// Section of either cut (see [`Section::new`], [`Section::on_axis`]).
+    pub fn of_cut(
+        cut: Cut,
+        r_o_mm: f64,
+        r_i_mm: f64,
+        g_mm: f64,
+        inertia: SectionInertia,
+        series: SegmentSeries,
+    ) -> Section {
+        match cut {
+            Cut::Planar => Section::new(r_o_mm, r_i_mm, g_mm, inertia, series),
+            Cut::OnAxis => Section::on_axis(r_o_mm, r_i_mm, g_mm),
+        }
+    }
+
+    /// Half-angle of an on-axis sector, `α = acos(d/R_o)` \[rad\].
+    pub fn half_angle_rad(&self) -> f64 {
+        (self.offset_mm / self.outer_radius_mm)
+            .clamp(-1.0, 1.0)
+            .acos()
+    }
+
+    /// Smallest `u` of the section: the cut face `d` of a planar cut; for an on-axis
+    /// sector the lower of its corners, `min(R_i, R_o) cos α` \[mm\].
+    pub fn u_min_mm(&self) -> f64 {
+        match self.cut {
+            Cut::Planar => self.offset_mm,
+            Cut::OnAxis => {
+                let c = self.offset_mm / self.outer_radius_mm;
+                if c >= 0.0 {
+                    self.inner_radius_mm * c
+                } else {
+                    self.offset_mm
+                }
+            }
         }
     }
 
@@ -318,6 +415,76 @@ mod tests {
             assert_relative_eq!(s.area_mm2, a, max_relative = 1e-4);
             assert_relative_eq!(s.centroid_mm, c, max_relative = 1e-4, epsilon = 1e-6);
             assert_relative_eq!(s.inertia_mm4, i, max_relative = 1e-3);
+        }
+    }
+
+    /// Independent cross-check of the sector closed forms: Gauss–Legendre in r and φ
+    /// (the integrands are polynomials in r and trigonometric in φ), to 1e-9 relative.
+    #[test]
+    fn on_axis_closed_forms_match_polar_integration() {
+        fn gauss(n: usize) -> Vec<(f64, f64)> {
+            // Nodes and weights on [−1, 1] by Newton on the Legendre polynomial.
+            (1..=n)
+                .map(|i| {
+                    let mut x = (std::f64::consts::PI * (i as f64 - 0.25) / (n as f64 + 0.5)).cos();
+                    let mut dp = 0.0;
+                    for _ in 0..100 {
+                        let (mut p0, mut p1) = (1.0, x);
+                        for k in 2..=n {
+                            let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
+                            p0 = p1;
+                            p1 = p2;
+                        }
+                        dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                        let dx = p1 / dp;
+                        x -= dx;
+                        if dx.abs() < 1e-16 {
+                            break;
+                        }
+                    }
+                    (x, 2.0 / ((1.0 - x * x) * dp * dp))
+                })
+                .collect()
+        }
+        let g = gauss(40);
+        for &(od, id, depth) in &[
+            (1.62, 1.4, 1.3),
+            (1.62, 1.4, 0.9),
+            (1.62, 1.4, 1.6),
+            (2.3, 1.8, 2.0),
+            (2.3, 2.0, 0.5),
+            (2.3, 2.0, 1.15),
+        ] {
+            let (r_o, r_i) = (od / 2.0, id / 2.0);
+            let s = Section::on_axis(r_o, r_i, depth);
+            let alpha = s.half_angle_rad();
+            let (mut a, mut m1, mut m2) = (0.0, 0.0, 0.0);
+            for &(xr, wr) in &g {
+                let r = 0.5 * (r_o + r_i) + 0.5 * (r_o - r_i) * xr;
+                for &(xp, wp) in &g {
+                    let phi = alpha * xp;
+                    let w = wr * 0.5 * (r_o - r_i) * wp * alpha * r;
+                    let u = r * phi.cos();
+                    a += w;
+                    m1 += w * u;
+                    m2 += w * u * u;
+                }
+            }
+            let c = m1 / a;
+            assert_relative_eq!(s.area_mm2, a, max_relative = 1e-9);
+            assert_relative_eq!(s.centroid_mm, c, max_relative = 1e-9);
+            assert_relative_eq!(s.inertia_mm4, m2 - a * c * c, max_relative = 1e-9);
+            assert_relative_eq!(s.l_c_mm, r_o + c, max_relative = 1e-12);
+            // Past the centre (d > 0) the planar beam lies inside the sector; short of it
+            // (d < 0) the planar chord leaves more of the inner wall; at d = 0 both are the
+            // half annulus.
+            let p = sec(od, id, depth, SectionInertia::Centroidal);
+            let d = depth - r_o;
+            if d.abs() < 1e-12 {
+                assert_relative_eq!(s.area_mm2, p.area_mm2, max_relative = 1e-9);
+            } else {
+                assert_eq!(s.area_mm2 > p.area_mm2, d > 0.0, "{od} {id} {depth}");
+            }
         }
     }
 

@@ -68,7 +68,7 @@ pub fn chain_at(chain: &Chain<'_>, f_app1: f64, contact: ContactMoment) -> Resul
         let c = chain.tooth_lever(j);
         let base = if j == 0 { f_app1 * nm.lever_mm } else { m_prev };
         // The external tip load depends on the distal angles only, all known here.
-        let external = if model.tip_force_n != 0.0 {
+        let external = if !model.spec.loads.is_empty() {
             let mut ev = crate::chain::ChainEval::new(n);
             chain.eval(f_app1, &theta, &mut ev);
             ev.external[j] - if j == 0 { 0.0 } else { ext_prev }
@@ -90,7 +90,7 @@ pub fn chain_at(chain: &Chain<'_>, f_app1: f64, contact: ContactMoment) -> Resul
             let (lo, hi) = (nm.theta_rest, nm.theta_max);
             let mut root = None;
             let (mut a, mut fa) = (lo, residual(lo));
-            if fa > 0.0 && model.tip_force_n != 0.0 {
+            if fa > 0.0 && !model.spec.loads.is_empty() {
                 // An external load bends this notch backwards: the root lies below rest.
                 let far = -std::f64::consts::PI;
                 let ffar = residual(far);
@@ -130,7 +130,7 @@ pub fn chain_at(chain: &Chain<'_>, f_app1: f64, contact: ContactMoment) -> Resul
         };
         theta[j] = th;
         m_limit_prev = m_limit;
-        if model.tip_force_n != 0.0 {
+        if !model.spec.loads.is_empty() {
             let mut ev = crate::chain::ChainEval::new(n);
             chain.eval(f_app1, &theta, &mut ev);
             ext_prev = ev.external[j];

@@ -10,8 +10,10 @@ use crate::friction::Phase;
 use crate::model::{Model, SolverKind};
 mod probe;
 mod reach;
+mod stroke;
 pub use probe::LoadingProbe;
 pub use reach::Reach;
+pub use stroke::{StrokeFold, StrokePoint, StrokeProfile};
 
 use crate::path::{Continuation, Crossing, Fold, Path, PathSettings, PathState};
 use crate::sequential::{self, SequentialOutcome};
@@ -78,7 +80,7 @@ impl<'m> Solver<'m> {
             model,
             settings,
             load: Curve {
-                chain: Chain::new(model, Phase::Load, Law::Loading),
+                chain: Chain::loading(model, Phase::Load),
                 path: None,
             },
             unload: Vec::new(),
@@ -104,7 +106,7 @@ impl<'m> Solver<'m> {
         if let Some(i) = self.unload.iter().position(|c| c.chain.law == law) {
             return Ok(i);
         }
-        let chain = Chain::new(self.model, Phase::Unload, law);
+        let chain = Chain::new(self.model, Phase::Unload, law)?;
         let path = Continuation::new(&chain, self.settings).trace()?;
         self.unload.push(Curve {
             chain,
@@ -354,7 +356,7 @@ impl<'m> Solver<'m> {
     }
 
     fn sequential(&mut self, phase: Phase, law: Law, force: f64) -> Result<Option<State>> {
-        let chain = Chain::new(self.model, phase, law);
+        let chain = Chain::new(self.model, phase, law)?;
         match sequential::solve(&chain, force, self.model.spec.options.contact_moment)? {
             SequentialOutcome::Solved {
                 f_app1_n,

@@ -45,8 +45,15 @@ pub struct NotchState {
     pub beam_moment_nmm: f64,
     /// Contact moment λ_j = M_j − M_beam,j(θ_max) of a closed notch (0 when open) \[N·mm\].
     pub contact_moment_nmm: f64,
-    /// Outer-fibre strain ε_max,j.
+    /// Outer-fibre strain ε_max,j = (κ − κ0) y_max (Eq. 24).
     pub strain: f64,
+    /// Neutral axis u_n from the tube centre towards the beam \[mm\] (C_A for the
+    /// paper's law; from axial balance for the fiber law).
+    pub neutral_axis_mm: f64,
+    /// Peak tension strain `|κ − κ0| (R_o − u_n)` (beam side under forward bending).
+    pub peak_tension_strain: f64,
+    /// Peak compression strain `|κ − κ0| (u_n − u_min)` (cut side under forward bending).
+    pub peak_compression_strain: f64,
     /// Equivalent modulus at that strain (loading or unloading law) \[MPa\].
     pub e_eq_mpa: f64,
     /// Wrap angle β_j \[rad\].

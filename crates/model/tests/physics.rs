@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use sidenotch_model::chain::{Chain, Law};
+use sidenotch_model::chain::Chain;
 use sidenotch_model::sequential::{self, SequentialOutcome};
 use sidenotch_model::{ContactMoment, Instrument, Phase, PointKind, Solver, State, samples};
 
@@ -293,7 +293,7 @@ fn path_state_equals_the_sequential_algorithm_where_it_has_a_solution() {
     for (name, _, fmax) in samples::SAMPLES {
         let model = samples::instrument(name).unwrap().model().unwrap();
         let mut solver = Solver::new(&model);
-        let chain = Chain::new(&model, Phase::Load, Law::Loading);
+        let chain = Chain::loading(&model, Phase::Load);
         let mut missing = 0;
         for f in grid(fmax, 20) {
             let s = solver.loading(f).unwrap();
@@ -502,7 +502,7 @@ fn measured_curve_with_the_preset_points_reproduces_the_preset() {
 fn tip_load_moments_and_derivatives() {
     let text = samples::SAMPLE_3.replace("[effects]", "[effects]\ntip_load = { force_n = 0.2 }");
     let model = instrument(&text).model().unwrap();
-    let chain = Chain::new(&model, Phase::Load, Law::Loading);
+    let chain = Chain::loading(&model, Phase::Load);
     let n = model.len();
     let theta: Vec<f64> = (0..n).map(|j| 0.1 + 0.07 * j as f64).collect();
     let mut ev = sidenotch_model::chain::ChainEval::new(n);
@@ -534,7 +534,7 @@ fn tip_load_moments_and_derivatives() {
     let loaded = solver.loading(1.5).unwrap();
     assert!(loaded.theta_rad < plain.theta_rad && loaded.residuals.ok());
     // Wherever the sequential algorithm has a solution it is the path state.
-    let chain = Chain::new(&model, Phase::Load, Law::Loading);
+    let chain = Chain::loading(&model, Phase::Load);
     for f in grid(4.0, 20) {
         let s = solver.loading(f).unwrap();
         if let SequentialOutcome::Solved { chain: ch, .. } =

@@ -340,8 +340,24 @@ impl DesignProblem {
             .unwrap_or(0.0)
     }
 
-    /// A one-line description of the material.
+    /// A one-line description of the material (and its temperature of use when it is not
+    /// the law's reference).
     pub fn material_name(&self) -> String {
+        let name = self.material_law_name();
+        let th = &self.base.thermal;
+        if th.delta_mpa() == 0.0 {
+            name
+        } else {
+            format!(
+                "{name} at {} °C (law at {} °C, {} MPa/K)",
+                th.temperature_c(),
+                th.reference_c(),
+                th.rate_mpa_per_k()
+            )
+        }
+    }
+
+    fn material_law_name(&self) -> String {
         match &self.base.material {
             MaterialChoice::Linear { youngs_modulus_mpa } => {
                 format!("linear, E = {youngs_modulus_mpa} MPa")

@@ -563,6 +563,14 @@ fn series_range(chart: &Chart) -> ((f64, f64), (f64, f64)) {
     (pad(x), pad(y))
 }
 
+/// A linear tick label: at most 6 decimals, trailing zeros trimmed (the mesh's tick values
+/// carry rounding, e.g. 0.49999999999999994).
+fn tick(v: f64) -> String {
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" { "0".into() } else { s.into() }
+}
+
 fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart) -> DrawResult<DB> {
     let owned;
     let c = if c.y_log {
@@ -579,7 +587,7 @@ fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart) -> D
             let digits = (2 - x.log10().floor() as i32).clamp(0, 6) as usize;
             format!("{x:.digits$}")
         } else {
-            format!("{v}")
+            tick(*v)
         }
     };
     let mut chart = ChartBuilder::on(area)
@@ -682,6 +690,14 @@ fn draw_chart<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, c: &Chart) -> D
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn linear_ticks_are_short() {
+        assert_eq!(super::tick(0.49999999999999994), "0.5");
+        assert_eq!(super::tick(0.15000000000000002), "0.15");
+        assert_eq!(super::tick(-1e-17), "0");
+        assert_eq!(super::tick(120.0), "120");
+    }
+
     use super::*;
 
     #[test]

@@ -17,7 +17,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "initial_set",
     summary: "each beam rests bent by theta0_deg (stress-free initial curvature)",
     signature: "the tube is already bent at zero tension, and the whole curve is offset by about that angle",
-    make: || Box::new(InitialSet { theta0_deg: 0.0 }),
+    make: |_| Box::new(InitialSet { theta0_deg: 0.0 }),
 };
 
 impl Effect for InitialSet {
@@ -30,7 +30,7 @@ impl Effect for InitialSet {
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
         let theta0 = self.theta0_deg.to_radians();
         for n in &mut spec.notches {
-            n.kappa0_per_mm = theta0 / n.beam_length_mm;
+            n.kappa0_per_mm += theta0 / n.beam_length_mm;
         }
         Ok(())
     }

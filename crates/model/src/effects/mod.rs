@@ -3,19 +3,23 @@
 //!
 //! An effect edits the [`ModelSpec`] before the model is built — the section geometry
 //! (notch depths), the beam law (stress-free curvature, stiffness in parallel), the wire
-//! (friction, line of action) or the material's unloading — and exposes named parameters
-//! that `fit` and `diagnose` can vary. To add one: write `effects/<name>.rs` with a type
-//! implementing [`Effect`] and a `pub(crate) const ENTRY: EffectEntry`, then add `<name>`
-//! to the `registry!` line below (see `docs/effects.md`).
+//! (friction, line of action), the material's unloading, or the external loads (a
+//! [`crate::external::ExternalLoad`] whose moments add to the wire's) — and exposes named
+//! parameters that `fit` and `diagnose` can vary. To add one: write `effects/<name>.rs`
+//! with a type implementing [`Effect`] and a `pub(crate) const ENTRY: EffectEntry`, then
+//! add `<name>` to the `registry!` line below (see `docs/adding-an-effect.md`).
+
+use std::borrow::Cow;
 
 use crate::error::{ModelError, Result};
 use crate::model::ModelSpec;
 
 /// A fittable parameter of an effect.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Param {
-    /// Key in the effect's TOML table, e.g. `mu`, `dg_mm`.
-    pub name: &'static str,
+    /// Key in the effect's TOML table, e.g. `mu`, `dg_mm`; one entry of a list parameter
+    /// is `name[j]` (1-based), e.g. `theta0_deg[2]`.
+    pub name: Cow<'static, str>,
     /// Current value (unit in the name).
     pub value: f64,
     /// Smallest allowed value.
@@ -40,6 +44,18 @@ pub trait Effect: Send + Sync + std::fmt::Debug {
     fn apply(&self, spec: &mut ModelSpec) -> Result<()>;
     /// A boxed copy.
     fn box_clone(&self) -> Box<dyn Effect>;
+    /// Read the effect's TOML table (`field` = `effects.<name>` for messages). The default
+    /// reads every scalar parameter: each given once, as a number, within its range.
+    fn read_table(&mut self, file: &str, field: &str, table: &toml::Table) -> Result<()> {
+        read_scalars(self, file, field, table)
+    }
+    /// The effect's TOML table (the default: every scalar parameter).
+    fn to_table(&self) -> toml::Table {
+        self.params()
+            .into_iter()
+            .map(|p| (p.name.into_owned(), toml::Value::Float(p.value)))
+            .collect()
+    }
 }
 
 impl Clone for Box<dyn Effect> {
@@ -58,8 +74,8 @@ pub struct EffectEntry {
     /// The residual pattern this effect explains when it is missing from a model
     /// (what `diagnose` tells the user to look for).
     pub signature: &'static str,
-    /// The effect with its default (starting) parameters.
-    pub make: fn() -> Box<dyn Effect>,
+    /// The effect with its default (starting) parameters, for an instrument of n notches.
+    pub make: fn(usize) -> Box<dyn Effect>,
 }
 
 /// Implements the parameter plumbing of an effect with named `f64` fields.
@@ -67,7 +83,7 @@ macro_rules! effect_params {
     ($ty:ty { $($field:ident : [$min:expr, $max:expr], fit [$lo:expr, $hi:expr], $doc:expr);* $(;)? }) => {
         fn params(&self) -> Vec<$crate::effects::Param> {
             vec![$($crate::effects::Param {
-                name: stringify!($field),
+                name: std::borrow::Cow::Borrowed(stringify!($field)),
                 value: self.$field,
                 min: $min,
                 max: $max,
@@ -105,6 +121,8 @@ registry!(
     insert_stiffness,
     wire_offset,
     tip_load,
+    notch_set,
+    tip_wrench,
 );
 
 /// The registry entry of `name`.
@@ -117,8 +135,8 @@ pub fn names() -> Vec<&'static str> {
     REGISTRY.iter().map(|e| e.name).collect()
 }
 
-/// Build an effect from its TOML table; every parameter must be given, once, in range.
-pub fn from_toml(file: &str, name: &str, value: &toml::Value) -> Result<Box<dyn Effect>> {
+/// Build an effect of an instrument of `n` notches from its TOML table.
+pub fn from_toml(file: &str, name: &str, value: &toml::Value, n: usize) -> Result<Box<dyn Effect>> {
     let field = format!("effects.{name}");
     let entry = lookup(name).ok_or_else(|| {
         ModelError::config(
@@ -134,11 +152,35 @@ pub fn from_toml(file: &str, name: &str, value: &toml::Value) -> Result<Box<dyn 
             "must be a table, e.g. `{ mu = 0.3 }` (or `{}`)",
         )
     })?;
-    let mut effect = (entry.make)();
+    let mut effect = (entry.make)(n);
+    effect.read_table(file, &field, table)?;
+    Ok(effect)
+}
+
+/// A TOML number as f64 (integers accepted), naming the key otherwise.
+pub fn number(file: &str, key: &str, v: &toml::Value) -> Result<f64> {
+    match v {
+        toml::Value::Float(x) => Ok(*x),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        other => Err(ModelError::config(
+            file,
+            key,
+            format!("must be a number, got {}", other.type_str()),
+        )),
+    }
+}
+
+/// The default [`Effect::read_table`]: every scalar parameter given, once, in range.
+pub fn read_scalars<E: Effect + ?Sized>(
+    effect: &mut E,
+    file: &str,
+    field: &str,
+    table: &toml::Table,
+) -> Result<()> {
     let params = effect.params();
     for (key, v) in table {
-        let Some(p) = params.iter().find(|p| p.name == key) else {
-            let known: Vec<_> = params.iter().map(|p| p.name).collect();
+        let Some(p) = params.iter().find(|p| p.name == key.as_str()) else {
+            let known: Vec<_> = params.iter().map(|p| p.name.as_ref()).collect();
             return Err(ModelError::config(
                 file,
                 format!("{field}.{key}"),
@@ -149,22 +191,12 @@ pub fn from_toml(file: &str, name: &str, value: &toml::Value) -> Result<Box<dyn 
                 },
             ));
         };
-        let x = match v {
-            toml::Value::Float(x) => *x,
-            toml::Value::Integer(i) => *i as f64,
-            other => {
-                return Err(ModelError::config(
-                    file,
-                    format!("{field}.{key}"),
-                    format!("must be a number, got {}", other.type_str()),
-                ));
-            }
-        };
-        check_param(file, name, p, x)?;
+        let x = number(file, &format!("{field}.{key}"), v)?;
+        check_param(file, field.trim_start_matches("effects."), p, x)?;
         effect.set_param(key, x);
     }
     for p in &params {
-        if !table.contains_key(p.name) {
+        if !table.contains_key(p.name.as_ref()) {
             return Err(ModelError::config(
                 file,
                 format!("{field}.{}", p.name),
@@ -172,7 +204,7 @@ pub fn from_toml(file: &str, name: &str, value: &toml::Value) -> Result<Box<dyn 
             ));
         }
     }
-    Ok(effect)
+    Ok(())
 }
 
 /// Check a value against a parameter's range.
@@ -192,11 +224,7 @@ pub fn check_param(file: &str, effect: &str, p: &Param, x: f64) -> Result<()> {
 
 /// The effect's parameters as a TOML table.
 pub fn to_toml(effect: &dyn Effect) -> toml::Table {
-    effect
-        .params()
-        .into_iter()
-        .map(|p| (p.name.to_string(), toml::Value::Float(p.value)))
-        .collect()
+    effect.to_table()
 }
 
 #[cfg(test)]
@@ -206,11 +234,13 @@ mod tests {
     #[test]
     fn every_registered_effect_round_trips_its_parameters() {
         for entry in REGISTRY {
-            let e = (entry.make)();
-            assert_eq!(e.name(), entry.name);
-            let table = toml::Value::Table(to_toml(e.as_ref()));
-            let back = from_toml("t.toml", entry.name, &table).unwrap();
-            assert_eq!(back.params(), e.params());
+            for n in [1, 4] {
+                let e = (entry.make)(n);
+                assert_eq!(e.name(), entry.name);
+                let table = toml::Value::Table(to_toml(e.as_ref()));
+                let back = from_toml("t.toml", entry.name, &table, n).unwrap();
+                assert_eq!(back.params(), e.params());
+            }
         }
     }
 
@@ -218,22 +248,28 @@ mod tests {
     fn errors_name_the_field() {
         let v: toml::Value =
             toml::from_str::<toml::Table>("x = { mu = -0.1 }").unwrap()["x"].clone();
-        let e = from_toml("c.toml", "friction", &v).unwrap_err().to_string();
+        let e = from_toml("c.toml", "friction", &v, 2)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.starts_with("c.toml: effects.friction.mu: -0.1 is outside"),
             "{e}"
         );
         let v: toml::Value =
             toml::from_str::<toml::Table>("x = { muu = 0.1 }").unwrap()["x"].clone();
-        let e = from_toml("c.toml", "friction", &v).unwrap_err().to_string();
+        let e = from_toml("c.toml", "friction", &v, 2)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("effects.friction.muu: unknown parameter; expected mu"),
             "{e}"
         );
-        let e = from_toml("c.toml", "magic", &v).unwrap_err().to_string();
+        let e = from_toml("c.toml", "magic", &v, 2).unwrap_err().to_string();
         assert!(e.contains("effects.magic: unknown effect"), "{e}");
         let v: toml::Value = toml::from_str::<toml::Table>("x = {}").unwrap()["x"].clone();
-        let e = from_toml("c.toml", "friction", &v).unwrap_err().to_string();
+        let e = from_toml("c.toml", "friction", &v, 2)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("effects.friction.mu: missing"), "{e}");
     }
 }

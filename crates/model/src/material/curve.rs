@@ -76,6 +76,16 @@ impl Pwl {
         Pwl::new(&pts, self.tail_slope_mpa * factor)
     }
 
+    /// Same curve stretched by `factor` in strain and stress: `σ'(e) = f σ(e / f)`
+    /// (the knots `(ε, σ) → (f ε, f σ)`; every slope unchanged).
+    pub(crate) fn stretched(&self, factor: f64) -> Pwl {
+        let pts: Vec<(f64, f64)> = self
+            .points()
+            .map(|(e, s)| (e * factor, s * factor))
+            .collect();
+        Pwl::new(&pts, self.tail_slope_mpa)
+    }
+
     /// Index of the segment holding `e ≥ 0`: `k` such that `ε_k ≤ e < ε_{k+1}`,
     /// `len − 1` for the tail.
     #[inline]

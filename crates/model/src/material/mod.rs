@@ -78,11 +78,78 @@ impl Material {
         )
     }
 
+    /// The preset `niti-annealed` at a temperature whose plateaus lie `delta_mpa` above
+    /// those of the reference temperature (beyond.md B2): every point of the
+    /// transformation plateaus (the loading plateau's start and end, the lower line) moves
+    /// by `Δ` along the austenite line, `(ε, σ) → (ε + Δ/E_A, σ + Δ)`, after the stresses
+    /// are scaled by `plateau_scale`; the austenite line, `E_A` (the scaled curve's initial
+    /// slope) and `E_M` are unchanged. `Δ = 0` is exactly [`Material::niti_annealed`].
+    ///
+    /// `Δ` must keep the start of the lower plateau at positive strain and stress
+    /// ([`Material::niti_annealed_lower_start`]): below it the alloy is not superelastic at
+    /// that temperature (the caller checks).
+    pub fn niti_annealed_at(plateau_scale: f64, delta_mpa: f64) -> Material {
+        if delta_mpa == 0.0 {
+            return Material::niti_annealed(plateau_scale);
+        }
+        let s = plateau_scale;
+        let e_a = s * 420.0 / 0.012353;
+        let shift = |e: f64, sig: f64| (e + delta_mpa / e_a, s * sig + delta_mpa);
+        let load = Pwl::new(
+            &[(0.0, 0.0), shift(0.012353, 420.0), shift(0.065, 470.0)],
+            s * 10_000.0,
+        );
+        let k = s * (230.0 - 180.0) / (0.060 - 0.0052941);
+        let (e1, s1) = shift(0.0052941, 180.0);
+        let (e2, s2) = shift(0.060, 230.0);
+        let line = Pwl::new(&[(0.0, s1 - k * e1), (e1, s1), (e2, s2)], k);
+        let source = if s == 1.0 {
+            format!("{PRESET_NITI_ANNEALED} {delta_mpa:+} MPa")
+        } else {
+            format!("{PRESET_NITI_ANNEALED} ×{s} {delta_mpa:+} MPa")
+        };
+        Material::superelastic(source, load, Some(line), 1.0)
+    }
+
+    /// The start of the preset's lower plateau at `plateau_scale` and `delta_mpa`,
+    /// `(0.0052941 + Δ/E_A, 180·scale + Δ)` (strain, MPa): both positive while the alloy is
+    /// superelastic (the point sits on the austenite line to 1e-5, so both reach zero at
+    /// Δ ≈ −180·scale).
+    pub fn niti_annealed_lower_start(plateau_scale: f64, delta_mpa: f64) -> (f64, f64) {
+        let e_a = plateau_scale * 420.0 / 0.012353;
+        (
+            0.0052941 + delta_mpa / e_a,
+            180.0 * plateau_scale + delta_mpa,
+        )
+    }
+
     /// A preset by name.
     pub fn preset(name: &str, plateau_scale: f64) -> Option<Material> {
         match name {
             PRESET_NITI_ANNEALED => Some(Material::niti_annealed(plateau_scale)),
             _ => None,
+        }
+    }
+
+    /// A preset by name at `delta_mpa` above the reference temperature's plateaus.
+    pub fn preset_at(name: &str, plateau_scale: f64, delta_mpa: f64) -> Option<Material> {
+        match name {
+            PRESET_NITI_ANNEALED => Some(Material::niti_annealed_at(plateau_scale, delta_mpa)),
+            _ => None,
+        }
+    }
+
+    /// The compression law of this (tension) law with ratio `r_c` (beyond.md B1):
+    /// `σ_c(e) = r_c · σ_t(e / r_c)`, every knot `(ε, σ) → (r_c ε, r_c σ)` on the loading
+    /// curve and the lower line; the slopes, so `E_A`, are unchanged. `r_c = 1` is a copy.
+    pub fn compression_scaled(&self, r_c: f64) -> Material {
+        let source = format!("{} in compression ×{r_c}", self.source);
+        Material {
+            kind: self.kind.clone(),
+            source,
+            load: self.load.stretched(r_c),
+            lower: self.lower.as_ref().map(|l| l.stretched(r_c)),
+            e_a_mpa: self.e_a_mpa,
         }
     }
 
@@ -144,6 +211,11 @@ impl Material {
         &self.load
     }
 
+    /// The lower boundary of the unloading rule, when there is one.
+    pub fn lower_curve(&self) -> Option<&Pwl> {
+        self.lower.as_ref()
+    }
+
     /// Austenite (initial) modulus \[MPa\].
     pub fn initial_modulus_mpa(&self) -> f64 {
         self.e_a_mpa
@@ -188,6 +260,33 @@ impl Material {
     /// Eq. (7): loading equivalent modulus \[MPa\].
     pub fn equivalent_modulus_mpa(&self, eps: f64) -> f64 {
         self.load.equivalent_modulus_mpa(eps)
+    }
+
+    /// `(σ, ∂σ/∂e, ∂σ/∂e_r)` of a fibre at strain `e ≥ 0` unloading from its reversal
+    /// strain `e_r ≥ e` (model.md §3; the loading law without an unloading branch): on the
+    /// unloading line `σ_load(e_r) − E_A (e_r − e)` the slopes are `E_A` and
+    /// `σ_load'(e_r) − E_A` (also at `e = e_r`, the slope the fibre unloads with); on the
+    /// lower boundary or the loading curve, their slope and 0.
+    #[inline]
+    pub fn unloading_stress_slopes(&self, e: f64, e_r: f64) -> (f64, f64, f64) {
+        match &self.lower {
+            Some(lower) if e >= 0.0 && e <= e_r => {
+                let (sl, kl) = self.load.stress_and_slope(e);
+                let (sw, kw) = lower.stress_and_slope(e);
+                let (sr, kr) = self.load.stress_and_slope(e_r);
+                let line = sr - self.e_a_mpa * (e_r - e);
+                let s = if line >= sw {
+                    (line, self.e_a_mpa, kr - self.e_a_mpa)
+                } else {
+                    (sw, kw, 0.0)
+                };
+                if sl < s.0 { (sl, kl, 0.0) } else { s }
+            }
+            _ => {
+                let (s, k) = self.load.stress_and_slope(e);
+                (s, k, 0.0)
+            }
+        }
     }
 
     /// Unloading equivalent modulus `E_eq,unl(ε; ε_bu)` \[MPa\].
@@ -352,6 +451,99 @@ mod tests {
                 fd,
                 max_relative = 1e-5
             );
+        }
+    }
+
+    /// B2: Δ moves the plateau points along the austenite line; Δ = 0 is the preset.
+    #[test]
+    fn temperature_shifts_the_plateaus_along_the_austenite_line() {
+        let base = Material::niti_annealed(1.0);
+        assert_eq!(Material::niti_annealed_at(1.0, 0.0), base);
+        let d = 6.5 * 17.0;
+        let m = Material::niti_annealed_at(1.0, d);
+        let e_a = 420.0 / 0.012353;
+        // Loading: (0.012353 + Δ/E_A, 420 + Δ) → (0.065 + Δ/E_A, 470 + Δ) → E_M.
+        assert_relative_eq!(
+            m.stress_mpa(0.012353 + d / e_a),
+            420.0 + d,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            m.stress_mpa(0.065 + d / e_a),
+            470.0 + d,
+            max_relative = 1e-12
+        );
+        assert_relative_eq!(
+            m.stress_mpa(0.08 + d / e_a) - m.stress_mpa(0.07 + d / e_a),
+            100.0,
+            max_relative = 1e-9
+        );
+        // The elastic line is unchanged.
+        assert_relative_eq!(
+            m.stress_mpa(0.01),
+            base.stress_mpa(0.01),
+            max_relative = 1e-12
+        );
+        assert_eq!(m.initial_modulus_mpa(), base.initial_modulus_mpa());
+        // Lower line through (0.0052941 + Δ/E_A, 180 + Δ) and (0.060 + Δ/E_A, 230 + Δ).
+        let lower = m.lower_curve().unwrap();
+        assert_relative_eq!(
+            lower.stress_mpa(0.06 + d / e_a),
+            230.0 + d,
+            max_relative = 1e-9
+        );
+        assert_relative_eq!(
+            lower.stress_mpa(0.03 + d / e_a),
+            base.lower_curve().unwrap().stress_mpa(0.03) + d,
+            max_relative = 1e-9
+        );
+        // Not plateau_scale: that scales E_A too.
+        assert!(Material::niti_annealed(1.2).initial_modulus_mpa() > base.initial_modulus_mpa());
+    }
+
+    /// B1: σ_c(e) = r_c σ_t(e / r_c), same E_A.
+    #[test]
+    fn compression_law_scales_strain_and_stress() {
+        let t = Material::niti_annealed(1.0);
+        let c = t.compression_scaled(1.4);
+        for &e in &[0.003, 0.02, 0.05, 0.09, 0.12] {
+            assert_relative_eq!(
+                c.stress_mpa(e),
+                1.4 * t.stress_mpa(e / 1.4),
+                max_relative = 1e-12
+            );
+            assert_relative_eq!(
+                c.unloading_stress_mpa(0.6 * e, e),
+                1.4 * t.unloading_stress_mpa(0.6 * e / 1.4, e / 1.4),
+                max_relative = 1e-9
+            );
+        }
+        assert_eq!(c.initial_modulus_mpa(), t.initial_modulus_mpa());
+    }
+
+    /// The stress and slopes of the unloading rule agree with the stress and with finite
+    /// differences of it in both strains.
+    #[test]
+    fn unloading_stress_and_slopes_agree() {
+        let m = Material::niti_annealed(1.0);
+        for &(e, e_r) in &[
+            (0.05, 0.08),
+            (0.059, 0.06),
+            (0.004, 0.06),
+            (0.02, 0.1),
+            (0.03, 0.02),
+        ] {
+            let (s, k, kr) = m.unloading_stress_slopes(e, e_r);
+            assert_relative_eq!(s, m.unloading_stress_mpa(e, e_r), max_relative = 1e-12);
+            let h = 1e-9;
+            let fd = (m.unloading_stress_mpa(e + h, e_r) - m.unloading_stress_mpa(e - h, e_r))
+                / (2.0 * h);
+            assert_relative_eq!(k, fd, max_relative = 1e-4);
+            if e < e_r {
+                let fr = (m.unloading_stress_mpa(e, e_r + h) - m.unloading_stress_mpa(e, e_r - h))
+                    / (2.0 * h);
+                assert!((kr - fr).abs() <= 1e-4 * k, "{e} {e_r}: {kr} vs {fr}");
+            }
         }
     }
 

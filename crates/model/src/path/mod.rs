@@ -19,6 +19,7 @@
 use serde::Serialize;
 
 mod locate;
+mod rest;
 mod system;
 mod trace;
 

@@ -128,30 +128,38 @@ impl<'c, 'm> Continuation<'c, 'm> {
     /// Fill rows 0..m of the bordered matrix with ∂R/∂y (reduced) and `rhs` with −R.
     ///
     /// ```text
-    /// ∂R_j/∂y_0 = −m_j F_ref,   ∂R_j/∂θ_i = δ_ij M'_beam,j − F_app1 ∂m_j/∂θ_i   (i ≤ j)
+    /// ∂R_j/∂y_0 = −m_j F_ref,
+    /// ∂R_j/∂θ_i = δ_ij M'_beam,j − F_app1 ∂m_j/∂θ_i [i ≤ j] − ∂M_ext,j/∂θ_i
     /// ```
+    ///
+    /// The wire's part is lower triangular; an external load fixed in the base frame fills
+    /// the rest (the bordered solve then falls back to the LU).
     fn fill_jacobian(&mut self) {
         let m = self.open.len();
         let dim = m + 1;
         let f = self.ev.f_app1;
-        let sm = self.chain.sign_mu();
+        let loads = !self.chain.model.spec.loads.is_empty();
         // ∂m_j/∂θ_i = p_i + q_i W_j with p_i = β'_i (c_i E_i − sμ W_{i−1}), q_i = sμ β'_i.
         for (r, &j) in self.open.iter().enumerate() {
             let wj = self.ev.wsum[j];
             let row = &mut self.mat[r * dim..(r + 1) * dim];
             row[0] = -self.ev.lever[j] * self.f_scale;
             for (c, &i) in self.open.iter().enumerate() {
-                row[1 + c] = if i < j {
-                    -f * self.chain.dlever_parts(&self.ev, i, wj) - self.ev.dexternal(j, i)
+                let wire = if i < j {
+                    -f * self.chain.dlever_parts(&self.ev, i, wj)
                 } else if i == j {
                     self.ev.dbeam_moment[j] - f * self.chain.dlever_parts(&self.ev, i, wj)
                 } else {
                     0.0
                 };
+                row[1 + c] = if loads {
+                    wire - self.ev.dexternal(j, i)
+                } else {
+                    wire
+                };
             }
             self.rhs[r] = -self.ev.residual(j);
         }
-        let _ = sm;
         self.jacobian_ready = true;
     }
 
@@ -300,10 +308,14 @@ impl<'c, 'm> Continuation<'c, 'm> {
     /// `λ_j = F_app1 m_j − M_beam,j(θ_max)`.
     pub(super) fn contact_rate(&self, j: usize, t: &[f64]) -> f64 {
         let f = self.ev.f_app1;
+        let loads = !self.chain.model.spec.loads.is_empty();
         let mut r = self.ev.lever[j] * self.f_scale * t[0];
         for &i in &self.open {
             if i < j {
-                r += (f * self.chain.dlever(&self.ev, j, i) + self.ev.dexternal(j, i)) * t[1 + i];
+                r += f * self.chain.dlever(&self.ev, j, i) * t[1 + i];
+            }
+            if loads {
+                r += self.ev.dexternal(j, i) * t[1 + i];
             }
         }
         r

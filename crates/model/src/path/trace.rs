@@ -105,8 +105,8 @@ impl Continuation<'_, '_> {
         for j in 0..n {
             y[1 + j] = chain.model.notches[j].theta_rest;
         }
-        if chain.model.tip_force_n != 0.0 {
-            self.rest_under_external_load(&mut y)?;
+        if !chain.model.spec.loads.is_empty() {
+            self.rest_under_loads(&mut y)?;
         }
         let mut e0 = vec![0.0; dim];
         e0[0] = 1.0;
@@ -388,47 +388,6 @@ impl Continuation<'_, '_> {
         }
         path.evaluations = self.ev.evaluations;
         path.finish();
-        Ok(())
-    }
-
-    /// The rest state under an external load at zero wire tension. With `F_app1 = 0` the
-    /// wire exerts nothing and the moment at beam j depends on the distal angles only, so
-    /// the notches are solved one after the other, each a monotone scalar equation
-    /// `M_beam,j(θ_j) = M_ext,j(θ_1..θ_{j−1})`, bracketed in `[−π, θ_max,j]`.
-    fn rest_under_external_load(&mut self, y: &mut [f64]) -> Result<()> {
-        let n = self.n;
-        y[0] = 0.0;
-        for j in 0..n {
-            self.load(y);
-            let target = self.ev.external[j];
-            let chain = self.chain;
-            let f = |t: f64| chain.beam_moment(j, t).0 - target;
-            let (lo, hi) = (-std::f64::consts::PI, chain.model.notches[j].theta_max);
-            let (flo, fhi) = (f(lo), f(hi));
-            if fhi < 0.0 {
-                return Err(self.fail(
-                    &format!("notch {} is closed by the tip load alone", j + 1),
-                    y,
-                ));
-            }
-            if flo > 0.0 {
-                return Err(ModelError::request(
-                    "effects.tip_load.force_n",
-                    format!(
-                        "{} N folds notch {} backwards past 180° at zero wire tension (the beam cannot carry {:.4} N·mm)",
-                        chain.model.tip_force_n,
-                        j + 1,
-                        -target
-                    ),
-                ));
-            }
-            y[1 + j] = brent(
-                |t| Ok::<f64, ModelError>(f(t)),
-                Bracket::new(lo, flo, hi, fhi),
-                1e-15,
-                200,
-            )?;
-        }
         Ok(())
     }
 

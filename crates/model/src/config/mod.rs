@@ -1,224 +1,26 @@
-//! The instrument config (TOML, interfaces.md §1): a serde mirror with unknown keys
-//! refused, validated into an [`Instrument`], which builds the [`Model`] and writes itself
-//! back as a config that every command reads.
+//! The instrument config (TOML, interfaces.md §1 and §5): a serde mirror with unknown keys
+//! refused ([`file`]), validated into an [`Instrument`], which builds the [`Model`] and
+//! writes itself back as a config that every command reads.
 
-use std::path::{Path, PathBuf};
+pub mod file;
+mod material;
 
-use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+pub use file::{
+    ConfigFile, CutFile, MaterialFile, MaterialKindFile, ModelFile, NotchFile, SectionLawFile,
+    TubeFile, WireFile,
+};
+pub use material::{Compression, MaterialChoice, Thermal};
 
 use crate::effects::{self, Effect};
 use crate::error::{ModelError, Result, short};
-use crate::friction::BetaMode;
-use crate::material::{self, CurveData, Material};
+use crate::material::Material;
 use crate::model::{
-    ContactMoment, Model, ModelOptions, ModelSpec, NotchSpec, SolverKind, WireSpec,
+    ContactMoment, Model, ModelOptions, ModelSpec, NotchSpec, PullWire, SectionLaw, SolverKind,
+    WireSpec,
 };
-use crate::section::{SectionInertia, SegmentSeries};
-
-/// The TOML file as written by users (field docs give unit and range).
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct ConfigFile {
-    /// Instrument name (optional; defaults to the file stem).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub name: Option<String>,
-    /// The tube.
-    pub tube: TubeFile,
-    /// Notches, j = 1 (distal) first.
-    pub notches: Vec<NotchFile>,
-    /// Material (default: superelastic preset `niti-annealed`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub material: Option<MaterialFile>,
-    /// Options of the model.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub model: Option<ModelFile>,
-    /// Effects: a table present = effect on.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub effects: Option<toml::Table>,
-}
-
-/// `[tube]`.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct TubeFile {
-    /// Outer diameter \[mm\], > 0.
-    pub outer_diameter_mm: f64,
-    /// Inner diameter \[mm\], 0 < ID < OD.
-    pub inner_diameter_mm: f64,
-}
-
-/// One `[[notches]]` table.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct NotchFile {
-    /// Depth g_j from the wire-side outer wall \[mm\], wall < g < OD.
-    pub depth_mm: f64,
-    /// Beam length (notch opening) L_j \[mm\], > 0.
-    pub beam_length_mm: f64,
-    /// Tooth height h_j, distal of beam j \[mm\], > 0.
-    pub tooth_height_mm: f64,
-}
-
-/// `[material]`.
-#[derive(Debug, Clone, Serialize, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct MaterialFile {
-    /// `superelastic` or `linear`.
-    pub kind: MaterialKindFile,
-    /// Superelastic preset name.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub preset: Option<String>,
-    /// Measured curve, path relative to the config file.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub curve_csv: Option<String>,
-    /// Multiplies every stress of the curve (default 1), > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub plateau_scale: Option<f64>,
-    /// Young's modulus of a linear material \[MPa\], > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub youngs_modulus_mpa: Option<f64>,
-}
-
-/// Material kinds of the config.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
-#[serde(rename_all = "lowercase")]
-pub enum MaterialKindFile {
-    /// Superelastic (preset or curve).
-    Superelastic,
-    /// Linear elastic.
-    Linear,
-}
-
-/// `[model]`: the options of the paper's model and of the solver.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Default)]
-#[serde(deny_unknown_fields)]
-pub struct ModelFile {
-    /// `centroidal` (default) or `paper-eq15`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub section_inertia: Option<SectionInertiaFile>,
-    /// `statics` (default) or `algorithm1`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub contact_moment: Option<ContactMomentFile>,
-    /// `signed` (default) or `unsigned`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub beta: Option<BetaFile>,
-    /// `path` (default) or `sequential`; `algorithm1` implies `sequential`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub solver: Option<SolverFile>,
-    /// Small-angle branch of Eq. (12): `exact` (default) or `paper-fit`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub eq12_series: Option<SeriesFile>,
-}
-
-macro_rules! option_enum {
-    ($name:ident => $target:ty { $($variant:ident = $text:literal => $value:expr),* $(,)? }) => {
-        #[doc = concat!("Config spelling of [`", stringify!($target), "`].")]
-        #[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
-        pub enum $name {
-            $(#[doc = $text] #[serde(rename = $text)] $variant),*
-        }
-        impl From<$name> for $target {
-            fn from(v: $name) -> $target {
-                match v { $($name::$variant => $value),* }
-            }
-        }
-        impl From<$target> for $name {
-            fn from(v: $target) -> $name {
-                $(if v == $value { return $name::$variant; })*
-                unreachable!("every variant is listed")
-            }
-        }
-    };
-}
-
-option_enum!(SectionInertiaFile => SectionInertia {
-    Centroidal = "centroidal" => SectionInertia::Centroidal,
-    PaperEq15 = "paper-eq15" => SectionInertia::PaperEq15,
-});
-option_enum!(ContactMomentFile => ContactMoment {
-    Statics = "statics" => ContactMoment::Statics,
-    Algorithm1 = "algorithm1" => ContactMoment::Algorithm1,
-});
-option_enum!(BetaFile => BetaMode {
-    Signed = "signed" => BetaMode::Signed,
-    Unsigned = "unsigned" => BetaMode::Unsigned,
-});
-option_enum!(SolverFile => SolverKind {
-    Path = "path" => SolverKind::Path,
-    Sequential = "sequential" => SolverKind::Sequential,
-});
-option_enum!(SeriesFile => SegmentSeries {
-    Exact = "exact" => SegmentSeries::Exact,
-    PaperFit = "paper-fit" => SegmentSeries::PaperFit,
-});
-
-/// The material of a validated instrument.
-#[derive(Debug, Clone, PartialEq)]
-pub enum MaterialChoice {
-    /// Linear elastic.
-    Linear {
-        /// Young's modulus \[MPa\].
-        youngs_modulus_mpa: f64,
-    },
-    /// A built-in superelastic preset.
-    Preset {
-        /// Preset name.
-        name: String,
-        /// Stress scale.
-        plateau_scale: f64,
-    },
-    /// A measured curve.
-    Curve {
-        /// The path as written in the config.
-        path: String,
-        /// The file it resolves to.
-        resolved: PathBuf,
-        /// The curve.
-        data: CurveData,
-        /// Stress scale.
-        plateau_scale: f64,
-    },
-}
-
-impl MaterialChoice {
-    /// The material law.
-    pub fn material(&self) -> Material {
-        match self {
-            MaterialChoice::Linear { youngs_modulus_mpa } => Material::linear(*youngs_modulus_mpa),
-            MaterialChoice::Preset {
-                name,
-                plateau_scale,
-            } => Material::preset(name, *plateau_scale).expect("validated preset name"),
-            MaterialChoice::Curve {
-                resolved,
-                data,
-                plateau_scale,
-                ..
-            } => Material::from_curve(resolved.display().to_string(), data, *plateau_scale),
-        }
-    }
-
-    /// The plateau scale of a superelastic material.
-    pub fn plateau_scale(&self) -> Option<f64> {
-        match self {
-            MaterialChoice::Linear { .. } => None,
-            MaterialChoice::Preset { plateau_scale, .. }
-            | MaterialChoice::Curve { plateau_scale, .. } => Some(*plateau_scale),
-        }
-    }
-
-    /// Set the plateau scale (superelastic only); false for a linear material.
-    pub fn set_plateau_scale(&mut self, value: f64) -> bool {
-        match self {
-            MaterialChoice::Linear { .. } => false,
-            MaterialChoice::Preset { plateau_scale, .. }
-            | MaterialChoice::Curve { plateau_scale, .. } => {
-                *plateau_scale = value;
-                true
-            }
-        }
-    }
-}
+use crate::section::{Cut, SectionInertia, SegmentSeries};
 
 /// Largest config file read \[bytes\] (checked before reading; a config of the largest
 /// supported notch count is a few tens of kB).
@@ -235,10 +37,18 @@ pub struct Instrument {
     pub outer_diameter_mm: f64,
     /// Inner diameter \[mm\].
     pub inner_diameter_mm: f64,
+    /// How the notches are cut (`[tube] cut`).
+    pub cut: Cut,
     /// Notches as given (before effects).
     pub notches: Vec<NotchFile>,
-    /// Material.
+    /// Material (the tension law at its reference temperature).
     pub material: MaterialChoice,
+    /// Compression side of the fiber law.
+    pub compression: Compression,
+    /// Temperature of use and reference.
+    pub thermal: Thermal,
+    /// The pull wire (`[wire]`), as given.
+    pub wire: Option<WireFile>,
     /// Options.
     pub options: ModelOptions,
     /// Effects in the order of the file.
@@ -354,96 +164,7 @@ impl Instrument {
         default_name: &str,
     ) -> Result<Instrument> {
         let bad = |field: &str, message: String| ModelError::config(source, field, message);
-        let material = match &file.material {
-            None => MaterialChoice::Preset {
-                name: material::PRESET_NITI_ANNEALED.to_string(),
-                plateau_scale: 1.0,
-            },
-            Some(m) => match m.kind {
-                MaterialKindFile::Linear => {
-                    if m.preset.is_some() || m.curve_csv.is_some() || m.plateau_scale.is_some() {
-                        return Err(bad(
-                            "material",
-                            "kind = \"linear\" takes only youngs_modulus_mpa (preset, curve_csv and plateau_scale are superelastic)".into(),
-                        ));
-                    }
-                    let e = m.youngs_modulus_mpa.ok_or_else(|| {
-                        bad(
-                            "material.youngs_modulus_mpa",
-                            "required for kind = \"linear\"".into(),
-                        )
-                    })?;
-                    if !(e.is_finite() && e > 0.0) {
-                        return Err(bad(
-                            "material.youngs_modulus_mpa",
-                            format!("{e} must be a positive number of MPa"),
-                        ));
-                    }
-                    MaterialChoice::Linear {
-                        youngs_modulus_mpa: e,
-                    }
-                }
-                MaterialKindFile::Superelastic => {
-                    if m.youngs_modulus_mpa.is_some() {
-                        return Err(bad(
-                            "material.youngs_modulus_mpa",
-                            "only for kind = \"linear\"; a superelastic material takes preset or curve_csv".into(),
-                        ));
-                    }
-                    let scale = m.plateau_scale.unwrap_or(1.0);
-                    if !(scale.is_finite() && scale > 0.0 && scale <= 10.0) {
-                        return Err(bad(
-                            "material.plateau_scale",
-                            format!("{scale} must lie in (0, 10]"),
-                        ));
-                    }
-                    match (&m.preset, &m.curve_csv) {
-                        (Some(_), Some(_)) => {
-                            return Err(bad(
-                                "material",
-                                "give either preset or curve_csv, not both".into(),
-                            ));
-                        }
-                        (None, None) => MaterialChoice::Preset {
-                            name: material::PRESET_NITI_ANNEALED.to_string(),
-                            plateau_scale: scale,
-                        },
-                        (Some(p), None) => {
-                            if !material::PRESETS.contains(&p.as_str()) {
-                                return Err(bad(
-                                    "material.preset",
-                                    format!(
-                                        "unknown preset `{p}`; known: {}",
-                                        material::PRESETS.join(", ")
-                                    ),
-                                ));
-                            }
-                            MaterialChoice::Preset {
-                                name: p.clone(),
-                                plateau_scale: scale,
-                            }
-                        }
-                        (None, Some(c)) => {
-                            let resolved = base_dir.join(c);
-                            let data =
-                                material::read_curve_csv(&resolved).map_err(|e| match e {
-                                    ModelError::Io { path, cause } => bad(
-                                        "material.curve_csv",
-                                        format!("cannot read {}: {cause}", path.display()),
-                                    ),
-                                    other => other,
-                                })?;
-                            MaterialChoice::Curve {
-                                path: c.clone(),
-                                resolved,
-                                data,
-                                plateau_scale: scale,
-                            }
-                        }
-                    }
-                }
-            },
-        };
+        let mat = material::validate(file.material.as_ref(), source, base_dir)?;
         let mf = file.model.unwrap_or_default();
         let contact_moment: ContactMoment = mf.contact_moment.map(Into::into).unwrap_or_default();
         let solver = match (mf.solver.map(SolverKind::from), contact_moment) {
@@ -458,16 +179,23 @@ impl Instrument {
             (None, _) => SolverKind::Path,
         };
         let options = ModelOptions {
+            section_law: mf.section_law.map(Into::into).unwrap_or_default(),
             section_inertia: mf.section_inertia.map(Into::into).unwrap_or_default(),
             contact_moment,
             beta: mf.beta.map(Into::into).unwrap_or_default(),
             solver,
             segment_series: mf.eq12_series.map(Into::into).unwrap_or_default(),
         };
+        let cut: Cut = file.tube.cut.map(Into::into).unwrap_or_default();
+        check_combinations(source, &options, cut, &mat.compression)?;
+        if let Some(w) = &file.wire {
+            PullWire::validate(w, source)?;
+        }
+        let n = file.notches.len();
         let mut effects_list: Vec<Box<dyn Effect>> = Vec::new();
         if let Some(table) = &file.effects {
             for (name, value) in table {
-                effects_list.push(effects::from_toml(source, name, value)?);
+                effects_list.push(effects::from_toml(source, name, value, n)?);
             }
         }
         let inst = Instrument {
@@ -478,8 +206,12 @@ impl Instrument {
             source: source.to_string(),
             outer_diameter_mm: file.tube.outer_diameter_mm,
             inner_diameter_mm: file.tube.inner_diameter_mm,
+            cut,
             notches: file.notches.clone(),
-            material,
+            material: mat.choice,
+            compression: mat.compression,
+            thermal: mat.thermal,
+            wire: file.wire,
             options,
             effects: effects_list,
         };
@@ -488,13 +220,53 @@ impl Instrument {
         Ok(inst)
     }
 
+    /// The tension law at the temperature of use (beyond.md B2).
+    pub fn tension_material(&self) -> Result<Material> {
+        let delta = self.thermal.delta_mpa();
+        if delta != 0.0
+            && let MaterialChoice::Preset { plateau_scale, .. } = &self.material
+        {
+            let (strain, lower) = Material::niti_annealed_lower_start(*plateau_scale, delta);
+            if !(lower > 0.0 && strain > 0.0) {
+                return Err(ModelError::config(
+                    &self.source,
+                    "material.temperature_c",
+                    format!(
+                        "{} °C moves the plateaus by {} MPa, which puts the start of the lower plateau at {} MPa ≤ 0: the alloy is not superelastic there (below its A_f)",
+                        short(self.thermal.temperature_c()),
+                        short(delta),
+                        short(lower)
+                    ),
+                ));
+            }
+        }
+        Ok(self.material.material_at(delta))
+    }
+
+    /// The compression law of the fiber law (None: the tension law itself).
+    pub fn compression_material(&self, tension: &Material) -> Option<Material> {
+        let scale = self.material.plateau_scale().unwrap_or(1.0);
+        match &self.compression {
+            Compression::Ratio(r) if *r == 1.0 => None,
+            Compression::Ratio(r) => Some(tension.compression_scaled(*r)),
+            Compression::Curve { resolved, data, .. } => Some(Material::from_curve(
+                resolved.display().to_string(),
+                data,
+                scale,
+            )),
+        }
+    }
+
     /// The spec of the model, with every effect applied in order.
     pub fn spec(&self) -> Result<ModelSpec> {
+        let material = self.tension_material()?;
+        let compression = self.compression_material(&material);
         let mut spec = ModelSpec {
             source: self.source.clone(),
             name: self.name.clone(),
             outer_radius_mm: 0.5 * self.outer_diameter_mm,
             inner_radius_mm: 0.5 * self.inner_diameter_mm,
+            cut: self.cut,
             notches: self
                 .notches
                 .iter()
@@ -506,10 +278,15 @@ impl Instrument {
                     insert_ei_nmm2: 0.0,
                 })
                 .collect(),
-            material: self.material.material(),
+            material,
+            compression,
             wire: WireSpec::default(),
+            pull_wire: self
+                .wire
+                .map(|w| PullWire::from_file(&w))
+                .unwrap_or_default(),
             hysteresis: false,
-            tip_force_n: 0.0,
+            loads: crate::external::Loads::default(),
             options: self.options,
         };
         for e in &self.effects {
@@ -552,39 +329,15 @@ impl Instrument {
 
     /// The config file this instrument writes.
     pub fn to_file(&self) -> ConfigFile {
-        let material = Some(match &self.material {
-            MaterialChoice::Linear { youngs_modulus_mpa } => MaterialFile {
-                kind: MaterialKindFile::Linear,
-                preset: None,
-                curve_csv: None,
-                plateau_scale: None,
-                youngs_modulus_mpa: Some(*youngs_modulus_mpa),
-            },
-            MaterialChoice::Preset {
-                name,
-                plateau_scale,
-            } => MaterialFile {
-                kind: MaterialKindFile::Superelastic,
-                preset: Some(name.clone()),
-                curve_csv: None,
-                plateau_scale: (*plateau_scale != 1.0).then_some(*plateau_scale),
-                youngs_modulus_mpa: None,
-            },
-            MaterialChoice::Curve {
-                path,
-                plateau_scale,
-                ..
-            } => MaterialFile {
-                kind: MaterialKindFile::Superelastic,
-                preset: None,
-                curve_csv: Some(path.clone()),
-                plateau_scale: (*plateau_scale != 1.0).then_some(*plateau_scale),
-                youngs_modulus_mpa: None,
-            },
-        });
+        let material = Some(material::to_file(
+            &self.material,
+            &self.compression,
+            &self.thermal,
+        ));
         let o = self.options;
         let defaults = ModelOptions::default();
         let model = ModelFile {
+            section_law: (o.section_law != defaults.section_law).then(|| o.section_law.into()),
             section_inertia: (o.section_inertia != defaults.section_inertia)
                 .then(|| o.section_inertia.into()),
             contact_moment: (o.contact_moment != defaults.contact_moment)
@@ -598,22 +351,19 @@ impl Instrument {
         let effects: toml::Table = self
             .effects
             .iter()
-            .map(|e| {
-                (
-                    e.name().to_string(),
-                    toml::Value::Table(effects::to_toml(e.as_ref())),
-                )
-            })
+            .map(|e| (e.name().to_string(), toml::Value::Table(e.to_table())))
             .collect();
         ConfigFile {
             name: Some(self.name.clone()),
             tube: TubeFile {
                 outer_diameter_mm: self.outer_diameter_mm,
                 inner_diameter_mm: self.inner_diameter_mm,
+                cut: (self.cut != Cut::default()).then(|| self.cut.into()),
             },
             notches: self.notches.clone(),
             material,
             model: (model != ModelFile::default()).then_some(model),
+            wire: self.wire,
             effects: (!effects.is_empty()).then_some(effects),
         }
     }
@@ -622,6 +372,54 @@ impl Instrument {
     pub fn to_toml_string(&self) -> String {
         toml::to_string(&self.to_file()).expect("a config always serializes")
     }
+}
+
+/// Options that do not go together, refused naming the key that does not apply.
+fn check_combinations(
+    source: &str,
+    o: &ModelOptions,
+    cut: Cut,
+    compression: &Compression,
+) -> Result<()> {
+    let bad = |field: &str, message: &str| Err(ModelError::config(source, field, message));
+    if o.section_law == SectionLaw::Paper {
+        match compression {
+            Compression::Ratio(r) if *r != 1.0 => {
+                return bad(
+                    "material.compression_ratio",
+                    "needs [model] section_law = \"fiber\": the paper's law (Eq. 24) assumes tension = compression",
+                );
+            }
+            Compression::Curve { .. } => {
+                return bad(
+                    "material.compression_curve_csv",
+                    "needs [model] section_law = \"fiber\": the paper's law (Eq. 24) assumes tension = compression",
+                );
+            }
+            _ => {}
+        }
+    }
+    let paper_only = o.section_law == SectionLaw::Fiber || cut == Cut::OnAxis;
+    let why = if o.section_law == SectionLaw::Fiber {
+        "the fiber law integrates the section itself"
+    } else {
+        "an on-axis cut leaves an annular sector, not the segments of Eqs. 12–15"
+    };
+    if paper_only && o.section_inertia != SectionInertia::default() {
+        return Err(ModelError::config(
+            source,
+            "model.section_inertia",
+            format!("\"paper-eq15\" is a rule of the paper's planar segments; {why}"),
+        ));
+    }
+    if paper_only && o.segment_series != SegmentSeries::default() {
+        return Err(ModelError::config(
+            source,
+            "model.eq12_series",
+            format!("\"paper-fit\" is a rule of the paper's planar segments; {why}"),
+        ));
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -1,0 +1,61 @@
+//! Rest angles from the data (beyond.md B3): where a data set has per-notch readings
+//! θ_j at zero tension, they pin the per-notch rest angles `notch_set.theta0_deg[j]`
+//! instead of leaving them to the fit.
+
+use sidenotch_model::{Instrument, Phase};
+
+use crate::data::{Measurements, Quantity};
+use crate::params::ParamRef;
+
+/// A parameter set from the data rather than fitted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pinned {
+    /// Dotted name, e.g. `notch_set.theta0_deg[2]`.
+    pub name: String,
+    /// Its value (the mean reading) \[deg\].
+    pub value: f64,
+}
+
+/// Mean reading of θ_j \[deg\] at zero tension in loading, per notch (None where absent).
+pub fn zero_tension_angles(data: &Measurements, n: usize) -> Vec<Option<f64>> {
+    let rest = data
+        .groups
+        .iter()
+        .find(|g| g.phase == Phase::Load && g.force_n == 0.0);
+    (1..=n)
+        .map(|j| rest.and_then(|g| g.mean(Quantity::ThetaJ(j))))
+        .collect()
+}
+
+/// Split `params` into those to fit and the rest angles the data pin, setting the pinned
+/// ones on `inst`.
+pub fn pin(
+    inst: &mut Instrument,
+    data: &Measurements,
+    params: &[ParamRef],
+) -> (Vec<ParamRef>, Vec<Pinned>) {
+    let readings = zero_tension_angles(data, inst.notches.len());
+    let mut fitted = Vec::with_capacity(params.len());
+    let mut pinned = Vec::new();
+    for p in params {
+        let reading = match p {
+            ParamRef::Effect { effect, param } if *effect == "notch_set" => param
+                .strip_prefix("theta0_deg[")
+                .and_then(|r| r.strip_suffix(']'))
+                .and_then(|j| j.parse::<usize>().ok())
+                .and_then(|j| readings.get(j.wrapping_sub(1)).copied().flatten()),
+            _ => None,
+        };
+        match reading {
+            Some(v) => {
+                p.set(inst, v);
+                pinned.push(Pinned {
+                    name: p.name(),
+                    value: v,
+                });
+            }
+            None => fitted.push(p.clone()),
+        }
+    }
+    (fitted, pinned)
+}

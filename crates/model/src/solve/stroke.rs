@@ -1,0 +1,269 @@
+//! Stroke queries (beyond.md B5): the state of the traced loading path where the wire has
+//! been pulled by a given stroke. The stroke is a function of arclength along the path, and
+//! a stroke query is its first crossing, as a force query is of the tension; where the
+//! stroke keeps rising through a fold of the tension, position control passes continuously
+//! through what force control snaps over, and the tension falls there.
+
+use crate::error::{ModelError, Result, short};
+use crate::path::{Continuation, Crossing, Path, PathState};
+use crate::state::State;
+use crate::stroke::{stroke_mm, wire_path_mm};
+
+use super::{Solver, too_high};
+
+/// Samples of the stroke between two stored points of the path (exact equilibria).
+const SAMPLES_PER_SEGMENT: usize = 8;
+
+/// The state at one stroke.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrokePoint {
+    /// Stroke \[mm\].
+    pub stroke_mm: f64,
+    /// The equilibrium there (its `force_n` is the tension the stroke needs).
+    pub state: State,
+}
+
+/// A limit point of the tension along the loading path, seen from the actuator.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StrokeFold {
+    /// Stroke there \[mm\].
+    pub stroke_mm: f64,
+    /// Tension there \[N\].
+    pub force_n: f64,
+    /// Θ there \[rad\].
+    pub theta_rad: f64,
+    /// A maximum of the tension (force control snaps through ahead) or a minimum.
+    pub maximum: bool,
+}
+
+/// The loading path seen from the actuator: stroke, tension and Θ along it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrokeProfile {
+    /// Samples along the path, rest first: `(stroke mm, tension N, Θ rad)`.
+    pub samples: Vec<(f64, f64, f64)>,
+    /// The folds of the tension, in path order.
+    pub folds: Vec<StrokeFold>,
+    /// Wire compliance \[mm/N\] (the all-closed tail: `u = u_closed + c (F − F_closed)`).
+    pub compliance_mm_per_n: f64,
+    /// True when the path reaches full closure (strokes beyond it stretch the wire).
+    pub complete: bool,
+}
+
+impl StrokeProfile {
+    /// Largest stroke the traced path reaches (before the all-closed tail) \[mm\].
+    pub fn max_stroke_mm(&self) -> f64 {
+        self.samples.iter().map(|s| s.0).fold(0.0, f64::max)
+    }
+
+    /// Stretches of the path from a maximum of the tension to the next minimum where the
+    /// stroke keeps rising, so that position control passes continuously through what
+    /// force control snaps over: `(stroke at the maximum, stroke at the minimum, tension at
+    /// the maximum, tension at the minimum)`.
+    pub fn falling_tension(&self) -> Vec<(f64, f64, f64, f64)> {
+        self.folds
+            .windows(2)
+            .filter(|w| w[0].maximum && !w[1].maximum && w[1].stroke_mm > w[0].stroke_mm)
+            .map(|w| (w[0].stroke_mm, w[1].stroke_mm, w[0].force_n, w[1].force_n))
+            .collect()
+    }
+}
+
+/// One sample of the stroke along the path: the segment it lies in, where, and the stroke.
+#[derive(Clone, Copy)]
+struct Sample {
+    segment: usize,
+    w: f64,
+    stroke: f64,
+}
+
+/// The samples of the stroke along the path, the `(stroke, tension, Θ)` profile at them,
+/// and the wire's path length at rest.
+type Sampled = (Vec<Sample>, Vec<(f64, f64, f64)>, f64);
+
+impl Solver<'_> {
+    fn stroke_samples(&mut self) -> Result<Sampled> {
+        self.loading_path()?;
+        let path: &Path = self.load.path.as_ref().expect("traced above");
+        let model = self.model;
+        let rest = wire_path_mm(model, path.theta(0));
+        let mut cont = Continuation::new(&self.load.chain, self.settings);
+        let mut samples = Vec::with_capacity(path.len() * SAMPLES_PER_SEGMENT);
+        let mut profile = Vec::with_capacity(samples.capacity());
+        let at = |theta: &[f64], f: f64| stroke_mm(model, rest, theta, f);
+        samples.push(Sample {
+            segment: 0,
+            w: 0.0,
+            stroke: at(path.theta(0), path.tension(0)),
+        });
+        profile.push((samples[0].stroke, path.tension(0), path.total_angle(0)));
+        for k in 0..path.len().saturating_sub(1) {
+            for i in 1..=SAMPLES_PER_SEGMENT {
+                let w = i as f64 / SAMPLES_PER_SEGMENT as f64;
+                let (theta, f) = if i == SAMPLES_PER_SEGMENT {
+                    (path.theta(k + 1).to_vec(), path.tension(k + 1))
+                } else {
+                    let s = cont.point_on_segment(path, k, w)?;
+                    let f = cont.tension_of(&s);
+                    (s.theta, f)
+                };
+                let u = at(&theta, f);
+                samples.push(Sample {
+                    segment: k,
+                    w,
+                    stroke: u,
+                });
+                profile.push((u, f, theta.iter().sum()));
+            }
+        }
+        Ok((samples, profile, rest))
+    }
+
+    /// The loading path as the actuator sees it (stroke, tension, Θ).
+    pub fn stroke_profile(&mut self) -> Result<StrokeProfile> {
+        let (_, profile, rest) = self.stroke_samples()?;
+        let model = self.model;
+        let path = self.loading_path()?;
+        let complete = path.is_complete();
+        let folds = path
+            .folds()
+            .iter()
+            .map(|f| StrokeFold {
+                stroke_mm: stroke_mm(model, rest, path.theta(f.point), f.force_n),
+                force_n: f.force_n,
+                theta_rad: f.theta_rad,
+                maximum: f.maximum,
+            })
+            .collect();
+        Ok(StrokeProfile {
+            samples: profile,
+            folds,
+            compliance_mm_per_n: self.model.wire_compliance_mm_per_n(),
+            complete,
+        })
+    }
+
+    /// The loading states at every stroke of `strokes` \[mm\] (any order): the first
+    /// crossing of each along the traced path; beyond full closure the stroke only
+    /// stretches the wire (refused for an inextensible one).
+    pub fn stroke_curve(&mut self, strokes: &[f64]) -> Result<Vec<StrokePoint>> {
+        for &u in strokes {
+            if !(u.is_finite() && u >= 0.0) {
+                return Err(ModelError::request(
+                    "--stroke",
+                    format!("{u} mm: a stroke must be a finite number ≥ 0"),
+                ));
+            }
+        }
+        let (samples, _, rest) = self.stroke_samples()?;
+        let model = self.model;
+        let path: &Path = self.load.path.as_ref().expect("traced above");
+        let chain = &self.load.chain;
+        let compliance = model.wire_compliance_mm_per_n();
+        // Running maximum and suffix minimum of the sampled strokes.
+        let mut runmax = Vec::with_capacity(samples.len());
+        let mut m = f64::NEG_INFINITY;
+        for s in &samples {
+            m = m.max(s.stroke);
+            runmax.push(m);
+        }
+        let mut sufmin = vec![0.0; samples.len()];
+        let mut m = f64::INFINITY;
+        for i in (0..samples.len()).rev() {
+            m = m.min(samples[i].stroke);
+            sufmin[i] = m;
+        }
+        let top = *runmax.last().unwrap_or(&0.0);
+        let mut cont = Continuation::new(chain, self.settings);
+        let mut ev = crate::chain::ChainEval::new(model.len());
+        let mut out = Vec::with_capacity(strokes.len());
+        for &u in strokes {
+            let (ps, again): (PathState, bool) = if u <= samples[0].stroke {
+                (
+                    cont.state_at(path, Crossing::Point(0), path.tension(0))?,
+                    false,
+                )
+            } else if u <= top {
+                let i = runmax.partition_point(|&x| x < u);
+                let (a, b) = (samples[i - 1], samples[i]);
+                // The sample before may be the end of the previous segment (w = 1), which
+                // is the start (w = 0) of this one.
+                let wa = if a.segment == b.segment { a.w } else { 0.0 };
+                let ps = locate(
+                    &mut cont, path, model, rest, b.segment, wa, b.w, a.stroke, b.stroke, u,
+                )?;
+                (ps, i + 1 < samples.len() && sufmin[i + 1] < u)
+            } else if path.is_complete() && compliance > 0.0 {
+                // All closed: only the wire stretches, F_t = F_closed + (u − u_closed)/c.
+                let last = path.len() - 1;
+                let u_last = samples[samples.len() - 1].stroke;
+                let f = path.tension(last) + (u - u_last) / compliance;
+                let c = path.first_crossing(f).ok_or_else(|| too_high(path, f))?;
+                (cont.state_at(path, c, f)?, false)
+            } else {
+                return Err(ModelError::request(
+                    "--stroke",
+                    if path.is_complete() {
+                        format!(
+                            "{} mm is beyond full closure: the wire path shortens by at most {} mm, and an inextensible wire ([wire] length_mm = 0) cannot be pulled further",
+                            short(u),
+                            short(top)
+                        )
+                    } else {
+                        format!(
+                            "{} mm is beyond the traced path, which reaches {} mm of stroke",
+                            short(u),
+                            short(top)
+                        )
+                    },
+                ));
+            };
+            let mut state = chain.state(ps.f_app1_n, &ps.theta, ps.closed, &mut ev);
+            state.multiple_equilibria = again;
+            if !state.residuals.ok() {
+                return Err(ModelError::NonConvergence {
+                    context: format!(
+                        "state at a stroke of {u} mm misses the residual bounds: |ΔM| = {:.2e} N·mm, contact = {:.2e} N·mm",
+                        state.residuals.moment_nmm, state.residuals.contact_nmm
+                    ),
+                });
+            }
+            out.push(StrokePoint {
+                stroke_mm: u,
+                state,
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// The equilibrium of segment `seg` whose stroke is `target`, between `w_a` (stroke `ua`)
+/// and `w_b` (stroke `ub`): Brent's method on w with the exact corrector at each trial.
+#[allow(clippy::too_many_arguments)]
+fn locate(
+    cont: &mut Continuation<'_, '_>,
+    path: &Path,
+    model: &crate::Model,
+    rest: f64,
+    seg: usize,
+    w_a: f64,
+    w_b: f64,
+    ua: f64,
+    ub: f64,
+    target: f64,
+) -> Result<PathState> {
+    let mut stroke_at = |w: f64| -> Result<f64> {
+        let s = cont.point_on_segment(path, seg, w)?;
+        let f = cont.tension_of(&s);
+        Ok(stroke_mm(model, rest, &s.theta, f) - target)
+    };
+    if ub - target == 0.0 {
+        return cont.point_on_segment(path, seg, w_b);
+    }
+    let w = crate::roots::brent(
+        &mut stroke_at,
+        crate::roots::Bracket::new(w_a, ua - target, w_b, ub - target),
+        1e-14,
+        200,
+    )?;
+    cont.point_on_segment(path, seg, w)
+}
