@@ -5,6 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use serde_json::Value;
+
 /// The workspace root.
 pub fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -63,4 +65,109 @@ pub fn assert_refused_by(o: &Output, prog: &str, needles: &[&str]) {
         !err.contains("panicked") && !err.contains("backtrace") && !err.contains("RUST_BACKTRACE"),
         "{err}"
     );
+}
+
+/// (geometry config, largest tension [N]).
+pub const GEOMETRIES: [(&str, f64); 2] = [
+    ("configs/sample-2.toml", 1.2),
+    ("configs/examples/tip-first.toml", 2.0),
+];
+
+/// The config text without its [effects] table, then `effects` appended.
+pub fn with_effects(geometry: &str, material: Option<&str>, effects: &[&str]) -> String {
+    let text = std::fs::read_to_string(root().join(geometry)).unwrap();
+    let mut out = String::new();
+    let mut skip = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            skip = line == "[effects]" || (material.is_some() && line == "[material]");
+        }
+        if !skip {
+            out += line;
+            out.push('\n');
+        }
+    }
+    if let Some(m) = material {
+        out += m;
+        out.push('\n');
+    }
+    out += "[effects]\n";
+    for e in effects {
+        out += e;
+        out.push('\n');
+    }
+    out
+}
+
+pub fn json(dir: &Path, args: &[&str]) -> Value {
+    let o = sidenotch(dir, args);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).unwrap()
+}
+
+pub struct Case {
+    /// The config the data come from.
+    pub truth: String,
+    /// The config diagnosed.
+    pub base: String,
+}
+
+/// Synthesize from the truth, diagnose the base; returns (diagnosis, truth's position
+/// RMSE, the folder of the run).
+pub fn run_in(case: &Case, fmax: f64, extra: &[&str]) -> (Value, f64, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    std::fs::write(d.join("truth.toml"), &case.truth).unwrap();
+    std::fs::write(d.join("base.toml"), &case.base).unwrap();
+    let forces = format!("0:{fmax}:{}", fmax / 20.0);
+    let o = sidenotch(
+        d,
+        &[
+            "synth",
+            "--config",
+            "truth.toml",
+            "--forces",
+            &forces,
+            "--unload",
+            "--trials",
+            "5",
+            "--noise-mm",
+            "0.06",
+            "--noise-deg",
+            "1.5",
+            "--seed",
+            "11",
+            "--out",
+            "data.csv",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let truth = json(
+        d,
+        &[
+            "compare",
+            "--config",
+            "truth.toml",
+            "--data",
+            "data.csv",
+            "--json",
+            "--no-plot",
+        ],
+    );
+    let floor = truth["position_rmse_mm"].as_f64().unwrap();
+    let mut args = vec![
+        "diagnose",
+        "--config",
+        "base.toml",
+        "--data",
+        "data.csv",
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    (json(d, &args), floor, dir)
+}
+
+pub fn run(case: &Case, fmax: f64, extra: &[&str]) -> (Value, f64) {
+    let (v, f, _) = run_in(case, fmax, extra);
+    (v, f)
 }

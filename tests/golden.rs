@@ -1,5 +1,6 @@
 //! Golden outputs of the paper's four samples over their measured load ranges, loading
-//! and unloading (`results/golden/`), compared cell by cell with a tolerance.
+//! and unloading (`results/golden/`), compared cell by cell with a tolerance, and byte for
+//! byte (the paper's law is the default and stays unchanged).
 //! Regenerate with `SIDENOTCH_BLESS=1 cargo test --test golden` after a deliberate change.
 
 mod common;
@@ -73,5 +74,7 @@ fn samples_match_their_golden_tables() {
         let want = std::fs::read_to_string(&golden)
             .unwrap_or_else(|e| panic!("{}: {e}", golden.display()));
         compare(name, &got, &want);
+        // The paper's law is the default: its outputs stay the same to the last digit.
+        assert!(got == want, "{name}: not byte for byte the golden table");
     }
 }

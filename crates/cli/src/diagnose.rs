@@ -34,6 +34,10 @@ pub struct DiagnoseArgs {
     /// Folder of the ladder plot. Default: out/diagnose-<name>/.
     #[arg(long, value_name = "DIR")]
     pub plot_dir: Option<PathBuf>,
+    /// Fit per-notch rest angles (notch_set) even where the data read them at zero
+    /// tension (by default those readings set them).
+    #[arg(long)]
+    pub fit_rest_angles: bool,
 }
 
 /// Run the diagnosis (greedy or not) with a progress bar.
@@ -42,6 +46,7 @@ pub fn run_diagnosis(
     data: &Measurements,
     exclude: &[String],
     is_greedy: bool,
+    fit_rest_angles: bool,
 ) -> Result<Greedy> {
     let pb = bar(0, "fitting candidates");
     let progress = |done: usize, total: usize, name: &str| {
@@ -52,7 +57,10 @@ pub fn run_diagnosis(
     let settings = DiagnoseSettings {
         exclude: exclude.to_vec(),
         progress: Some(&progress),
-        ..DiagnoseSettings::default()
+        fit: sidenotch_measure::FitSettings {
+            pin_rest_angles: !fit_rest_angles,
+            ..Default::default()
+        },
     };
     let g = if is_greedy {
         greedy(inst, data, &settings)?
@@ -149,7 +157,7 @@ pub fn text(inst: &Instrument, data: &Measurements, d: &Diagnosis) -> String {
 pub fn run(a: DiagnoseArgs) -> Result<()> {
     let (inst, data) = a.input.load()?;
     let t = std::time::Instant::now();
-    let g = run_diagnosis(&inst, &data, &a.exclude, a.greedy)?;
+    let g = run_diagnosis(&inst, &data, &a.exclude, a.greedy, a.fit_rest_angles)?;
     let seconds = t.elapsed().as_secs_f64();
     let mut written = Vec::new();
     if a.greedy && !g.ladder.is_empty() {

@@ -19,13 +19,19 @@ use crate::error::input;
 pub struct FitArgs {
     #[command(flatten)]
     pub input: ConfigData,
-    /// Parameters to fit, comma-separated: <effect>.<param> (an absent effect is added),
-    /// material.plateau_scale, material.youngs_modulus_mpa.
+    /// Parameters to fit, comma-separated: <effect>.<param> (an absent effect is added;
+    /// a list parameter without its index, e.g. notch_set.theta0_deg, stands for all its
+    /// entries), material.plateau_scale, material.youngs_modulus_mpa,
+    /// material.compression_ratio (fiber law), material.temperature_c (presets).
     #[arg(long, value_name = "NAMES", value_delimiter = ',', required = true)]
     pub params: Vec<String>,
     /// Where to write the calibrated config.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
+    /// Fit per-notch rest angles (notch_set) even where the data read them at zero
+    /// tension (by default those readings set them).
+    #[arg(long)]
+    pub fit_rest_angles: bool,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -47,15 +53,20 @@ pub fn run(a: FitArgs) -> Result<()> {
     let (inst, data) = a.input.load()?;
     let mut refs = Vec::new();
     for name in &a.params {
-        let p = ParamRef::parse(&inst, name.trim())?;
-        if refs.contains(&p) {
-            return Err(input(format!("--params: {name} is given twice")));
+        for p in ParamRef::parse_list(&inst, name.trim())? {
+            if refs.contains(&p) {
+                return Err(input(format!("--params: {} is given twice", p.name())));
+            }
+            refs.push(p);
         }
-        refs.push(p);
     }
     let noise = estimate(&data);
     let before = compare(&inst, &data)?;
-    let r = fit(&inst, &data, &noise, &refs, FitSettings::default())?;
+    let settings = FitSettings {
+        pin_rest_angles: !a.fit_rest_angles,
+        ..FitSettings::default()
+    };
+    let r = fit(&inst, &data, &noise, &refs, settings)?;
     let after = compare(&r.instrument, &data)?;
     write_config(&r.instrument, &a.out)?;
     if a.json {
@@ -84,7 +95,9 @@ pub fn run(a: FitArgs) -> Result<()> {
                 .std_error
                 .map(|s| format!(" ± {s:.4}"))
                 .unwrap_or_else(|| " (not identifiable)".into());
-            let bound = if p.at_bound {
+            let bound = if p.pinned {
+                "  (set by the zero-tension reading)"
+            } else if p.at_bound {
                 "  (at the end of its range)"
             } else {
                 ""

@@ -150,7 +150,12 @@ struct Spec {
     signature: String,
 }
 
-fn specs(base: &Instrument, data: &Measurements, exclude: &[String]) -> (Vec<Spec>, Vec<Skipped>) {
+fn specs(
+    base: &Instrument,
+    data: &Measurements,
+    exclude: &[String],
+    pin_rest_angles: bool,
+) -> (Vec<Spec>, Vec<Skipped>) {
     let mut out = Vec::new();
     let mut skipped = Vec::new();
     let mut skip = |effect: &str, reason: &str| {
@@ -190,7 +195,11 @@ fn specs(base: &Instrument, data: &Measurements, exclude: &[String]) -> (Vec<Spe
             .collect();
         inst.effects.push(effect);
         // Rest angles the data read at zero tension are set, not fitted.
-        let (params, pinned) = crate::rest::pin(&mut inst, data, &all);
+        let (params, pinned) = if pin_rest_angles {
+            crate::rest::pin(&mut inst, data, &all)
+        } else {
+            (all, Vec::new())
+        };
         if let Err(e) = inst.model() {
             skip(entry.name, &format!("cannot be added: {e}"));
             continue;
@@ -337,7 +346,7 @@ fn evaluate(
         .collect();
     for p in &spec.pinned {
         values.insert(p.name.clone(), p.value);
-        std_errors.insert(p.name.clone(), None);
+        std_errors.insert(p.name.clone(), p.std_error);
         pinned.push(p.name.clone());
     }
     pinned.sort();
@@ -373,7 +382,7 @@ fn rank(
     exclude: &[String],
     base_bic: f64,
 ) -> Result<(Vec<Candidate>, Vec<Skipped>)> {
-    let (specs, skipped) = specs(base, data, exclude);
+    let (specs, skipped) = specs(base, data, exclude, settings.fit.pin_rest_angles);
     let done = AtomicUsize::new(0);
     let total = specs.len();
     let mut cands: Vec<Candidate> = specs

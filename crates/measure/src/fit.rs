@@ -45,6 +45,9 @@ pub struct FitSettings {
     pub scan_points: usize,
     /// Trust-region iterations at most. Default 60.
     pub max_iter: u64,
+    /// Set per-notch rest angles from the data's zero-tension readings instead of fitting
+    /// them (beyond.md B3). Default true.
+    pub pin_rest_angles: bool,
 }
 
 impl Default for FitSettings {
@@ -52,6 +55,7 @@ impl Default for FitSettings {
         FitSettings {
             scan_points: 13,
             max_iter: 60,
+            pin_rest_angles: true,
         }
     }
 }
@@ -340,7 +344,11 @@ pub fn fit(
     settings: FitSettings,
 ) -> Result<FitResult> {
     let mut pinned_base = base.clone();
-    let (free, pinned) = crate::rest::pin(&mut pinned_base, data, params);
+    let (free, pinned) = if settings.pin_rest_angles {
+        crate::rest::pin(&mut pinned_base, data, params)
+    } else {
+        (params.to_vec(), Vec::new())
+    };
     let mut r = fit_free(&pinned_base, data, noise, &free, settings)?;
     let before = Objective::new(base, data, noise, &[]);
     r.chi2_start = before.chi2(&[]);

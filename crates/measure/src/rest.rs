@@ -14,16 +14,28 @@ pub struct Pinned {
     pub name: String,
     /// Its value (the mean reading) \[deg\].
     pub value: f64,
+    /// Standard error of that mean (trial spread / √trials; None from one trial) \[deg\].
+    pub std_error: Option<f64>,
 }
 
-/// Mean reading of θ_j \[deg\] at zero tension in loading, per notch (None where absent).
-pub fn zero_tension_angles(data: &Measurements, n: usize) -> Vec<Option<f64>> {
+/// A mean reading and its standard error.
+type Reading = (f64, Option<f64>);
+
+/// Mean reading of θ_j \[deg\] at zero tension in loading, and its standard error, per
+/// notch (None where absent).
+pub fn zero_tension_angles(data: &Measurements, n: usize) -> Vec<Option<Reading>> {
     let rest = data
         .groups
         .iter()
         .find(|g| g.phase == Phase::Load && g.force_n == 0.0);
     (1..=n)
-        .map(|j| rest.and_then(|g| g.mean(Quantity::ThetaJ(j))))
+        .map(|j| {
+            let g = rest?;
+            let q = Quantity::ThetaJ(j);
+            let mean = g.mean(q)?;
+            let se = g.std(q).map(|s| s / (g.count(q) as f64).sqrt());
+            Some((mean, se))
+        })
         .collect()
 }
 
@@ -47,11 +59,12 @@ pub fn pin(
             _ => None,
         };
         match reading {
-            Some(v) => {
+            Some((v, se)) => {
                 p.set(inst, v);
                 pinned.push(Pinned {
                     name: p.name(),
                     value: v,
+                    std_error: se,
                 });
             }
             None => fitted.push(p.clone()),

@@ -553,4 +553,82 @@ hysteresis = {}
         let e = err(&text.replace("contact_moment", "solver = \"path\"\ncontact_moment"));
         assert!(e.contains("model.solver"), "{e}");
     }
+
+    /// Every key of beyond.md round-trips through the written config.
+    #[test]
+    fn round_trips_the_keys_beyond_the_paper() {
+        let text = SAMPLE
+            .replace(
+                "inner_diameter_mm = 1.8",
+                "inner_diameter_mm = 1.8\ncut = \"on-axis\"",
+            )
+            .replace(
+                "preset = \"niti-annealed\"",
+                "preset = \"niti-annealed\"\ncompression_ratio = 1.3\ntemperature_c = 37\nreference_temperature_c = 21\nstress_rate_mpa_per_k = 7\n[model]\nsection_law = \"fiber\"\n[wire]\nlength_mm = 400\ndiameter_mm = 0.2",
+            )
+            .replace(
+                "hysteresis = {}",
+                "hysteresis = {}\nnotch_set = { theta0_deg = [1.5, 2.0] }\ntip_wrench = { fx_n = 0.1, fy_n = -0.2, m_nmm = 0.5 }",
+            );
+        let i = parse(&text).unwrap();
+        assert_eq!(i.cut, Cut::OnAxis);
+        assert_eq!(i.options.section_law, SectionLaw::Fiber);
+        assert_eq!(i.compression, Compression::Ratio(1.3));
+        assert_eq!(i.thermal.delta_mpa(), 7.0 * 16.0);
+        let m = i.model().unwrap();
+        assert!(m.wire_compliance_mm_per_n() > 0.0);
+        assert_eq!(m.spec.loads.0.len(), 1);
+        let back = parse(&i.to_toml_string()).unwrap();
+        assert_eq!(back.to_file(), i.to_file());
+    }
+
+    #[test]
+    fn refuses_keys_beyond_the_paper_that_do_not_apply() {
+        let fiber = SAMPLE.replace(
+            "preset = \"niti-annealed\"",
+            "preset = \"niti-annealed\"\n[model]\nsection_law = \"fiber\"",
+        );
+        for (text, needle) in [
+            (
+                SAMPLE.replace("preset = \"niti-annealed\"", "preset = \"niti-annealed\"\ncompression_ratio = 1.4"),
+                "c.toml: material.compression_ratio: needs [model] section_law = \"fiber\"",
+            ),
+            (
+                fiber.replace("[model]", "compression_ratio = 0\n[model]"),
+                "c.toml: material.compression_ratio: 0 must lie in (0, 10]",
+            ),
+            (
+                fiber.replace("[model]", "compression_ratio = -1\n[model]"),
+                "c.toml: material.compression_ratio: -1 must lie in (0, 10]",
+            ),
+            (
+                fiber.replace("section_law = \"fiber\"", "section_law = \"fiber\"\nsection_inertia = \"paper-eq15\""),
+                "c.toml: model.section_inertia:",
+            ),
+            (
+                SAMPLE.replace("preset = \"niti-annealed\"", "preset = \"niti-annealed\"\ntemperature_c = -30"),
+                "c.toml: material.temperature_c: -30 °C moves the plateaus",
+            ),
+            (
+                SAMPLE.replace("inner_diameter_mm = 1.8", "inner_diameter_mm = 1.8\ncut = \"laser\""),
+                "c.toml: tube.cut: unknown variant `laser`",
+            ),
+            (
+                SAMPLE.replace("[material]", "[wire]\nlength_mm = 300\n[material]"),
+                "c.toml: wire.diameter_mm: missing",
+            ),
+            (
+                SAMPLE.replace("[material]", "[wire]\ndiameter_mm = 0\n[material]"),
+                "c.toml: wire.diameter_mm: 0 must lie in (0, 10] mm",
+            ),
+            (
+                SAMPLE.replace("hysteresis = {}", "hysteresis = {}\nnotch_set = { theta0_deg = [1, 2, 3] }"),
+                "c.toml: effects.notch_set.theta0_deg: 3 values for 2 notches",
+            ),
+        ] {
+            let e = err(&text);
+            assert!(e.starts_with(needle), "{e}");
+            assert!(!e.contains('\n'));
+        }
+    }
 }

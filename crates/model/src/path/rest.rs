@@ -102,7 +102,7 @@ impl Continuation<'_, '_> {
             let th = y[1 + j];
             let why = if th >= nm.theta_max {
                 format!(
-                    "closes notch {} at zero wire tension (θ = {}° ≥ θ_max = {}°)",
+                    "closes notch {} at zero wire tension (alone it would bend the notch to {}°, past its closure angle {}°); the model needs every notch open at rest",
                     j + 1,
                     short(th.to_degrees()),
                     short(nm.theta_max.to_degrees())
