@@ -640,7 +640,7 @@ fn summary_json(
                 .as_ref()
                 .map_or(f64::NAN, |m| m.notches[j].theta_max.to_degrees()),
             closure_strain: model.as_ref().map_or(f64::NAN, |m| {
-                m.notches[j].law.strain(m.notches[j].theta_max)
+                m.notches[j].peak_strain(m.notches[j].theta_max)
             }),
         })
         .collect();

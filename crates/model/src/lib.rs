@@ -45,6 +45,11 @@ pub mod solve;
 pub mod state;
 pub mod stroke;
 
+/// `docs/adding-an-effect.md`: its Rust code is compiled and run as doc tests.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/adding-an-effect.md")]
+pub struct AddingAnEffectGuide;
+
 pub use config::{Compression, ConfigFile, Instrument, MaterialChoice, Thermal};
 pub use effects::{Effect, EffectEntry, Param, REGISTRY};
 pub use error::{ModelError, Result};

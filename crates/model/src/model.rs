@@ -190,6 +190,20 @@ pub struct ModelSpec {
     pub loads: Loads,
     /// Options of the paper's model.
     pub options: ModelOptions,
+    /// The config keys of the effects that set stress-free curvatures, for messages
+    /// (`effects.initial_set.theta0_deg`, `effects.notch_set.theta0_deg`).
+    pub rest_keys: Vec<&'static str>,
+}
+
+impl ModelSpec {
+    /// The keys of `rest_keys` as one field of a message.
+    fn rest_field(&self) -> String {
+        if self.rest_keys.is_empty() {
+            "effects.initial_set.theta0_deg".into()
+        } else {
+            self.rest_keys.join(" + ")
+        }
+    }
 }
 
 /// One section of the validated model.
@@ -246,6 +260,19 @@ impl NotchModel {
         match &self.fiber {
             None => self.section.centroid_mm,
             Some(t) => t.neutral_axis_mm(self.law.curvature(theta) - self.law.kappa0_per_mm),
+        }
+    }
+
+    /// The largest strain of the beam at angle θ under the loading law: the outer-fibre
+    /// strain `(κ − κ0) y_max` of Eq. 24 for the paper's law, the larger peak strain of
+    /// the fiber law.
+    pub fn peak_strain(&self, theta: f64) -> f64 {
+        match &self.fiber {
+            None => self.law.strain(theta),
+            Some(_) => {
+                let (t, c) = self.peak_strains(theta, self.neutral_axis_mm(theta));
+                t.max(c)
+            }
         }
     }
 
@@ -346,10 +373,7 @@ impl Model {
                 ));
             }
             if !nt.kappa0_per_mm.is_finite() {
-                return Err(bad(
-                    "effects.initial_set.theta0_deg".into(),
-                    "must be finite".into(),
-                ));
+                return Err(bad(spec.rest_field(), "must be finite".into()));
             }
         }
         let w = spec.wire;
@@ -467,7 +491,7 @@ impl Model {
                 .map_err(|e| bad(format!("notches[{}]", j + 1), format!("no rest angle: {e}")))?;
             if theta_rest >= theta_max {
                 return Err(bad(
-                    "effects.initial_set.theta0_deg".into(),
+                    spec.rest_field(),
                     format!(
                         "notch {} would rest closed: its stress-free angle {:.3}° reaches the closure angle {:.3}°",
                         j + 1,

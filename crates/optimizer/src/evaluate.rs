@@ -263,12 +263,12 @@ impl<'p> Evaluator<'p> {
             _ => end_theta.clone(),
         };
         let peak_strain = (0..n)
-            .map(|j| model.notches[j].law.strain(at_target[j]))
+            .map(|j| model.notches[j].peak_strain(at_target[j]))
             .fold(0.0, f64::max);
         let closure_strain = model
             .notches
             .iter()
-            .map(|nm| nm.law.strain(nm.theta_max))
+            .map(|nm| nm.peak_strain(nm.theta_max))
             .collect();
         let mut closing_force_n = vec![f64::INFINITY; n];
         for k in 0..path.len() {

@@ -275,7 +275,7 @@ fn solve_point(inst: &Instrument, target_rad: f64) -> std::result::Result<SweepP
         closure_strain_max: model
             .notches
             .iter()
-            .map(|nm| nm.law.strain(nm.theta_max))
+            .map(|nm| nm.peak_strain(nm.theta_max))
             .fold(0.0, f64::max),
         extent_at_target_mm: extent,
         snap_throughs: n_snaps,

@@ -161,7 +161,7 @@ pub fn verify(problem: &DesignProblem, inst: &Instrument, grid: usize) -> Result
     let closure_strain = model
         .notches
         .iter()
-        .map(|nm| nm.law.strain(nm.theta_max))
+        .map(|nm| nm.peak_strain(nm.theta_max))
         .fold(0.0, f64::max);
     let m = &problem.manufacturing;
     let od = inst.outer_diameter_mm;

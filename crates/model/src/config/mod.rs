@@ -288,6 +288,7 @@ impl Instrument {
             hysteresis: false,
             loads: crate::external::Loads::default(),
             options: self.options,
+            rest_keys: Vec::new(),
         };
         for e in &self.effects {
             e.apply(&mut spec)?;
@@ -590,7 +591,10 @@ hysteresis = {}
         );
         for (text, needle) in [
             (
-                SAMPLE.replace("preset = \"niti-annealed\"", "preset = \"niti-annealed\"\ncompression_ratio = 1.4"),
+                SAMPLE.replace(
+                    "preset = \"niti-annealed\"",
+                    "preset = \"niti-annealed\"\ncompression_ratio = 1.4",
+                ),
                 "c.toml: material.compression_ratio: needs [model] section_law = \"fiber\"",
             ),
             (
@@ -602,15 +606,24 @@ hysteresis = {}
                 "c.toml: material.compression_ratio: -1 must lie in (0, 10]",
             ),
             (
-                fiber.replace("section_law = \"fiber\"", "section_law = \"fiber\"\nsection_inertia = \"paper-eq15\""),
+                fiber.replace(
+                    "section_law = \"fiber\"",
+                    "section_law = \"fiber\"\nsection_inertia = \"paper-eq15\"",
+                ),
                 "c.toml: model.section_inertia:",
             ),
             (
-                SAMPLE.replace("preset = \"niti-annealed\"", "preset = \"niti-annealed\"\ntemperature_c = -30"),
+                SAMPLE.replace(
+                    "preset = \"niti-annealed\"",
+                    "preset = \"niti-annealed\"\ntemperature_c = -30",
+                ),
                 "c.toml: material.temperature_c: -30 °C moves the plateaus",
             ),
             (
-                SAMPLE.replace("inner_diameter_mm = 1.8", "inner_diameter_mm = 1.8\ncut = \"laser\""),
+                SAMPLE.replace(
+                    "inner_diameter_mm = 1.8",
+                    "inner_diameter_mm = 1.8\ncut = \"laser\"",
+                ),
                 "c.toml: tube.cut: unknown variant `laser`",
             ),
             (
@@ -622,7 +635,10 @@ hysteresis = {}
                 "c.toml: wire.diameter_mm: 0 must lie in (0, 10] mm",
             ),
             (
-                SAMPLE.replace("hysteresis = {}", "hysteresis = {}\nnotch_set = { theta0_deg = [1, 2, 3] }"),
+                SAMPLE.replace(
+                    "hysteresis = {}",
+                    "hysteresis = {}\nnotch_set = { theta0_deg = [1, 2, 3] }",
+                ),
                 "c.toml: effects.notch_set.theta0_deg: 3 values for 2 notches",
             ),
         ] {

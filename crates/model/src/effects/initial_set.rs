@@ -28,6 +28,7 @@ impl Effect for InitialSet {
         theta0_deg: [-90.0, 90.0], fit [-4.0, 6.0], "stress-free bend of each beam, degrees"
     });
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
+        spec.rest_keys.push("effects.initial_set.theta0_deg");
         let theta0 = self.theta0_deg.to_radians();
         for n in &mut spec.notches {
             n.kappa0_per_mm += theta0 / n.beam_length_mm;

@@ -81,6 +81,7 @@ impl Effect for NotchSet {
                 ),
             ));
         }
+        spec.rest_keys.push("effects.notch_set.theta0_deg");
         for (n, t) in spec.notches.iter_mut().zip(&self.theta0_deg) {
             n.kappa0_per_mm += t.to_radians() / n.beam_length_mm;
         }
