@@ -515,3 +515,35 @@ fn design_at_body_temperature() {
     );
     common::assert_refused_by(&o, "sidenotch-design", &["--temperature", "warm"]);
 }
+
+/// A control on the fiber law: data from the config itself (fiber law, r_c = 1.4, a
+/// temperature, per-notch rest angles): no candidate is significant.
+#[test]
+fn control_on_a_fiber_law_config_stays_silent() {
+    let (geometry, fmax) = GEOMETRIES[1];
+    let cfg = config(
+        geometry,
+        &["compression_ratio = 1.4", "temperature_c = 30"],
+        &["section_law = \"fiber\""],
+        &[&notch_set_line()],
+    );
+    let (d, _) = run(
+        &Case {
+            truth: cfg.clone(),
+            base: cfg,
+        },
+        fmax,
+        &[],
+    );
+    assert!(d["best"].is_null(), "{}", d["verdict"]);
+    let skipped: Vec<&str> = d["skipped"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["effect"].as_str().unwrap())
+        .collect();
+    assert!(
+        skipped.contains(&"asymmetry") && skipped.contains(&"temperature"),
+        "{skipped:?}"
+    );
+}

@@ -350,3 +350,50 @@ fn stroke_queries_return_the_state_of_that_stroke() {
     );
     assert_eq!(pts[0].state.theta_rad, 0.0);
 }
+
+/// B1: a measured compression curve (`compression_curve_csv`) that is the tension curve
+/// stretched by 1.4 is `compression_ratio = 1.4`.
+#[test]
+fn a_measured_compression_curve_is_the_ratio_it_was_made_with() {
+    let dir = tempfile::tempdir().unwrap();
+    let r = 1.4;
+    let mut csv = String::from("strain,stress_mpa,branch\n");
+    for (e, s) in [(0.0, 0.0), (0.012353, 420.0), (0.065, 470.0), (0.2, 1820.0)] {
+        csv += &format!("{},{},load\n", r * e, r * s);
+    }
+    for (e, s) in [(0.0052941, 180.0), (0.060, 230.0), (0.2, 357.956947971)] {
+        csv += &format!("{},{},unload\n", r * e, r * s);
+    }
+    std::fs::write(dir.path().join("compression.csv"), csv).unwrap();
+    let with = |line: &str| {
+        let text = sample2("section_law = \"fiber\"", line);
+        Instrument::from_toml_str(&text, "c.toml", dir.path(), "c")
+            .unwrap()
+            .model()
+            .unwrap()
+    };
+    let measured = with("compression_curve_csv = \"compression.csv\"");
+    let ratio = with("compression_ratio = 1.4");
+    let up = grid(1.2, 12);
+    let history: Vec<f64> = up.iter().chain(up.iter().rev().skip(1)).copied().collect();
+    let a = Solver::new(&measured).history(&history).unwrap();
+    let b = Solver::new(&ratio).history(&history).unwrap();
+    for (x, y) in a.iter().zip(&b) {
+        let (x, y) = (x.state.as_ref().unwrap(), y.state.as_ref().unwrap());
+        assert!(
+            (x.theta_rad - y.theta_rad).abs() < 1e-9,
+            "{} vs {}",
+            x.theta_rad,
+            y.theta_rad
+        );
+    }
+    // A measured compression curve belongs to its own temperature.
+    let text = sample2(
+        "section_law = \"fiber\"",
+        "compression_curve_csv = \"compression.csv\"\ntemperature_c = 37",
+    );
+    let e = Instrument::from_toml_str(&text, "c.toml", dir.path(), "c")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("c.toml: material.temperature_c:"), "{e}");
+}

@@ -383,3 +383,126 @@ fn strong_friction_can_leave_unloading_below_loading_with_equal_depths() {
         load.theta_rad
     );
 }
+
+/// A random instrument with the physics beyond the paper: the fiber law with its own
+/// compression side, planar or on-axis cuts, a temperature, per-notch rest angles and a
+/// small fixed-direction tip force.
+#[derive(Debug, Clone)]
+struct Beyond {
+    base: Case,
+    on_axis: bool,
+    fiber: bool,
+    r_c: f64,
+    temperature_c: f64,
+    rest_deg: Vec<f64>,
+    wrench: (f64, f64),
+}
+
+impl Beyond {
+    fn toml(&self) -> String {
+        let mut t = self.base.toml();
+        if self.on_axis {
+            t = t.replacen(
+                "inner_diameter_mm",
+                "cut = \"on-axis\"\ninner_diameter_mm",
+                1,
+            );
+        }
+        let mut material = format!("temperature_c = {}\n", self.temperature_c);
+        if self.fiber {
+            material += &format!(
+                "compression_ratio = {}\n[model]\nsection_law = \"fiber\"\n",
+                self.r_c
+            );
+        }
+        t = t.replace("[effects]\n", &format!("{material}[effects]\n"));
+        let rest: Vec<String> = self.rest_deg.iter().map(|v| v.to_string()).collect();
+        t += &format!("notch_set = {{ theta0_deg = [{}] }}\n", rest.join(", "));
+        t += &format!(
+            "tip_wrench = {{ fx_n = {}, fy_n = {}, m_nmm = 0 }}\n",
+            self.wrench.0, self.wrench.1
+        );
+        t
+    }
+}
+
+fn beyond_cases() -> impl Strategy<Value = Beyond> {
+    (
+        cases(),
+        0.7f64..1.3,
+        any::<bool>(),
+        any::<bool>(),
+        0.8f64..2.0,
+        10.0f64..60.0,
+        proptest::collection::vec(-3.0f64..5.0, 8),
+        (-0.02f64..0.02, -0.02f64..0.02),
+    )
+        .prop_map(
+            |(mut base, scale, on_axis, fiber, r_c, temperature_c, rest, wrench)| {
+                base.superelastic = true;
+                base.hysteresis = true;
+                base.modulus_or_scale = scale;
+                let n = base.notches.len();
+                Beyond {
+                    base,
+                    on_axis,
+                    fiber,
+                    r_c,
+                    temperature_c,
+                    rest_deg: rest[..n].to_vec(),
+                    wrench,
+                }
+            },
+        )
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: case_count() / 2, max_global_rejects: 200, failure_persistence: None, rng_seed: proptest::test_runner::RngSeed::Fixed(20261218), ..ProptestConfig::default() })]
+
+    /// Every state of a load–unload history meets the residual bounds and the closure caps,
+    /// and a stroke query returns the state of that stroke.
+    #[test]
+    fn beyond_the_paper_states_meet_the_residuals(case in beyond_cases(), peak in 0.3f64..1.0) {
+        let text = case.toml();
+        let inst = match Instrument::from_toml_str(&text, "case.toml", std::path::Path::new("."), "case") {
+            Ok(i) => i,
+            // A rest angle or tip force that closes a short notch at rest, a temperature
+            // below the alloy's A_f for a low plateau scale: refused as input.
+            Err(e) if e.is_input_error() => return Err(TestCaseError::reject("refused config")),
+            Err(e) => panic!("{e}\n{text}"),
+        };
+        let model = inst.model().unwrap();
+        let top = match force_range(&model) {
+            Ok(t) => t,
+            Err(e) if e.is_input_error() => return Err(TestCaseError::reject("refused at rest")),
+            Err(e @ ModelError::NonConvergence { .. }) => { let _ = e; return Err(TestCaseError::reject("non-convergence reported")) }
+            Err(e) => panic!("{e}"),
+        };
+        let f_peak = peak * top;
+        let ups: Vec<f64> = (0..=16).map(|k| f_peak * k as f64 / 16.0).collect();
+        let mut series: Vec<(Phase, f64)> = ups.iter().map(|&f| (Phase::Load, f)).collect();
+        series.extend(ups.iter().rev().skip(1).map(|&f| (Phase::Unload, f)));
+        let mut solver = Solver::new(&model);
+        let points = solved!(solver.history_phased(&series));
+        for p in &points {
+            if let Some(s) = &p.state {
+                check_state(&model, s, p.phase.as_str())?;
+            }
+        }
+        let last = points[ups.len() - 1].state.as_ref().unwrap();
+        let rest = sidenotch_model::stroke::wire_path_mm(&model, &solved!(solver.loading(0.0)).notches.iter().map(|n| n.theta_rad).collect::<Vec<_>>());
+        let theta: Vec<f64> = last.notches.iter().map(|n| n.theta_rad).collect();
+        let u = sidenotch_model::stroke::stroke_mm(&model, rest, &theta, last.force_n);
+        if u > 0.0 && !last.multiple_equilibria {
+            let at = match solver.stroke_curve(&[u]) {
+                Ok(v) => v,
+                Err(ModelError::NonConvergence { .. }) => return Err(TestCaseError::reject("non-convergence reported")),
+                Err(e) => { eprintln!("CASE {e}\n{text}\nforce {} theta {:?}", last.force_n, theta); panic!("{e}") }
+            };
+            let th: Vec<f64> = at[0].state.notches.iter().map(|n| n.theta_rad).collect();
+            let back = sidenotch_model::stroke::stroke_mm(&model, rest, &th, at[0].state.force_n);
+            prop_assert!((back - u).abs() <= 1e-8 * u.max(1.0), "stroke {u} → state of stroke {back}\n{text}");
+            check_state(&model, &at[0].state, "stroke")?;
+        }
+    }
+}

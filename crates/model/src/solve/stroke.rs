@@ -102,7 +102,11 @@ impl Solver<'_> {
                 let (theta, f) = if i == SAMPLES_PER_SEGMENT {
                     (path.theta(k + 1).to_vec(), path.tension(k + 1))
                 } else {
-                    let s = cont.point_on_segment(path, k, w)?;
+                    // An interior sample the corrector cannot reach is left out: the
+                    // samples only bracket the crossings, which are then solved exactly.
+                    let Ok(s) = cont.point_on_segment(path, k, w) else {
+                        continue;
+                    };
                     let f = cont.tension_of(&s);
                     (s.theta, f)
                 };
@@ -114,6 +118,42 @@ impl Solver<'_> {
                 });
                 profile.push((u, f, theta.iter().sum()));
             }
+        }
+        // The stroke can peak between two samples: refine every local maximum of the
+        // samples on its segment (golden section on w), so that every stroke the path
+        // reaches lies below some sample.
+        let mut i = 1;
+        while i + 1 < samples.len() {
+            let (a, m, b) = (samples[i - 1], samples[i], samples[i + 1]);
+            if m.stroke >= a.stroke && m.stroke >= b.stroke && m.stroke > a.stroke.min(b.stroke) {
+                let mut best = m;
+                for (seg, lo, hi) in [
+                    (
+                        m.segment,
+                        if a.segment == m.segment { a.w } else { 0.0 },
+                        m.w,
+                    ),
+                    (
+                        b.segment,
+                        if b.segment == m.segment { m.w } else { 0.0 },
+                        b.w,
+                    ),
+                ] {
+                    if let Some(peak) = refine_peak(&mut cont, path, model, rest, seg, lo, hi) {
+                        if peak.stroke > best.stroke {
+                            best = peak;
+                        }
+                    }
+                }
+                if best.stroke > m.stroke {
+                    // Insert it in path order, before or after m.
+                    let after = (best.segment, best.w) > (m.segment, m.w);
+                    let at_index = if after { i + 1 } else { i };
+                    samples.insert(at_index, best);
+                    i += 1;
+                }
+            }
+            i += 1;
         }
         Ok((samples, profile, rest))
     }
@@ -182,8 +222,8 @@ impl Solver<'_> {
                     cont.state_at(path, Crossing::Point(0), path.tension(0))?,
                     false,
                 )
-            } else if u <= top {
-                let i = runmax.partition_point(|&x| x < u);
+            } else if u <= top + 1e-12 * top.max(1.0) {
+                let i = runmax.partition_point(|&x| x < u).min(samples.len() - 1);
                 let (a, b) = (samples[i - 1], samples[i]);
                 // The sample before may be the end of the previous segment (w = 1), which
                 // is the start (w = 0) of this one.
@@ -236,6 +276,56 @@ impl Solver<'_> {
     }
 }
 
+/// The largest stroke on segment `seg` between `lo` and `hi` of its arclength parameter,
+/// by golden-section search (None when the interval is empty or a corrector fails).
+#[allow(clippy::too_many_arguments)]
+fn refine_peak(
+    cont: &mut Continuation<'_, '_>,
+    path: &Path,
+    model: &crate::Model,
+    rest: f64,
+    seg: usize,
+    lo: f64,
+    hi: f64,
+) -> Option<Sample> {
+    if !(hi > lo) {
+        return None;
+    }
+    let mut stroke_at = |w: f64| -> Option<f64> {
+        let s = cont.point_on_segment(path, seg, w).ok()?;
+        let f = cont.tension_of(&s);
+        Some(stroke_mm(model, rest, &s.theta, f))
+    };
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (lo, hi);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (stroke_at(c)?, stroke_at(d)?);
+    for _ in 0..60 {
+        if b - a <= 1e-12 {
+            break;
+        }
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = stroke_at(c)?;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = stroke_at(d)?;
+        }
+    }
+    let (w, u) = if fc > fd { (c, fc) } else { (d, fd) };
+    Some(Sample {
+        segment: seg,
+        w,
+        stroke: u,
+    })
+}
+
 /// The equilibrium of segment `seg` whose stroke is `target`, between `w_a` (stroke `ua`)
 /// and `w_b` (stroke `ub`): Brent's method on w with the exact corrector at each trial.
 #[allow(clippy::too_many_arguments)]
@@ -256,7 +346,8 @@ fn locate(
         let f = cont.tension_of(&s);
         Ok(stroke_mm(model, rest, &s.theta, f) - target)
     };
-    if ub - target == 0.0 {
+    if ub <= target {
+        // At the top of the stroke (within the refinement's rounding).
         return cont.point_on_segment(path, seg, w_b);
     }
     let w = crate::roots::brent(
