@@ -70,6 +70,21 @@ pub fn parse_length(text: &str, what: &str) -> Result<f64> {
     parse_quantity(text, LENGTH_UNITS, what)
 }
 
+/// A temperature \[°C\]: `37`, `37C`, `37°C`, `310.15K`.
+pub fn parse_temperature(text: &str) -> Result<f64> {
+    let t = text.trim();
+    if let Some(k) = t.strip_suffix('K') {
+        let k = parse_quantity(k, &[], "--temperature")?;
+        return Ok(k - 273.15);
+    }
+    let c = t
+        .strip_suffix("°C")
+        .or_else(|| t.strip_suffix("degC"))
+        .or_else(|| t.strip_suffix('C'))
+        .unwrap_or(t);
+    parse_quantity(c, &[], "--temperature")
+}
+
 /// Most forces one series may have.
 const MAX_FORCES: usize = 1_000_000;
 
@@ -190,6 +205,19 @@ mod tests {
         );
         assert_eq!(parse_forces("0.1, 0.4,1").unwrap(), vec![0.1, 0.4, 1.0]);
         assert_eq!(parse_forces("1:1:0.1").unwrap(), vec![1.0]);
+    }
+
+    #[test]
+    fn temperatures_take_celsius_and_kelvin() {
+        assert_eq!(parse_temperature("37C").unwrap(), 37.0);
+        assert_eq!(parse_temperature("37°C").unwrap(), 37.0);
+        assert_eq!(parse_temperature("20").unwrap(), 20.0);
+        assert!((parse_temperature("310.15K").unwrap() - 37.0).abs() < 1e-12);
+        let e = parse_temperature("warm").unwrap_err().to_string();
+        assert!(
+            e.starts_with("--temperature: `warm` is not a number"),
+            "{e}"
+        );
     }
 
     #[test]

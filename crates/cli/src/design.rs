@@ -12,7 +12,7 @@ use sidenotch_optimizer::{
     Verification, YieldEstimate, base_instrument, constraint_names, design, verify,
 };
 
-use crate::args::{LENGTH_UNITS, create_dir, parse_length, parse_quantity};
+use crate::args::{LENGTH_UNITS, create_dir, parse_length, parse_quantity, parse_temperature};
 use crate::config_out::write_config;
 use crate::error::input;
 use crate::figures::shape_of;
@@ -282,21 +282,6 @@ pub fn parse_count_range(text: &str) -> Result<(usize, usize)> {
 /// A share in [0, 1] from `90%` or `0.9`.
 fn parse_share(text: &str, what: &str) -> Result<f64> {
     parse_quantity(text, SHARE_UNITS, what)
-}
-
-/// A temperature \[°C\]: `37`, `37C`, `37°C`, `310.15K`.
-fn parse_temperature(text: &str) -> Result<f64> {
-    let t = text.trim();
-    if let Some(k) = t.strip_suffix('K') {
-        let k = parse_quantity(k, &[], "--temperature")?;
-        return Ok(k - 273.15);
-    }
-    let c = t
-        .strip_suffix("°C")
-        .or_else(|| t.strip_suffix("degC"))
-        .or_else(|| t.strip_suffix('C'))
-        .unwrap_or(t);
-    parse_quantity(c, &[], "--temperature")
 }
 
 /// The material option.

@@ -139,10 +139,10 @@ impl Solver<'_> {
                         b.w,
                     ),
                 ] {
-                    if let Some(peak) = refine_peak(&mut cont, path, model, rest, seg, lo, hi) {
-                        if peak.stroke > best.stroke {
-                            best = peak;
-                        }
+                    if let Some(peak) = refine_peak(&mut cont, path, model, rest, seg, lo, hi)
+                        && peak.stroke > best.stroke
+                    {
+                        best = peak;
                     }
                 }
                 if best.stroke > m.stroke {
