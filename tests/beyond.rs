@@ -9,6 +9,18 @@ mod common;
 use common::{Case, GEOMETRIES, json, root, run, sidenotch, sidenotch_design, stderr, stdout};
 use serde_json::Value;
 
+/// The numbers in columns `cols` of every row of a `simulate` table (header skipped).
+fn columns(table: &str, cols: &[usize]) -> Vec<Vec<f64>> {
+    table
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            cols.iter().map(|&k| c[k].parse().unwrap()).collect()
+        })
+        .collect()
+}
+
 /// The geometry's config with the preset material (plus `material` lines), a `[model]`
 /// table of `model` lines, and friction μ = 0.3 + hysteresis + `effects`.
 fn config(geometry: &str, material: &[&str], model: &[&str], effects: &[&str]) -> String {
@@ -265,19 +277,9 @@ fn stroke_input_reports_tension_and_passes_through_snap_throughs() {
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let table = stdout(&o);
-    let mut rows = table.lines();
-    let head: Vec<&str> = rows.next().unwrap().split(',').collect();
+    let head: Vec<&str> = table.lines().next().unwrap().split(',').collect();
     assert_eq!(&head[..3], &["stroke_mm", "phase", "force_N"]);
-    let rows: Vec<Vec<f64>> = rows
-        .map(|l| {
-            let c: Vec<&str> = l.split(',').collect();
-            vec![
-                c[0].parse().unwrap(),
-                c[2].parse().unwrap(),
-                c[4].parse().unwrap(),
-            ]
-        })
-        .collect();
+    let rows = columns(&table, &[0, 2, 4]);
     assert_eq!(rows.len(), 141);
     // The tension falls somewhere while the stroke rises: a snap-through force control
     // would jump over, passed through here.
@@ -359,17 +361,9 @@ fn a_compliant_wire_needs_more_stroke() {
             ],
         );
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        stdout(&o)
-            .lines()
-            .skip(1)
-            .map(|l| {
-                let c: Vec<&str> = l.split(',').collect();
-                (
-                    c[0].parse().unwrap(),
-                    c[2].parse().unwrap(),
-                    c[4].parse().unwrap(),
-                )
-            })
+        columns(&stdout(&o), &[0, 2, 4])
+            .into_iter()
+            .map(|r| (r[0], r[1], r[2]))
             .collect()
     };
     let (stiff, soft) = (read("stiff.toml"), read("soft.toml"));
@@ -394,11 +388,7 @@ fn a_compliant_wire_needs_more_stroke() {
         ],
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let f: Vec<f64> = stdout(&o)
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
-        .collect();
+    let f: Vec<f64> = columns(&stdout(&o), &[2]).iter().map(|r| r[0]).collect();
     assert!((f[1] - f[0] - 1.0 / c).abs() < 1e-6 * f[1], "{f:?}");
 }
 
@@ -490,15 +480,7 @@ fn design_at_body_temperature() {
             ],
         );
         assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-        stdout(&o)
-            .lines()
-            .nth(1)
-            .unwrap()
-            .split(',')
-            .nth(3)
-            .unwrap()
-            .parse()
-            .unwrap()
+        columns(&stdout(&o), &[3])[0][0]
     };
     let (body, bench) = (theta("body/design.toml"), theta("bench.toml"));
     assert!(bench > body, "Θ at {f} N: bench {bench}° vs body {body}°");

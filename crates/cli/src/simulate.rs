@@ -79,27 +79,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     }
     .with_context(|| format!("{}: solving", inst.source))?;
     let snaps = solver.snap_throughs().unwrap_or_default();
-    let source = a
-        .config
-        .as_ref()
-        .map(|p| p.display().to_string())
-        .unwrap_or_else(|| "<embedded sample-1>".into());
-    let (text, file) = if a.json {
-        (
-            output::table_json(&model, &source, &snaps, &points, None),
-            "table.json",
-        )
-    } else {
-        match a.format {
-            Format::Table => (output::table_csv(&model, &points, None), "table.csv"),
-            Format::Measurements => (output::measurements_csv(&points), "measurements.csv"),
-        }
-    };
-    let dir = output_dir(a.out.as_deref(), "simulate", &model.spec.name);
-    create_dir(&dir)?;
-    let table_path = dir.join(file);
-    crate::files::write(&table_path, &text)?;
-    let mut written = vec![table_path];
+    let (text, dir, mut written) = write_table(&a, &model, &snaps, &points, None)?;
     if !a.no_plot {
         written.extend(figures::simulate_figure(
             &dir.join("shapes"),
@@ -137,30 +117,7 @@ fn run_stroke(a: SimulateArgs) -> Result<()> {
             note: None,
         })
         .collect();
-    let source = a
-        .config
-        .as_ref()
-        .map(|p| p.display().to_string())
-        .unwrap_or_else(|| "<embedded sample-1>".into());
-    let (text, file) = if a.json {
-        (
-            output::table_json(&model, &source, &snaps, &points, Some(&strokes)),
-            "table.json",
-        )
-    } else {
-        match a.format {
-            Format::Table => (
-                output::table_csv(&model, &points, Some(&strokes)),
-                "table.csv",
-            ),
-            Format::Measurements => (output::measurements_csv(&points), "measurements.csv"),
-        }
-    };
-    let dir = output_dir(a.out.as_deref(), "simulate", &model.spec.name);
-    create_dir(&dir)?;
-    let table_path = dir.join(file);
-    crate::files::write(&table_path, &text)?;
-    let mut written = vec![table_path];
+    let (text, dir, mut written) = write_table(&a, &model, &snaps, &points, Some(&strokes))?;
     if !a.no_plot {
         written.extend(figures::stroke_figure(
             &dir.join("shapes"),
@@ -171,6 +128,7 @@ fn run_stroke(a: SimulateArgs) -> Result<()> {
         )?);
     }
     let mut stdout = std::io::stdout().lock();
+    // A closed pipe (e.g. `| head`) is not an error.
     let _ = stdout.write_all(text.as_bytes());
     let name = &model.spec.name;
     if let Some(last) = solved.last() {
@@ -190,6 +148,38 @@ fn run_stroke(a: SimulateArgs) -> Result<()> {
     let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     eprintln!("wrote {}", files.join(", "));
     Ok(())
+}
+
+/// The table in the layout asked for (with a `stroke_mm` column when `strokes` are given),
+/// written to the output folder: `(text, folder, files written)`.
+fn write_table(
+    a: &SimulateArgs,
+    model: &sidenotch_model::Model,
+    snaps: &[sidenotch_model::SnapThrough],
+    points: &[LoadPoint],
+    strokes: Option<&[f64]>,
+) -> Result<(String, PathBuf, Vec<PathBuf>)> {
+    let source = a
+        .config
+        .as_ref()
+        .map(|p| p.display().to_string())
+        .unwrap_or_else(|| "<embedded sample-1>".into());
+    let (text, file) = if a.json {
+        (
+            output::table_json(model, &source, snaps, points, strokes),
+            "table.json",
+        )
+    } else {
+        match a.format {
+            Format::Table => (output::table_csv(model, points, strokes), "table.csv"),
+            Format::Measurements => (output::measurements_csv(points), "measurements.csv"),
+        }
+    };
+    let dir = output_dir(a.out.as_deref(), "simulate", &model.spec.name);
+    create_dir(&dir)?;
+    let table_path = dir.join(file);
+    crate::files::write(&table_path, &text)?;
+    Ok((text, dir, vec![table_path]))
 }
 
 /// 0 → the tension that closes every notch (rounded up), 40 steps.

@@ -13,28 +13,20 @@
 //! runs straight to `O2_n`. Any point further down the clamp adds a constant that cancels
 //! in Δl only when the clamp section stays straight, which it does.
 
-use crate::kinematics::{Pose, next_frame, tooth_point};
+use crate::external::Shape;
 use crate::model::Model;
 
 /// Length of the wire's polyline inside the wrist at angles `theta` \[mm\].
 pub fn wire_path_mm(model: &Model, theta: &[f64]) -> f64 {
     let n = model.len();
-    let mut pose = Pose::IDENTITY;
-    let mut last = [0.0, model.notches[n - 1].section.l_c_mm];
+    let mut shape = Shape::new(n);
+    shape.update(model, theta);
+    let mut last = [0.0, shape.l_c_mm(n - 1)];
     let mut length = 0.0;
     for j in (0..n).rev() {
-        let nm = &model.notches[j];
-        let (l, h, lc) = (
-            nm.spec.beam_length_mm,
-            nm.spec.tooth_height_mm,
-            nm.section.l_c_mm,
-        );
-        let (p2, _) = tooth_point(l, theta[j], 0.0, lc);
-        let (p3, _) = tooth_point(l, theta[j], h, lc);
-        let (o2, o3) = (pose.apply(p2), pose.apply(p3));
+        let (o2, o3) = (shape.corner_o2(j), shape.corner_o3(j));
         length += dist(last, o2) + dist(o2, o3);
         last = o3;
-        pose = pose.then(&next_frame(l, h, theta[j]));
     }
     length
 }
@@ -52,6 +44,7 @@ pub fn stroke_mm(model: &Model, rest_mm: f64, theta: &[f64], tension_n: f64) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kinematics::tooth_point;
     use approx::assert_relative_eq;
 
     /// Straight: the path runs through the corners at their heights l_c,j; one bent notch

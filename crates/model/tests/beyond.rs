@@ -1,32 +1,19 @@
 //! Physics beyond the paper in the model (beyond.md B1–B6): the checks listed there and
 //! cross-checks of the new laws against independent computations.
 
-use std::path::Path;
+mod common;
 
-use sidenotch_model::chain::{Chain, ChainEval};
-use sidenotch_model::sequential::{self, SequentialOutcome};
-use sidenotch_model::{ContactMoment, Instrument, Model, Phase, Solver, samples};
-
-fn instrument(text: &str) -> Instrument {
-    Instrument::from_toml_str(text, "test.toml", Path::new("."), "test").unwrap()
-}
+use common::{config, grid, instrument};
 
 fn model(text: &str) -> Model {
     instrument(text).model().unwrap()
 }
 
-/// A config with `notches` given as (depth, beam length, tooth) and extra TOML appended.
-fn config(od: f64, id: f64, notches: &[(f64, f64, f64)], extra: &str) -> String {
-    let mut s = format!("[tube]\nouter_diameter_mm = {od}\ninner_diameter_mm = {id}\n");
-    for (g, l, h) in notches {
-        s += &format!("[[notches]]\ndepth_mm = {g}\nbeam_length_mm = {l}\ntooth_height_mm = {h}\n");
-    }
-    s + extra
-}
+use std::path::Path;
 
-fn grid(max: f64, steps: usize) -> Vec<f64> {
-    (0..=steps).map(|k| max * k as f64 / steps as f64).collect()
-}
+use sidenotch_model::chain::{Chain, ChainEval};
+use sidenotch_model::sequential::{self, SequentialOutcome};
+use sidenotch_model::{ContactMoment, Instrument, Model, Phase, Solver, samples};
 
 /// Sample 2 with an extra `[model]` line and `[material]` lines.
 fn sample2(model_line: &str, material_lines: &str) -> String {

@@ -1,28 +1,13 @@
 //! The physical checks of spec/model.md §8, on the paper's four samples and on
 //! constructed instruments, plus closed-form and independent cross-checks.
 
-use std::path::Path;
+mod common;
+
+use common::{config, grid, instrument};
 
 use sidenotch_model::chain::Chain;
 use sidenotch_model::sequential::{self, SequentialOutcome};
 use sidenotch_model::{ContactMoment, Instrument, Phase, PointKind, Solver, State, samples};
-
-fn instrument(text: &str) -> Instrument {
-    Instrument::from_toml_str(text, "test.toml", Path::new("."), "test").unwrap()
-}
-
-/// A config with `notches` given as (depth, beam length, tooth) and extra TOML appended.
-fn config(od: f64, id: f64, notches: &[(f64, f64, f64)], extra: &str) -> String {
-    let mut s = format!("[tube]\nouter_diameter_mm = {od}\ninner_diameter_mm = {id}\n");
-    for (g, l, h) in notches {
-        s += &format!("[[notches]]\ndepth_mm = {g}\nbeam_length_mm = {l}\ntooth_height_mm = {h}\n");
-    }
-    s + extra
-}
-
-fn grid(max: f64, steps: usize) -> Vec<f64> {
-    (0..=steps).map(|k| max * k as f64 / steps as f64).collect()
-}
 
 fn sample_states(name: &str, fmax_factor: f64, steps: usize) -> Vec<State> {
     let (_, _, fmax) = samples::SAMPLES.iter().find(|s| s.0 == name).unwrap();

@@ -411,57 +411,43 @@ pub(super) fn to_file(
     compression: &Compression,
     thermal: &Thermal,
 ) -> MaterialFile {
-    let mut f = match choice {
-        MaterialChoice::Linear { youngs_modulus_mpa } => MaterialFile {
-            kind: MaterialKindFile::Linear,
-            preset: None,
-            curve_csv: None,
-            plateau_scale: None,
-            youngs_modulus_mpa: Some(*youngs_modulus_mpa),
-            compression_ratio: None,
-            compression_curve_csv: None,
-            temperature_c: None,
-            reference_temperature_c: None,
-            stress_rate_mpa_per_k: None,
-        },
+    let scale = |s: f64| (s != 1.0).then_some(s);
+    let mut f = MaterialFile {
+        kind: MaterialKindFile::Superelastic,
+        preset: None,
+        curve_csv: None,
+        plateau_scale: None,
+        youngs_modulus_mpa: None,
+        compression_ratio: None,
+        compression_curve_csv: None,
+        temperature_c: thermal.temperature_c,
+        reference_temperature_c: thermal.reference_temperature_c,
+        stress_rate_mpa_per_k: thermal.stress_rate_mpa_per_k,
+    };
+    match choice {
+        MaterialChoice::Linear { youngs_modulus_mpa } => {
+            f.kind = MaterialKindFile::Linear;
+            f.youngs_modulus_mpa = Some(*youngs_modulus_mpa);
+        }
         MaterialChoice::Preset {
             name,
             plateau_scale,
-        } => MaterialFile {
-            kind: MaterialKindFile::Superelastic,
-            preset: Some(name.clone()),
-            curve_csv: None,
-            plateau_scale: (*plateau_scale != 1.0).then_some(*plateau_scale),
-            youngs_modulus_mpa: None,
-            compression_ratio: None,
-            compression_curve_csv: None,
-            temperature_c: None,
-            reference_temperature_c: None,
-            stress_rate_mpa_per_k: None,
-        },
+        } => {
+            f.preset = Some(name.clone());
+            f.plateau_scale = scale(*plateau_scale);
+        }
         MaterialChoice::Curve {
             path,
             plateau_scale,
             ..
-        } => MaterialFile {
-            kind: MaterialKindFile::Superelastic,
-            preset: None,
-            curve_csv: Some(path.clone()),
-            plateau_scale: (*plateau_scale != 1.0).then_some(*plateau_scale),
-            youngs_modulus_mpa: None,
-            compression_ratio: None,
-            compression_curve_csv: None,
-            temperature_c: None,
-            reference_temperature_c: None,
-            stress_rate_mpa_per_k: None,
-        },
-    };
+        } => {
+            f.curve_csv = Some(path.clone());
+            f.plateau_scale = scale(*plateau_scale);
+        }
+    }
     match compression {
         Compression::Ratio(r) => f.compression_ratio = (*r != 1.0).then_some(*r),
         Compression::Curve { path, .. } => f.compression_curve_csv = Some(path.clone()),
     }
-    f.temperature_c = thermal.temperature_c;
-    f.reference_temperature_c = thermal.reference_temperature_c;
-    f.stress_rate_mpa_per_k = thermal.stress_rate_mpa_per_k;
     f
 }

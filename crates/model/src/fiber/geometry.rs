@@ -205,14 +205,18 @@ pub(crate) mod tests {
         }
     }
 
-    fn sections() -> Vec<Section> {
+    /// Planar and on-axis sections: thin solid segments, annular beams, half tubes and
+    /// shallow cuts, in the paper's tubes and a 1.62/1.4 mm one.
+    pub(crate) fn sections() -> Vec<Section> {
         let mut v = Vec::new();
         for &(od, id, g) in &[
             (2.3, 1.8, 2.0),
             (2.3, 2.0, 1.94),
             (2.3, 2.0, 2.2),
+            (2.3, 2.0, 1.0),
             (2.3, 2.0, 0.5),
-            (1.62, 1.4, 1.3),
+            (1.62, 1.4, 1.45),
+            (1.62, 1.4, 1.2),
             (1.62, 1.4, 0.4),
         ] {
             let (r_o, r_i) = (od / 2.0, id / 2.0);

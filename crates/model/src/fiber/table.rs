@@ -98,38 +98,24 @@ impl Hermite {
             .min(n - 2)
     }
 
-    /// `(M, dM/dκ)` at a covered κ.
+    /// The interpolant of values `f` with slopes `d` at a covered κ, and its derivative.
     #[inline]
-    fn moment(&self, k: f64) -> (f64, f64) {
+    fn eval(&self, f: &[f64], d: &[f64], k: f64) -> (f64, f64) {
         let i = self.interval(k);
         let (inv_h, h) = (self.inv_h[i], self.kappa[i + 1] - self.kappa[i]);
         let t = (k - self.kappa[i]) * inv_h;
-        cubic(
-            self.m[i],
-            self.dm[i],
-            self.m[i + 1],
-            self.dm[i + 1],
-            h,
-            inv_h,
-            t,
-        )
+        cubic(f[i], d[i], f[i + 1], d[i + 1], h, inv_h, t)
+    }
+
+    /// `(M, dM/dκ)` at a covered κ.
+    #[inline]
+    fn moment(&self, k: f64) -> (f64, f64) {
+        self.eval(&self.m, &self.dm, k)
     }
 
     /// u_n at a covered κ.
     fn axis(&self, k: f64) -> f64 {
-        let i = self.interval(k);
-        let (inv_h, h) = (self.inv_h[i], self.kappa[i + 1] - self.kappa[i]);
-        let t = (k - self.kappa[i]) * inv_h;
-        cubic(
-            self.u[i],
-            self.du[i],
-            self.u[i + 1],
-            self.du[i + 1],
-            h,
-            inv_h,
-            t,
-        )
-        .0
+        self.eval(&self.u, &self.du, k).0
     }
 }
 

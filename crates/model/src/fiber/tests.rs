@@ -6,34 +6,9 @@ use super::geometry::FiberSection;
 use super::stress::{Laws, Reversal};
 use super::{FiberLaw, FiberTable};
 use crate::material::Material;
-use crate::section::{Section, SectionInertia, SegmentSeries};
+use crate::section::Section;
 
-fn planar(od: f64, id: f64, g: f64) -> Section {
-    Section::new(
-        od / 2.0,
-        id / 2.0,
-        g,
-        SectionInertia::Centroidal,
-        SegmentSeries::Exact,
-    )
-}
-
-/// Planar and on-axis sections: thin solid-segment beams, annular beams, shallow cuts.
-fn sections() -> Vec<Section> {
-    let mut v = Vec::new();
-    for &(od, id, g) in &[
-        (2.3, 1.8, 2.0),
-        (2.3, 2.0, 1.94),
-        (2.3, 2.0, 2.2),
-        (2.3, 2.0, 1.0),
-        (1.62, 1.4, 1.45),
-        (1.62, 1.4, 1.2),
-    ] {
-        v.push(planar(od, id, g));
-        v.push(Section::on_axis(od / 2.0, id / 2.0, g));
-    }
-    v
-}
+use super::geometry::tests::sections;
 
 fn niti() -> Material {
     Material::niti_annealed(1.0)

@@ -276,6 +276,20 @@ impl Solver<'_> {
     }
 }
 
+/// The stroke of the exact equilibrium at `w` of segment `seg` \[mm\].
+fn stroke_on_segment(
+    cont: &mut Continuation<'_, '_>,
+    path: &Path,
+    model: &crate::Model,
+    rest: f64,
+    seg: usize,
+    w: f64,
+) -> Result<f64> {
+    let s = cont.point_on_segment(path, seg, w)?;
+    let f = cont.tension_of(&s);
+    Ok(stroke_mm(model, rest, &s.theta, f))
+}
+
 /// The largest stroke on segment `seg` between `lo` and `hi` of its arclength parameter,
 /// by golden-section search (None when the interval is empty or a corrector fails).
 #[allow(clippy::too_many_arguments)]
@@ -291,11 +305,7 @@ fn refine_peak(
     if !(hi > lo) {
         return None;
     }
-    let mut stroke_at = |w: f64| -> Option<f64> {
-        let s = cont.point_on_segment(path, seg, w).ok()?;
-        let f = cont.tension_of(&s);
-        Some(stroke_mm(model, rest, &s.theta, f))
-    };
+    let mut stroke_at = |w: f64| stroke_on_segment(cont, path, model, rest, seg, w).ok();
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let (mut a, mut b) = (lo, hi);
     let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
@@ -342,9 +352,7 @@ fn locate(
     target: f64,
 ) -> Result<PathState> {
     let mut stroke_at = |w: f64| -> Result<f64> {
-        let s = cont.point_on_segment(path, seg, w)?;
-        let f = cont.tension_of(&s);
-        Ok(stroke_mm(model, rest, &s.theta, f) - target)
+        Ok(stroke_on_segment(cont, path, model, rest, seg, w)? - target)
     };
     if ub <= target {
         // At the top of the stroke (within the refinement's rounding).
