@@ -165,20 +165,26 @@ impl<'m> Chain<'m> {
                 Law::Unloading(eps_bu) => {
                     let nm = &model.notches[j];
                     let eps_close = nm.law.strain(nm.theta_max);
-                    (eps_bu[j] >= eps_close * (1.0 - 1e-12)).then(|| match &chain.fiber_unload[j] {
-                        Some(t) => {
+                    if eps_bu[j] < eps_close * (1.0 - 1e-12) {
+                        return None;
+                    }
+                    match (&chain.fiber_unload[j], &nm.fiber) {
+                        // Fiber law: curvature, moment and stiffness at κ_bu.
+                        (Some(t), _) => {
                             let k = t.kappa_max();
                             let (m, dm) = t.moment(k);
-                            [k, m, dm]
+                            Some([k, m, dm])
                         }
-                        None => {
+                        (None, Some(_)) => None,
+                        // Paper's law: strain and moment function at ε_bu.
+                        (None, None) => {
                             let (g, dg) = model
                                 .spec
                                 .material
                                 .unloading_moment_function(eps_bu[j], eps_bu[j]);
-                            [eps_bu[j], g, dg]
+                            Some([eps_bu[j], g, dg])
                         }
-                    })
+                    }
                 }
                 Law::Loading => None,
             })
