@@ -505,6 +505,14 @@ fn verdict(
     (Some(best.effect.clone()), fixed, text)
 }
 
+/// The verdict with the noise caveat appended when the noise rests on few dof.
+fn with_caveat(text: String, noise: &Noise, data: &Measurements) -> String {
+    match noise.caveat(data) {
+        Some(c) => format!("{text} Note: {c}."),
+        None => text,
+    }
+}
+
 /// Diagnose `base` against `data`: every candidate added alone and fitted.
 pub fn diagnose(
     base: &Instrument,
@@ -524,6 +532,7 @@ pub fn diagnose(
             .unwrap_or_default()
     };
     let (best, fixed, text) = verdict(&b0, &cands, c0.noise_floor, remaining);
+    let text = with_caveat(text, &noise, data);
     let evaluations = cands.iter().map(|c| c.evaluations).sum::<usize>() + 1;
     Ok(Diagnosis {
         features: features(&c0.residuals, c0.noise_floor[0]),
@@ -641,6 +650,7 @@ pub fn greedy(
             )
         }
     };
+    let final_verdict = with_caveat(final_verdict, &noise, data);
     let mut first = first;
     first.evaluations = evaluations;
     Ok(Greedy {
