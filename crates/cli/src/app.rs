@@ -2,7 +2,7 @@
 
 use clap::{Parser, Subcommand};
 
-use crate::{compare, diagnose, error, export, fit, info, simulate, sweep, synth};
+use crate::{compare, diagnose, error, export, fit, import, info, simulate, sweep, synth};
 
 /// Model superelastic (NiTi) side-notched tube instruments: bending under wire tension,
 /// loading and unloading, with friction, contact and hysteresis.
@@ -26,8 +26,10 @@ enum Command {
     Fit(fit::FitArgs),
     /// Find which physical effect is missing: add, fit and rank every library effect.
     Diagnose(diagnose::DiagnoseArgs),
-    /// Synthesize measurements from a config, with seeded noise.
+    /// Synthesize measurements from a config, with seeded noise (optionally as a bench writes them).
     Synth(synth::SynthArgs),
+    /// Convert a wide bench table (one column per notch angle) to the measurement CSV.
+    Import(import::ImportArgs),
     /// Vary parameters over a grid: closing order, force to a target angle, bending radius, peak strain.
     Sweep(sweep::SweepArgs),
     /// Wire-EDM cut files: DXF, ISO G-code, SVG drawing and cut sheet, each program read back and inspected.
@@ -49,6 +51,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Fit(a) => fit::run(a),
         Command::Diagnose(a) => diagnose::run(a),
         Command::Synth(a) => synth::run(a),
+        Command::Import(a) => import::run(a),
         Command::Info(a) => info::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Export(a) => export::run(a),

@@ -14,6 +14,7 @@ pub mod export;
 pub mod figures;
 pub mod files;
 pub mod fit;
+pub mod import;
 pub mod info;
 pub mod output;
 pub mod progress;

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
+use sidenotch_measure::wide::{NotchOrder, to_wide};
 use sidenotch_measure::{SynthSettings, synth};
 
 use crate::args::{load_instrument, parse_forces};
@@ -36,6 +37,20 @@ pub struct SynthArgs {
     /// Also write θ_j of every notch.
     #[arg(long)]
     pub per_notch: bool,
+    /// Relative spread of each trial's tensions (e.g. 0.03): every trial at its own
+    /// tensions, none shared, as a bench that sets the pull by hand reads them.
+    #[arg(long, default_value_t = 0.0, value_name = "REL")]
+    pub jitter: f64,
+    /// Angles only (Θ, and θ_j with --per-notch): no tooth corners.
+    #[arg(long)]
+    pub angles_only: bool,
+    /// `long` (the measurement CSV) or `wide` (one row per trial and tension, one column
+    /// per notch, as benches write them; read back with `sidenotch import`).
+    #[arg(long, default_value = "long", value_name = "LAYOUT")]
+    pub layout: String,
+    /// Order of the notch columns of a wide table: base-first or distal-first.
+    #[arg(long, default_value = "base-first", value_name = "ORDER")]
+    pub notch_order: String,
     /// Measurement CSV to write. Default: standard output.
     #[arg(long, value_name = "FILE")]
     pub out: Option<PathBuf>,
@@ -47,6 +62,11 @@ pub fn run(a: SynthArgs) -> Result<()> {
     if a.trials == 0 {
         return Err(input("--trials: at least 1"));
     }
+    let wide = match a.layout.as_str() {
+        "long" => None,
+        "wide" => Some(NotchOrder::parse(&a.notch_order)?),
+        other => return Err(input(format!("--layout {other}: long or wide"))),
+    };
     let s = SynthSettings {
         forces,
         unload: a.unload,
@@ -55,9 +75,17 @@ pub fn run(a: SynthArgs) -> Result<()> {
         noise_deg: a.noise_deg,
         seed: a.seed,
         per_notch: a.per_notch,
+        jitter: a.jitter,
+        angles_only: a.angles_only,
     };
     let data = synth(&inst, &s)?;
-    let text = data.to_csv();
+    let (text, mapping) = match wide {
+        None => (data.to_csv(), None),
+        Some(order) => {
+            let (t, m) = to_wide(&data, order);
+            (t, Some(m))
+        }
+    };
     match &a.out {
         Some(p) => {
             if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -66,9 +94,9 @@ pub fn run(a: SynthArgs) -> Result<()> {
                 })?;
             }
             crate::files::write(p, &text)?;
-            let rows = text.lines().count() - 1;
+            let rows = text.lines().count().saturating_sub(1);
             eprintln!(
-                "{}: {rows} rows ({} tensions × {} trials) from {} with noise {} mm / {}°, seed {}",
+                "{}: {rows} rows ({} tensions, {} trials) from {} with noise {} mm / {}°, seed {}",
                 p.display(),
                 data.groups.len(),
                 a.trials,
@@ -77,6 +105,13 @@ pub fn run(a: SynthArgs) -> Result<()> {
                 a.noise_deg,
                 a.seed
             );
+            if let Some(m) = &mapping {
+                eprintln!(
+                    "read it back with: sidenotch import --wide {} --columns \"{m}\" --notch-order {} --out DATA.csv",
+                    p.display(),
+                    a.notch_order
+                );
+            }
         }
         None => print!("{text}"),
     }

@@ -28,6 +28,7 @@ fn dataset(truth: &Instrument) -> Measurements {
             noise_deg: 1.5,
             seed: 1,
             per_notch: false,
+            ..Default::default()
         },
     )
     .expect("synth")

@@ -19,6 +19,7 @@ pub mod rest;
 pub mod signature;
 pub mod summary;
 pub mod synth;
+pub mod wide;
 
 pub use compare::{Comparison, compare};
 pub use data::{Measurements, Quantity};

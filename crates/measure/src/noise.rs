@@ -66,11 +66,13 @@ fn kind(q: &Quantity) -> usize {
     }
 }
 
-/// The noise of `data`: per kind, the trial spread when it has at least [`MIN_DOF`]
-/// degrees of freedom, else whichever of the two estimators has more (the smooth-curve
-/// one on bench data with non-repeating tensions), else the assumed value.
+/// The noise of `data`: per kind, the trial spread when the trials repeat nonzero
+/// tensions with at least [`MIN_DOF`] degrees of freedom between them, else whichever of
+/// the two estimators has more (the smooth-curve one on bench data whose tensions never
+/// repeat, where only the zero-tension readings are shared), else the assumed value.
 pub fn estimate(data: &Measurements) -> Noise {
     let trials = trial_spread(data);
+    let loaded = trial_spread_loaded(data);
     let smooth = smooth_curve(data);
     let mut out = Noise {
         angle_deg: ASSUMED_ANGLE_DEG,
@@ -81,7 +83,7 @@ pub fn estimate(data: &Measurements) -> Noise {
     };
     for k in 0..3 {
         let (t, s) = (trials[k], smooth[k]);
-        let pick = if t.1 >= MIN_DOF || (t.1 > 0 && t.1 >= s.1) {
+        let pick = if loaded[k].1 >= MIN_DOF || (t.1 > 0 && t.1 >= s.1) {
             Some((t, NoiseMethod::Trials))
         } else if s.1 > 0 {
             Some((s, NoiseMethod::Smooth))
@@ -111,9 +113,18 @@ pub fn estimate(data: &Measurements) -> Noise {
 /// Pooled standard deviation over trials of every group and quantity of each kind:
 /// `σ² = Σ_groups Σ_trials (v − v̄)² / Σ_groups (T − 1)`, with its degrees of freedom.
 pub fn trial_spread(data: &Measurements) -> [(f64, usize); 3] {
+    spread_of(data, |_| true)
+}
+
+/// [`trial_spread`] over the groups at a nonzero tension only.
+fn trial_spread_loaded(data: &Measurements) -> [(f64, usize); 3] {
+    spread_of(data, |f| f > 0.0)
+}
+
+fn spread_of(data: &Measurements, keep: impl Fn(f64) -> bool) -> [(f64, usize); 3] {
     let mut ss = [0.0f64; 3];
     let mut dof = [0usize; 3];
-    for g in &data.groups {
+    for g in data.groups.iter().filter(|g| keep(g.force_n)) {
         for (q, v) in &g.values {
             if v.len() < 2 {
                 continue;
@@ -187,7 +198,10 @@ fn robust_rms(e: &[f64]) -> (f64, usize) {
     let (kept, c) = if s0 > 0.0 {
         let cut = REJECT_SIGMAS * s0;
         (
-            abs.iter().copied().filter(|&x| x <= cut).collect::<Vec<_>>(),
+            abs.iter()
+                .copied()
+                .filter(|&x| x <= cut)
+                .collect::<Vec<_>>(),
             REJECT_SIGMAS,
         )
     } else {
@@ -210,7 +224,8 @@ fn erf(x: f64) -> f64 {
     let t = 1.0 / (1.0 + 0.327_591_1 * x.abs());
     let poly = t
         * (0.254_829_592
-            + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+            + t * (-0.284_496_736
+                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
     let y = 1.0 - poly * (-x * x).exp();
     if x < 0.0 { -y } else { y }
 }
@@ -313,7 +328,11 @@ load,1,1.0,x_O2_mm,1,1
     fn pseudo_residuals_vanish_on_a_line() {
         let mut text = String::from("phase,trial,force_N,quantity,notch,value\n");
         for (i, f) in [0.0, 0.13, 0.2, 0.41, 0.5, 0.77, 0.9].iter().enumerate() {
-            text.push_str(&format!("load,{},{f},theta_deg,,{}\n", i % 3 + 1, 5.0 + 40.0 * f));
+            text.push_str(&format!(
+                "load,{},{f},theta_deg,,{}\n",
+                i % 3 + 1,
+                5.0 + 40.0 * f
+            ));
         }
         let m = Measurements::parse("d.csv", &text).unwrap();
         let s = smooth_curve(&m);

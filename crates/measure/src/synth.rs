@@ -1,5 +1,7 @@
 //! Synthetic measurements from any config: the model's Θ and tooth corners at every
-//! tension and trial, with seeded Gaussian noise, in the measurement format.
+//! tension and trial, with seeded Gaussian noise, in the measurement format. Made to look
+//! like bench data on request: every trial at its own tensions (`jitter`, as a bench
+//! that sets the pull by hand reads it), angles only.
 
 use std::collections::BTreeMap;
 
@@ -28,6 +30,41 @@ pub struct SynthSettings {
     pub seed: u64,
     /// Also write θ_j of every notch.
     pub per_notch: bool,
+    /// Relative standard deviation of each trial's tensions: every nonzero tension of
+    /// every trial is drawn as `F · exp(jitter · z)`, so that no two trials share one
+    /// (0: every trial at the same tensions). Zero tension stays zero.
+    pub jitter: f64,
+    /// Write angles only (Θ, and θ_j with `per_notch`), no tooth corners.
+    pub angles_only: bool,
+}
+
+impl Default for SynthSettings {
+    fn default() -> Self {
+        SynthSettings {
+            forces: (0..=20).map(|k| 0.1 * k as f64).collect(),
+            unload: false,
+            trials: 5,
+            noise_mm: 0.06,
+            noise_deg: 1.5,
+            seed: 1,
+            per_notch: false,
+            jitter: 0.0,
+            angles_only: false,
+        }
+    }
+}
+
+/// Most redraws of one jittered unloading tension that came out above the trial's peak.
+const MAX_REDRAWS: usize = 1000;
+
+/// `f · exp(jitter · z)`, z standard normal; no draw without jitter (so that the noise of
+/// a seed stays what it was before jitter existed).
+fn jittered(f: f64, jitter: f64, unit: &Normal<f64>, rng: &mut Xoshiro256PlusPlus) -> f64 {
+    if jitter == 0.0 || f == 0.0 {
+        f
+    } else {
+        f * (jitter * unit.sample(rng)).exp()
+    }
 }
 
 /// Synthesize measurements of `inst`.
@@ -49,28 +86,76 @@ pub fn synth(inst: &Instrument, s: &SynthSettings) -> Result<Measurements> {
             "tensions must increase (the unloading series is appended with --unload)",
         ));
     }
-    let model = inst.model()?;
-    let mut series: Vec<(Phase, f64)> = s.forces.iter().map(|&f| (Phase::Load, f)).collect();
-    if s.unload {
-        series.extend(s.forces.iter().rev().map(|&f| (Phase::Unload, f)));
+    if !s.jitter.is_finite() || !(0.0..=0.5).contains(&s.jitter) {
+        return Err(MeasureError::request(
+            "--jitter",
+            format!(
+                "{}: a relative spread of the tensions in [0, 0.5]",
+                s.jitter
+            ),
+        ));
     }
-    let points = Solver::new(&model).history_phased(&series)?;
+    let model = inst.model()?;
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
     let pos = Normal::new(0.0, s.noise_mm)
         .map_err(|e| MeasureError::request("--noise-mm", e.to_string()))?;
     let ang = Normal::new(0.0, s.noise_deg)
         .map_err(|e| MeasureError::request("--noise-deg", e.to_string()))?;
-    let mut groups: Vec<Group> = points
-        .iter()
-        .map(|p| Group {
-            phase: p.phase,
-            force_n: p.force_n,
-            values: BTreeMap::new(),
-        })
-        .collect();
+    let unit =
+        Normal::new(0.0, 1.0).map_err(|e| MeasureError::request("--jitter", e.to_string()))?;
+    let mut groups: Vec<Group> = Vec::new();
+    let mut points = Vec::new();
     for trial in 1..=s.trials {
-        for (g, p) in groups.iter_mut().zip(&points) {
+        // The same series for every trial without jitter: solve it once.
+        if s.jitter == 0.0 && trial > 1 {
+            break;
+        }
+        let mut loads: Vec<f64> = s
+            .forces
+            .iter()
+            .map(|&f| jittered(f, s.jitter, &unit, &mut rng))
+            .collect();
+        loads.sort_by(f64::total_cmp);
+        let mut series: Vec<(Phase, f64)> = loads.iter().map(|&f| (Phase::Load, f)).collect();
+        if s.unload {
+            let peak = loads.last().copied().unwrap_or(0.0);
+            let mut back = Vec::with_capacity(loads.len());
+            for &f in s.forces.iter().rev().skip(1) {
+                let mut tries = 0;
+                let v = loop {
+                    let v = jittered(f, s.jitter, &unit, &mut rng);
+                    if v < peak || tries >= MAX_REDRAWS {
+                        break v.min(peak);
+                    }
+                    tries += 1;
+                };
+                back.push(v);
+            }
+            back.sort_by(|a, b| b.total_cmp(a));
+            series.push((Phase::Unload, peak));
+            series.extend(back.into_iter().map(|f| (Phase::Unload, f)));
+        }
+        points.push(Solver::new(&model).history_phased(&series)?);
+    }
+    let key = |p: Phase, f: f64| (p == Phase::Unload, f.to_bits());
+    let mut index = BTreeMap::new();
+    for trial in 1..=s.trials {
+        let path = &points[if s.jitter == 0.0 {
+            0
+        } else {
+            trial as usize - 1
+        }];
+        for p in path {
             let Some(st) = &p.state else { continue };
+            let g = *index.entry(key(p.phase, p.force_n)).or_insert_with(|| {
+                groups.push(Group {
+                    phase: p.phase,
+                    force_n: p.force_n,
+                    values: BTreeMap::new(),
+                });
+                groups.len() - 1
+            });
+            let g = &mut groups[g];
             let mut put = |q: Quantity, v: f64| g.values.entry(q).or_default().push((trial, v));
             put(Quantity::Theta, st.theta_deg() + ang.sample(&mut rng));
             for (j, n) in st.notches.iter().enumerate() {
@@ -81,13 +166,21 @@ pub fn synth(inst: &Instrument, s: &SynthSettings) -> Result<Measurements> {
                         n.theta_rad.to_degrees() + ang.sample(&mut rng),
                     );
                 }
-                put(Quantity::XO2(j), n.o2[0] + pos.sample(&mut rng));
-                put(Quantity::YO2(j), n.o2[1] + pos.sample(&mut rng));
-                put(Quantity::XO3(j), n.o3[0] + pos.sample(&mut rng));
-                put(Quantity::YO3(j), n.o3[1] + pos.sample(&mut rng));
+                if !s.angles_only {
+                    put(Quantity::XO2(j), n.o2[0] + pos.sample(&mut rng));
+                    put(Quantity::YO2(j), n.o2[1] + pos.sample(&mut rng));
+                    put(Quantity::XO3(j), n.o3[0] + pos.sample(&mut rng));
+                    put(Quantity::YO3(j), n.o3[1] + pos.sample(&mut rng));
+                }
             }
         }
     }
+    groups.sort_by(|a, b| match (a.phase, b.phase) {
+        (Phase::Load, Phase::Unload) => std::cmp::Ordering::Less,
+        (Phase::Unload, Phase::Load) => std::cmp::Ordering::Greater,
+        (Phase::Load, Phase::Load) => a.force_n.total_cmp(&b.force_n),
+        (Phase::Unload, Phase::Unload) => b.force_n.total_cmp(&a.force_n),
+    });
     Ok(Measurements {
         file: format!("synthetic data of {}", inst.name),
         groups,
@@ -111,6 +204,7 @@ mod tests {
             noise_deg: 1.5,
             seed,
             per_notch: false,
+            ..Default::default()
         }
     }
 

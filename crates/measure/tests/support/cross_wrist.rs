@@ -101,6 +101,7 @@ pub fn bench_data(truth: &Instrument, seed: u64) -> Measurements {
             noise_deg: 0.3,
             seed,
             per_notch: true,
+            ..Default::default()
         },
     )
     .expect("synthesizes")
