@@ -50,7 +50,13 @@ fn hidden(effect: &str, truth: &dyn Fn(&str) -> String, expect: &[(&str, f64)]) 
             truth: truth(geometry),
             base: config(geometry, &[], &[], &[]),
         };
-        let (d, floor) = run(&case, fmax, &[]);
+        // A tip force is physical only on a bench that declares a tip contact.
+        let bench: &[&str] = if effect == "tip_wrench" {
+            &["--bench", "tip_contact"]
+        } else {
+            &[]
+        };
+        let (d, floor) = run(&case, fmax, bench);
         let names: Vec<&Value> = d["candidates"]
             .as_array()
             .unwrap()

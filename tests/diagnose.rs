@@ -54,13 +54,19 @@ fn hidden(effect: &str, truth_line: &str, param: &str, truth: f64, tol: f64) {
                 )
             }
         };
+        // An insert or a tip load is physical only on a bench that declares it.
+        let bench: &[&str] = match effect {
+            "insert_stiffness" => &["--bench", "insert"],
+            "tip_load" => &["--bench", "tip_contact"],
+            _ => &[],
+        };
         let (d, floor) = run(
             &Case {
                 truth: truth_cfg,
                 base: base_cfg,
             },
             fmax,
-            &[],
+            bench,
         );
         let first = &d["candidates"][0];
         assert_eq!(
@@ -135,6 +141,43 @@ fn finds_hidden_insert_stiffness() {
         "insert_stiffness.ei_nmm2",
         20.0,
         2.0,
+    );
+}
+
+/// The same hidden insert on a bench that declares none: insert_stiffness fits best but
+/// is not credited; the verdict names no insert and says why in a warning.
+#[test]
+fn an_undeclared_insert_is_not_credited() {
+    let (geometry, fmax) = GEOMETRIES[0];
+    let base_effects = ["friction = { mu = 0.3 }", "hysteresis = {}"];
+    let mut t = base_effects.to_vec();
+    t.push("insert_stiffness = { ei_nmm2 = 20.0 }");
+    let case = Case {
+        truth: with_effects(geometry, None, &t),
+        base: with_effects(geometry, None, &base_effects),
+    };
+    let (d, _) = run(&case, fmax, &[]);
+    assert_ne!(d["best"], "insert_stiffness", "{}", d["verdict"]);
+    let insert = d["candidates"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["effect"] == "insert_stiffness")
+        .unwrap();
+    assert_eq!(insert["eligible"], false);
+    assert!(
+        insert["excluded_by_bench"]
+            .as_str()
+            .unwrap()
+            .contains("[bench] insert = true")
+    );
+    let warnings = d["warnings"].as_array().unwrap();
+    assert!(
+        warnings.iter().any(|w| w
+            .as_str()
+            .unwrap()
+            .starts_with("insert_stiffness would lower the BIC more")),
+        "{warnings:?}"
     );
 }
 

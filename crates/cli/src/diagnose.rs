@@ -38,6 +38,41 @@ pub struct DiagnoseArgs {
     /// tension (by default those readings set them).
     #[arg(long)]
     pub fit_rest_angles: bool,
+    /// What the bench had, as `[bench]` of the config would declare it: insert (a device
+    /// in the lumen), tip_contact (something touching the tip). Effects that need one
+    /// are credited only when it is declared.
+    #[arg(long, value_name = "ITEMS", value_delimiter = ',')]
+    pub bench: Vec<String>,
+    /// Skip the predictive checks (leave one trial out, top-quarter extrapolation).
+    #[arg(long)]
+    pub no_predictive: bool,
+}
+
+/// Apply `--bench` items to the instrument's `[bench]`.
+pub fn declare_bench(inst: &mut Instrument, items: &[String]) -> Result<()> {
+    for item in items {
+        match item.trim() {
+            "insert" => inst.bench.insert = true,
+            "tip_contact" | "tip-contact" => inst.bench.tip_contact = true,
+            other => {
+                return Err(crate::error::input(format!(
+                    "--bench {other}: the bench items are insert and tip_contact"
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// How `run_diagnosis` runs.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Mode {
+    /// The error ladder.
+    pub greedy: bool,
+    /// Fit rest angles the data read.
+    pub fit_rest_angles: bool,
+    /// No predictive checks.
+    pub no_predictive: bool,
 }
 
 /// Run the diagnosis (greedy or not) with a progress bar.
@@ -45,8 +80,7 @@ pub fn run_diagnosis(
     inst: &Instrument,
     data: &Measurements,
     exclude: &[String],
-    is_greedy: bool,
-    fit_rest_angles: bool,
+    mode: Mode,
 ) -> Result<Greedy> {
     let pb = bar(0, "fitting candidates");
     let progress = |done: usize, total: usize, name: &str| {
@@ -58,31 +92,24 @@ pub fn run_diagnosis(
         exclude: exclude.to_vec(),
         progress: Some(&progress),
         fit: sidenotch_measure::FitSettings {
-            pin_rest_angles: !fit_rest_angles,
+            pin_rest_angles: !mode.fit_rest_angles,
             ..Default::default()
         },
+        no_predictive: mode.no_predictive,
     };
-    let g = if is_greedy {
+    let g = if mode.greedy {
         greedy(inst, data, &settings)?
     } else {
         let first = diagnose(inst, data, &settings)?;
-        let instrument = first
-            .candidates
-            .first()
-            .filter(|c| c.significant)
-            .map(|c| c.instrument.clone())
-            .unwrap_or_else(|| inst.clone());
+        let best = first.candidates.iter().find(|c| c.eligible);
         Greedy {
-            final_metrics: first
-                .candidates
-                .first()
-                .filter(|c| c.significant)
-                .map(|c| c.metrics)
-                .unwrap_or(first.baseline.metrics),
+            instrument: best.map_or_else(|| inst.clone(), |c| c.instrument.clone()),
+            final_metrics: best.map_or(first.baseline.metrics, |c| c.metrics),
+            final_chi2: best.map_or(first.baseline.chi2, |c| c.chi2),
+            stopped: String::new(),
             final_verdict: first.verdict.clone(),
             first,
             ladder: Vec::new(),
-            instrument,
         }
     };
     pb.finish_and_clear();
@@ -101,6 +128,41 @@ fn rmse(m: &sidenotch_measure::Metrics) -> String {
             .map(|a| format!("{a:.2}°"))
             .unwrap_or_else(|| "—".into())
     )
+}
+
+/// Position, Θ and θ_j RMSE, for the ladder.
+fn rmse3(m: &sidenotch_measure::Metrics) -> String {
+    format!(
+        "{} {:>8}",
+        rmse(m),
+        m.all
+            .notch_angle_rmse_deg
+            .map(|a| format!("{a:.2}°"))
+            .unwrap_or_else(|| "—".into())
+    )
+}
+
+fn flags(c: &Candidate) -> String {
+    let mut f = Vec::new();
+    if !c.significant {
+        f.push("not significant".to_string());
+    }
+    if let Some(why) = c.why_not() {
+        f.push(format!("not credited: {why}"));
+    } else if c.stand_in {
+        f.push("stands in for something else".into());
+    }
+    if !c.at_bound.is_empty() && !c.stand_in {
+        f.push(format!(
+            "at the end of the range: {}",
+            c.at_bound.join(", ")
+        ));
+    }
+    if f.is_empty() {
+        String::new()
+    } else {
+        format!("  ({})", f.join("; "))
+    }
 }
 
 fn params(c: &Candidate) -> String {
@@ -129,35 +191,95 @@ pub fn text(inst: &Instrument, data: &Measurements, d: &Diagnosis) -> String {
     s += " rank candidate             ΔBIC   position    angle   parameters\n";
     for (k, c) in d.candidates.iter().enumerate() {
         s += &format!(
-            " {:>3}  {:<17} {:>10.1} {}  {}{}{}\n",
+            " {:>3}  {:<17} {:>10.1} {}  {}{}\n",
             k + 1,
             c.effect,
             c.delta_bic,
             rmse(&c.metrics),
             params(c),
-            if c.significant {
-                ""
-            } else {
-                "  (not significant)"
-            },
-            if c.at_bound.is_empty() {
-                String::new()
-            } else {
-                format!("  (at the end of the range: {})", c.at_bound.join(", "))
-            }
+            flags(c)
         );
     }
     for sk in &d.skipped {
         s += &format!("  not tried: {} ({})\n", sk.effect, sk.reason);
     }
+    if let Some(p) = &d.baseline.predictive {
+        s += &format!("config as given: {}\n", p.describe());
+    }
+    if let Some(p) = d
+        .candidates
+        .iter()
+        .find(|c| c.eligible)
+        .and_then(|c| c.predictive.as_ref())
+    {
+        s += &format!(
+            "with {}: {}\n",
+            d.best.as_deref().unwrap_or("?"),
+            p.describe()
+        );
+    }
+    for w in &d.warnings {
+        s += &format!("warning: {w}\n");
+    }
     s += &format!("verdict: {}\n", d.verdict);
     s
 }
 
+/// The error ladder as text: every rung's objective, criterion, every RMSE and the
+/// predictive error.
+pub fn ladder_text(g: &Greedy) -> String {
+    let pred = |p: &Option<sidenotch_measure::predictive::Predictive>| {
+        p.map(|p| format!("{:.2}σ", p.score))
+            .unwrap_or_else(|| "—".into())
+    };
+    let mut s = String::from(
+        "error ladder (all parameters refitted together at every step; χ² is the objective the fits minimise):\n",
+    );
+    s += "step effect                     χ²          BIC  position    angle  notch θ  predictive  parameters\n";
+    let b = &g.first.baseline;
+    s += &format!(
+        "   0  {:<17} {:>12.1} {:>12.1} {}  {:>10}\n",
+        "baseline",
+        b.chi2,
+        b.bic,
+        rmse3(&b.metrics),
+        pred(&b.predictive)
+    );
+    for (k, st) in g.ladder.iter().enumerate() {
+        let p: Vec<String> = st
+            .params
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.4}"))
+            .collect();
+        s += &format!(
+            " {:>3}  +{:<16} {:>12.1} {:>12.1} {}  {:>10}  {}\n",
+            k + 1,
+            st.effect,
+            st.chi2,
+            st.bic,
+            rmse3(&st.metrics),
+            pred(&st.predictive),
+            p.join(", ")
+        );
+    }
+    if !g.stopped.is_empty() {
+        s += &format!("stopped: {}\n", g.stopped);
+    }
+    s += &format!("final: {}\n", g.final_verdict);
+    s
+}
+
 pub fn run(a: DiagnoseArgs) -> Result<()> {
-    let (inst, data) = a.input.load()?;
+    let (mut inst, data) = a.input.load()?;
+    declare_bench(&mut inst, &a.bench)?;
+    sidenotch_measure::diagnose::check_exclude(&a.exclude)?;
     let t = std::time::Instant::now();
-    let g = run_diagnosis(&inst, &data, &a.exclude, a.greedy, a.fit_rest_angles)?;
+    let mode = Mode {
+        greedy: a.greedy,
+        fit_rest_angles: a.fit_rest_angles,
+        no_predictive: a.no_predictive,
+    };
+    let g = run_diagnosis(&inst, &data, &a.exclude, mode)?;
     let seconds = t.elapsed().as_secs_f64();
     let mut written = Vec::new();
     if a.greedy && !g.ladder.is_empty() {
@@ -199,27 +321,7 @@ pub fn run(a: DiagnoseArgs) -> Result<()> {
     } else {
         print!("{}", text(&inst, &data, &g.first));
         if a.greedy {
-            println!("error ladder (all parameters refitted together at every step):");
-            println!(
-                "   0  {:<17} {}",
-                "baseline",
-                rmse(&g.first.baseline.metrics)
-            );
-            for (k, st) in g.ladder.iter().enumerate() {
-                let p: Vec<String> = st
-                    .params
-                    .iter()
-                    .map(|(k, v)| format!("{k} = {v:.4}"))
-                    .collect();
-                println!(
-                    " {:>3}  +{:<16} {}  {}",
-                    k + 1,
-                    st.effect,
-                    rmse(&st.metrics),
-                    p.join(", ")
-                );
-            }
-            println!("final: {}", g.final_verdict);
+            print!("{}", ladder_text(&g));
         }
         println!(
             "({} model evaluations, {seconds:.2} s)",

@@ -19,6 +19,8 @@ pub struct PhaseMetrics {
     pub position_rmse_mm: Option<f64>,
     /// The same in % of the backbone height at rest, Σ (L_j + h_j).
     pub position_rmse_pct: Option<f64>,
+    /// RMSE over tensions and notches of model θ_j against the mean measured θ_j \[deg\].
+    pub notch_angle_rmse_deg: Option<f64>,
     /// Tensions with a model state and at least one measured quantity.
     pub forces: usize,
 }
@@ -203,7 +205,14 @@ fn phase_metrics(r: &Residuals, phase: Option<Phase>, height_mm: f64) -> PhaseMe
     forces.extend(per_force.iter().map(|p| (p.0, p.1.to_bits())));
     forces.sort_by_key(|f| (f.0 == Phase::Unload, f.1));
     forces.dedup();
+    let notch: Vec<f64> = r
+        .notch_angles
+        .iter()
+        .filter(|a| phase.is_none_or(|ph| a.phase == ph))
+        .map(|a| a.residual_deg)
+        .collect();
     PhaseMetrics {
+        notch_angle_rmse_deg: rms(&notch),
         angle_rmse_deg,
         angle_rmse_pct: angle_rmse_deg.and_then(|a| (range > 0.0).then(|| 100.0 * a / range)),
         position_rmse_mm,

@@ -50,7 +50,7 @@ pub mod stroke;
 #[doc = include_str!("../../../docs/adding-an-effect.md")]
 pub struct AddingAnEffectGuide;
 
-pub use config::{Compression, ConfigFile, Instrument, MaterialChoice, Thermal};
+pub use config::{Bench, Compression, ConfigFile, Instrument, MaterialChoice, Thermal};
 pub use effects::{Effect, EffectEntry, Param, REGISTRY};
 pub use error::{ModelError, Result};
 pub use external::{Coupling, ExternalLoad, Shape};

@@ -31,6 +31,23 @@ pub struct ConfigFile {
     /// Effects: a table present = effect on.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub effects: Option<toml::Table>,
+    /// What the bench had that the model could be asked to explain (`diagnose` credits
+    /// an insert or a tip contact only where the bench declares one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bench: Option<Bench>,
+}
+
+/// `[bench]`: the measurement set-up, as far as it decides which effects are physically
+/// possible. Absent keys are `false`: nothing in the lumen, nothing touching the tip.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Bench {
+    /// A device (fibre, tool, tube) was inside the lumen during the measurements.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub insert: bool,
+    /// Something touched or loaded the tip (tissue, a gauge, a weight).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub tip_contact: bool,
 }
 
 /// `[tube]`.

@@ -8,8 +8,8 @@ mod material;
 use std::path::Path;
 
 pub use file::{
-    ConfigFile, CutFile, MaterialFile, MaterialKindFile, ModelFile, NotchFile, SectionLawFile,
-    TubeFile, WireFile,
+    Bench, ConfigFile, CutFile, MaterialFile, MaterialKindFile, ModelFile, NotchFile,
+    SectionLawFile, TubeFile, WireFile,
 };
 pub use material::{Compression, MaterialChoice, Thermal};
 
@@ -53,6 +53,8 @@ pub struct Instrument {
     pub options: ModelOptions,
     /// Effects in the order of the file.
     pub effects: Vec<Box<dyn Effect>>,
+    /// The bench the instrument was measured on (`[bench]`).
+    pub bench: Bench,
 }
 
 /// Line and column (1-based) of a byte offset.
@@ -214,6 +216,7 @@ impl Instrument {
             wire: file.wire,
             options,
             effects: effects_list,
+            bench: file.bench.unwrap_or_default(),
         };
         // Build once: every geometric rule is checked by the model itself.
         inst.model()?;
@@ -366,6 +369,7 @@ impl Instrument {
             model: (model != ModelFile::default()).then_some(model),
             wire: self.wire,
             effects: (!effects.is_empty()).then_some(effects),
+            bench: (self.bench != Bench::default()).then_some(self.bench),
         }
     }
 

@@ -17,6 +17,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     summary: "every notch depth changed by dg_mm (EDM over- or under-cut)",
     signature: "every notch bends more (or less) than the model at every tension, and the fully closed angle shifts with the cut",
     make: |_| Box::new(DepthOffset { dg_mm: 0.0 }),
+    needs: super::Needs::Nothing,
 };
 
 impl Effect for DepthOffset {
@@ -24,7 +25,7 @@ impl Effect for DepthOffset {
         ENTRY.name
     }
     effect_params!(DepthOffset {
-        dg_mm: [-1.0, 1.0], fit [-0.12, 0.12], "depth added to every notch, mm"
+        dg_mm: [-1.0, 1.0], fit [-0.12, 0.12], typical [-0.05, 0.05], "depth added to every notch, mm"
     });
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
         for n in &mut spec.notches {

@@ -18,6 +18,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     summary: "each beam rests bent by theta0_deg (stress-free initial curvature)",
     signature: "the tube is already bent at zero tension, and the whole curve is offset by about that angle",
     make: |_| Box::new(InitialSet { theta0_deg: 0.0 }),
+    needs: super::Needs::Nothing,
 };
 
 impl Effect for InitialSet {
@@ -25,7 +26,7 @@ impl Effect for InitialSet {
         ENTRY.name
     }
     effect_params!(InitialSet {
-        theta0_deg: [-90.0, 90.0], fit [-4.0, 6.0], "stress-free bend of each beam, degrees"
+        theta0_deg: [-90.0, 90.0], fit [-4.0, 6.0], typical [-2.0, 3.0], "stress-free bend of each beam, degrees"
     });
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
         spec.rest_keys.push("effects.initial_set.theta0_deg");

@@ -18,6 +18,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     summary: "a device in the lumen adds bending stiffness ei_nmm2 to every beam",
     signature: "the tube bends less than the model, and the more so the further it bends",
     make: |_| Box::new(InsertStiffness { ei_nmm2: 0.0 }),
+    needs: super::Needs::Insert,
 };
 
 impl Effect for InsertStiffness {
@@ -25,7 +26,7 @@ impl Effect for InsertStiffness {
         ENTRY.name
     }
     effect_params!(InsertStiffness {
-        ei_nmm2: [0.0, 1.0e6], fit [0.0, 150.0], "bending stiffness of the inserted device, N·mm²"
+        ei_nmm2: [0.0, 1.0e6], fit [0.0, 150.0], typical [0.0, 300.0], "bending stiffness of the inserted device, N·mm²"
     });
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
         for n in &mut spec.notches {

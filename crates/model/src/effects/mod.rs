@@ -28,6 +28,10 @@ pub struct Param {
     pub max: f64,
     /// Range searched when the parameter is fitted, `(low, high)`.
     pub fit_range: (f64, f64),
+    /// Range of physically typical values, `(low, high)` (sources in docs/effects.md):
+    /// a fit outside it is reported as standing in for something else. The parameter's
+    /// value 0 must mean "the effect does nothing" (an effect fitted at 0 is not credited).
+    pub typical: (f64, f64),
     /// What it is, with its unit.
     pub doc: &'static str,
 }
@@ -76,11 +80,54 @@ pub struct EffectEntry {
     pub signature: &'static str,
     /// The effect with its default (starting) parameters, for an instrument of n notches.
     pub make: fn(usize) -> Box<dyn Effect>,
+    /// What the bench must have had for the effect to be physically possible.
+    pub needs: Needs,
+}
+
+/// What an effect needs of the bench (`[bench]` of the config) to be physically possible:
+/// `diagnose` does not credit an effect whose need the bench does not declare.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Needs {
+    /// Possible on any bench.
+    Nothing,
+    /// A device inside the lumen (`[bench] insert = true`).
+    Insert,
+    /// Something touching or loading the tip (`[bench] tip_contact = true`).
+    TipContact,
+}
+
+impl Needs {
+    /// True when `bench` declares what the effect needs.
+    pub fn met_by(&self, bench: &crate::config::Bench) -> bool {
+        match self {
+            Needs::Nothing => true,
+            Needs::Insert => bench.insert,
+            Needs::TipContact => bench.tip_contact,
+        }
+    }
+
+    /// The declaration that allows it, e.g. `[bench] insert = true`.
+    pub fn declaration(&self) -> &'static str {
+        match self {
+            Needs::Nothing => "",
+            Needs::Insert => "[bench] insert = true",
+            Needs::TipContact => "[bench] tip_contact = true",
+        }
+    }
+
+    /// What the bench lacks, in words.
+    pub fn missing(&self) -> &'static str {
+        match self {
+            Needs::Nothing => "",
+            Needs::Insert => "the config declares no insert in the lumen",
+            Needs::TipContact => "the config declares no contact at the tip",
+        }
+    }
 }
 
 /// Implements the parameter plumbing of an effect with named `f64` fields.
 macro_rules! effect_params {
-    ($ty:ty { $($field:ident : [$min:expr, $max:expr], fit [$lo:expr, $hi:expr], $doc:expr);* $(;)? }) => {
+    ($ty:ty { $($field:ident : [$min:expr, $max:expr], fit [$lo:expr, $hi:expr], typical [$tlo:expr, $thi:expr], $doc:expr);* $(;)? }) => {
         fn params(&self) -> Vec<$crate::effects::Param> {
             vec![$($crate::effects::Param {
                 name: std::borrow::Cow::Borrowed(stringify!($field)),
@@ -88,6 +135,7 @@ macro_rules! effect_params {
                 min: $min,
                 max: $max,
                 fit_range: ($lo, $hi),
+                typical: ($tlo, $thi),
                 doc: $doc,
             }),*]
         }

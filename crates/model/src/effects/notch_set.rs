@@ -21,6 +21,9 @@ pub struct NotchSet {
 pub const RANGE_DEG: (f64, f64) = (-10.0, 10.0);
 /// Range searched when fitted \[deg\].
 pub const FIT_RANGE_DEG: (f64, f64) = (-4.0, 6.0);
+/// Typical rest angles without zero-tension readings \[deg\] (a shape-set or a bent
+/// stock; with readings, the readings decide): docs/effects.md.
+pub const TYPICAL_DEG: (f64, f64) = (-2.0, 3.0);
 
 pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "notch_set",
@@ -31,6 +34,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
             theta0_deg: vec![0.0; n],
         })
     },
+    needs: super::Needs::Nothing,
 };
 
 /// `theta0_deg[j]` → j (1-based).
@@ -54,6 +58,7 @@ impl Effect for NotchSet {
                 min: RANGE_DEG.0,
                 max: RANGE_DEG.1,
                 fit_range: FIT_RANGE_DEG,
+                typical: TYPICAL_DEG,
                 doc: "stress-free bend of beam j, degrees",
             })
             .collect()

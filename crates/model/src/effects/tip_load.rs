@@ -23,6 +23,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     summary: "a force force_n on the tip, normal to it and against the bend (tissue contact)",
     signature: "the tube bends less than the model by a moment that does not follow the wire: most at low tension, and backwards at zero tension",
     make: |_| Box::new(TipLoad { force_n: 0.0 }),
+    needs: super::Needs::TipContact,
 };
 
 impl Effect for TipLoad {
@@ -30,7 +31,7 @@ impl Effect for TipLoad {
         ENTRY.name
     }
     effect_params!(TipLoad {
-        force_n: [-10.0, 10.0], fit [0.0, 0.4], "force on the tip against the bend, N"
+        force_n: [-10.0, 10.0], fit [0.0, 0.4], typical [0.0, 0.5], "force on the tip against the bend, N"
     });
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
         if self.force_n != 0.0 {

@@ -40,6 +40,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
             m_nmm: 0.0,
         })
     },
+    needs: super::Needs::TipContact,
 };
 
 impl Effect for TipWrench {
@@ -47,9 +48,9 @@ impl Effect for TipWrench {
         ENTRY.name
     }
     effect_params!(TipWrench {
-        fx_n: [-10.0, 10.0], fit [-1.0, 1.0], "force on the tip along the unbent tube (distal), base frame, N";
-        fy_n: [-10.0, 10.0], fit [-1.0, 1.0], "force on the tip towards the wire side, base frame, N";
-        m_nmm: [-100.0, 100.0], fit [-5.0, 5.0], "moment on the tip towards the wire side, N·mm"
+        fx_n: [-10.0, 10.0], fit [-1.0, 1.0], typical [-0.5, 0.5], "force on the tip along the unbent tube (distal), base frame, N";
+        fy_n: [-10.0, 10.0], fit [-1.0, 1.0], typical [-0.5, 0.5], "force on the tip towards the wire side, base frame, N";
+        m_nmm: [-100.0, 100.0], fit [-5.0, 5.0], typical [-5.0, 5.0], "moment on the tip towards the wire side, N·mm"
     });
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
         if self.fx_n != 0.0 || self.fy_n != 0.0 || self.m_nmm != 0.0 {

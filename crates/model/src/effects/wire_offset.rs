@@ -19,6 +19,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     summary: "the wire pulls dw_mm closer to the neutral axis than the tooth tips",
     signature: "the tube bends less than the model at every tension by about the same factor (a shorter lever of the wire)",
     make: |_| Box::new(WireOffset { dw_mm: 0.0 }),
+    needs: super::Needs::Nothing,
 };
 
 impl Effect for WireOffset {
@@ -26,7 +27,7 @@ impl Effect for WireOffset {
         ENTRY.name
     }
     effect_params!(WireOffset {
-        dw_mm: [-5.0, 5.0], fit [-0.2, 0.6], "wire line of action below the tooth extremity, mm"
+        dw_mm: [-5.0, 5.0], fit [-0.2, 0.6], typical [0.0, 0.4], "wire line of action below the tooth extremity, mm"
     });
     fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
         spec.wire.offset_mm += self.dw_mm;

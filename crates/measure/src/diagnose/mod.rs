@@ -7,6 +7,14 @@
 //! Kass & Raftery). The error counts as at the noise floor when the position RMSE (and
 //! the angle RMSE) is within 1.5 × the RMSE a perfect model would show on these data.
 //!
+//! A significant candidate is credited only when it is physical ([`crate::plausible`]):
+//! its parameters do not stay at the value that switches it off, none ends outside its
+//! typical range or on an end of the range searched (it would stand in for something
+//! else), and the bench declares what it needs (`[bench] insert`, `tip_contact`).
+//! Candidates are listed credited first, each group by BIC; the best is the first
+//! credited significant one, and its predictive checks ([`crate::predictive`]) are
+//! reported with the baseline's.
+//!
 //! ## References
 //! G. Schwarz, "Estimating the dimension of a model", Ann. Statist. 6 (1978) 461–464.
 //! R. E. Kass, A. E. Raftery, "Bayes factors", J. Am. Stat. Assoc. 90 (1995) 773–795.
@@ -14,9 +22,15 @@
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+mod candidates;
+mod ladder;
+
 use rayon::prelude::*;
 use serde::Serialize;
-use sidenotch_model::{Compression, Instrument, MaterialChoice, SectionLaw, effects, material};
+use sidenotch_model::Instrument;
+
+pub use candidates::{check_exclude, names};
+pub use ladder::{Greedy, Step, greedy};
 
 use crate::compare::{Comparison, compare_model};
 use crate::data::Measurements;
@@ -25,7 +39,10 @@ use crate::fit::{FitSettings, fit};
 use crate::metrics::Metrics;
 use crate::noise::{Noise, estimate};
 use crate::params::ParamRef;
+use crate::plausible::{Judgement, bench_excludes, judge, switched_off};
+use crate::predictive::{Predictive, predictive};
 use crate::signature::{Features, features};
+use candidates::{Spec, specs};
 
 /// ΔBIC below which a candidate is significant.
 pub const SIGNIFICANT_DELTA_BIC: f64 = -10.0;
@@ -40,9 +57,9 @@ pub const ASYMMETRY: &str = "asymmetry";
 pub const TEMPERATURE: &str = "temperature";
 
 /// Residual pattern of `asymmetry`.
-const ASYMMETRY_SIGNATURE: &str = "on the plateau the tube bends less than the model, the more so the further it bends (the real beam section, with a compressive plateau above the tensile one, carries more moment at large strain, most near closure); the elastic start fits";
+pub(crate) const ASYMMETRY_SIGNATURE: &str = "on the plateau the tube bends less than the model, the more so the further it bends (the real beam section, with a compressive plateau above the tensile one, carries more moment at large strain, most near closure); the elastic start fits";
 /// Residual pattern of `temperature`.
-const TEMPERATURE_SIGNATURE: &str = "once the beams reach the plateau the whole curve is shifted in tension (warmer: the tube needs more tension to bend; colder: less), and the unloading branch returns at a shifted tension too; the elastic start fits";
+pub(crate) const TEMPERATURE_SIGNATURE: &str = "once the beams reach the plateau the whole curve is shifted in tension (warmer: the tube needs more tension to bend; colder: less), and the unloading branch returns at a shifted tension too; the elastic start fits";
 
 /// Progress callback: (candidates done, candidates in all, the one just finished).
 pub type Progress<'a> = &'a (dyn Fn(usize, usize, &str) + Sync);
@@ -56,6 +73,9 @@ pub struct DiagnoseSettings<'a> {
     pub fit: FitSettings,
     /// Called after each candidate with (done, total, candidate).
     pub progress: Option<Progress<'a>>,
+    /// Skip the predictive checks (leave one trial out, extrapolation): faster, and the
+    /// greedy ladder then stops only when nothing significant is left.
+    pub no_predictive: bool,
 }
 
 /// The metrics and criterion of a model.
@@ -64,7 +84,7 @@ pub struct Baseline {
     /// The compare metrics.
     #[serde(flatten)]
     pub metrics: Metrics,
-    /// χ².
+    /// χ² (the objective the fits minimise).
     pub chi2: f64,
     /// Parameters fitted so far (0 for the config as given).
     pub fitted_params: usize,
@@ -72,6 +92,8 @@ pub struct Baseline {
     pub bic: f64,
     /// Where it fails most.
     pub summary: String,
+    /// Predictive checks of the config as given.
+    pub predictive: Option<Predictive>,
 }
 
 /// One candidate effect, fitted.
@@ -97,6 +119,19 @@ pub struct Candidate {
     pub delta_bic: f64,
     /// ΔBIC below the significance threshold.
     pub significant: bool,
+    /// Every fitted parameter against its typical range.
+    pub plausibility: Vec<Judgement>,
+    /// Some parameter is outside its typical range or at a bound: the effect stands in
+    /// for something else.
+    pub stand_in: bool,
+    /// False when the effect's own parameters stay where it does nothing.
+    pub credited: bool,
+    /// Why the bench rules the effect out (None: it does not).
+    pub excluded_by_bench: Option<String>,
+    /// Significant, credited, not a stand-in, not ruled out: may be named the best.
+    pub eligible: bool,
+    /// Predictive checks (computed for the best candidate).
+    pub predictive: Option<Predictive>,
     /// The residual pattern this effect explains.
     pub signature: String,
     /// Model evaluations of its fit.
@@ -104,6 +139,41 @@ pub struct Candidate {
     /// The fitted config.
     #[serde(skip)]
     pub instrument: Instrument,
+    /// The parameters fitted (refitted ones first), for the predictive checks.
+    #[serde(skip)]
+    pub fitted_refs: Vec<ParamRef>,
+}
+
+impl Candidate {
+    /// Why a significant candidate is not eligible, in words (None when it is, or when
+    /// it is not significant).
+    pub fn why_not(&self) -> Option<String> {
+        if !self.significant || self.eligible {
+            return None;
+        }
+        if let Some(b) = &self.excluded_by_bench {
+            return Some(format!("the bench rules it out: {b}"));
+        }
+        if !self.credited {
+            return Some("its parameters stay where it does nothing".into());
+        }
+        let why: Vec<String> = self
+            .plausibility
+            .iter()
+            .filter(|j| j.stands_in())
+            .map(Judgement::text)
+            .collect();
+        let shown = why.len().min(2);
+        let more = if why.len() > shown {
+            format!("; and {} more", why.len() - shown)
+        } else {
+            String::new()
+        };
+        Some(format!(
+            "it stands in for something else: {}{more}",
+            why[..shown].join("; ")
+        ))
+    }
 }
 
 /// A candidate left out, and why.
@@ -120,17 +190,19 @@ pub struct Skipped {
 pub struct Diagnosis {
     /// The config as given.
     pub baseline: Baseline,
-    /// Candidates, best (lowest BIC) first.
+    /// Candidates: the eligible ones first, each group best (lowest BIC) first.
     pub candidates: Vec<Candidate>,
-    /// The most likely missing effect, if any is significant.
+    /// The most likely missing effect, if any credited one is significant.
     pub best: Option<String>,
     /// True when the best candidate brings the error to the noise floor.
     pub fixed_to_noise_floor: bool,
     /// The verdict, in plain language.
     pub verdict: String,
+    /// Significant candidates that were not credited, and why.
+    pub warnings: Vec<String>,
     /// Measured features of the residual.
     pub features: Features,
-    /// Noise from the trial spread.
+    /// Noise per reading (trial spread or smooth curve).
     pub noise: Noise,
     /// RMSE of a perfect model: `[Θ deg, position mm]`.
     pub noise_floor: [f64; 2],
@@ -138,163 +210,6 @@ pub struct Diagnosis {
     pub skipped: Vec<Skipped>,
     /// Model evaluations in all.
     pub evaluations: usize,
-}
-
-/// A candidate to try: the instrument with the effect, and the parameters to fit.
-struct Spec {
-    name: String,
-    instrument: Instrument,
-    params: Vec<ParamRef>,
-    /// Parameters set from the data (rest angles read at zero tension).
-    pinned: Vec<crate::rest::Pinned>,
-    signature: String,
-}
-
-fn specs(
-    base: &Instrument,
-    data: &Measurements,
-    exclude: &[String],
-    pin_rest_angles: bool,
-) -> (Vec<Spec>, Vec<Skipped>) {
-    let mut out = Vec::new();
-    let mut skipped = Vec::new();
-    let mut skip = |effect: &str, reason: &str| {
-        skipped.push(Skipped {
-            effect: effect.to_string(),
-            reason: reason.to_string(),
-        })
-    };
-    for entry in effects::REGISTRY {
-        if base.effect(entry.name).is_some() {
-            continue;
-        }
-        if exclude.iter().any(|e| e == entry.name) {
-            skip(entry.name, "excluded");
-            continue;
-        }
-        if entry.name == "hysteresis" {
-            if !data.has_unloading() {
-                skip(entry.name, "the data have no unloading series");
-                continue;
-            }
-            if !base.material.material().has_unloading_branch() {
-                skip(entry.name, "the material has no unloading branch");
-                continue;
-            }
-        }
-        let mut inst = base.clone();
-        let effect = (entry.make)(base.notches.len());
-        let all: Vec<ParamRef> = effect
-            .params()
-            .iter()
-            .filter(|p| !(entry.name == "tip_wrench" && p.name == "m_nmm"))
-            .map(|p| ParamRef::Effect {
-                effect: entry.name,
-                param: p.name.clone().into_owned(),
-            })
-            .collect();
-        inst.effects.push(effect);
-        // Rest angles the data read at zero tension are set, not fitted.
-        let (params, pinned) = if pin_rest_angles {
-            crate::rest::pin(&mut inst, data, &all)
-        } else {
-            (all, Vec::new())
-        };
-        if let Err(e) = inst.model() {
-            skip(entry.name, &format!("cannot be added: {e}"));
-            continue;
-        }
-        out.push(Spec {
-            name: entry.name.to_string(),
-            instrument: inst,
-            params,
-            pinned,
-            signature: entry.signature.to_string(),
-        });
-    }
-    let mut material = |name: &str,
-                        why_not: Option<&str>,
-                        make: &dyn Fn(&mut Instrument),
-                        param: ParamRef,
-                        signature: &str| {
-        if exclude.iter().any(|e| e == name) {
-            skipped.push(Skipped {
-                effect: name.to_string(),
-                reason: "excluded".into(),
-            });
-            return;
-        }
-        if let Some(why) = why_not {
-            skipped.push(Skipped {
-                effect: name.to_string(),
-                reason: why.to_string(),
-            });
-            return;
-        }
-        let mut inst = base.clone();
-        make(&mut inst);
-        match inst.model() {
-            Ok(_) => out.push(Spec {
-                name: name.to_string(),
-                instrument: inst,
-                params: vec![param],
-                pinned: Vec::new(),
-                signature: signature.to_string(),
-            }),
-            Err(e) => skipped.push(Skipped {
-                effect: name.to_string(),
-                reason: format!("cannot be added: {e}"),
-            }),
-        }
-    };
-    let linear = matches!(base.material, MaterialChoice::Linear { .. });
-    if linear {
-        material(
-            SUPERELASTIC,
-            None,
-            &|inst| {
-                inst.material = MaterialChoice::Preset {
-                    name: material::PRESET_NITI_ANNEALED.to_string(),
-                    plateau_scale: 1.0,
-                }
-            },
-            ParamRef::PlateauScale,
-            "a linear law cannot follow the plateau: the tube bends far more than the model once the beams reach the plateau strain",
-        );
-    }
-    let fiber = base.options.section_law == SectionLaw::Fiber;
-    material(
-        ASYMMETRY,
-        if linear {
-            Some("a linear material is the same in tension and compression")
-        } else if fiber {
-            Some("the config already uses section_law = \"fiber\" (fit material.compression_ratio)")
-        } else {
-            None
-        },
-        &|inst| {
-            inst.options.section_law = SectionLaw::Fiber;
-            inst.compression = Compression::Ratio(1.0);
-        },
-        ParamRef::CompressionRatio,
-        ASYMMETRY_SIGNATURE,
-    );
-    material(
-        TEMPERATURE,
-        if !base.material.is_preset() {
-            Some(
-                "only a built-in preset moves with temperature (a measured curve belongs to its own temperature; a linear material has no plateau)",
-            )
-        } else if base.thermal.temperature_c.is_some() {
-            Some("the config already gives material.temperature_c")
-        } else {
-            None
-        },
-        &|_| {},
-        ParamRef::Temperature,
-        TEMPERATURE_SIGNATURE,
-    );
-    (out, skipped)
 }
 
 fn bic(chi2: f64, k: usize, n: usize) -> f64 {
@@ -308,6 +223,7 @@ fn baseline(c: &Comparison, k: usize) -> Baseline {
         fitted_params: k,
         bic: bic(c.chi2, k, c.residual_count),
         summary: c.summary.text.clone(),
+        predictive: None,
     }
 }
 
@@ -355,6 +271,36 @@ fn evaluate(
     let model = inst.model()?;
     let c = compare_model(&model, data, noise)?;
     let b = bic(c.chi2, k, c.residual_count);
+    let significant = b - base_bic < SIGNIFICANT_DELTA_BIC;
+    // The effect's own parameters (fitted or pinned) decide whether it does anything.
+    let own_names: Vec<String> = spec
+        .params
+        .iter()
+        .map(ParamRef::name)
+        .chain(spec.pinned.iter().map(|p| p.name.clone()))
+        .collect();
+    let pinned_own: Vec<crate::fit::FittedParam> = spec
+        .pinned
+        .iter()
+        .map(|p| crate::fit::FittedParam {
+            name: p.name.clone(),
+            value: p.value,
+            std_error: p.std_error,
+            start: p.value,
+            range: [p.value, p.value],
+            at_bound: false,
+            pinned: true,
+        })
+        .collect();
+    let own: Vec<&crate::fit::FittedParam> = fitted
+        .iter()
+        .chain(&pinned_own)
+        .filter(|p| own_names.contains(&p.name))
+        .collect();
+    let credited = !switched_off(&own, &inst);
+    let plausibility = judge(&fitted, &inst, data);
+    let stand_in = plausibility.iter().any(Judgement::stands_in);
+    let excluded_by_bench = bench_excludes(&spec.name, &inst);
     Ok(Candidate {
         effect: spec.name.clone(),
         params: values,
@@ -365,14 +311,22 @@ fn evaluate(
         chi2: c.chi2,
         bic: b,
         delta_bic: b - base_bic,
-        significant: b - base_bic < SIGNIFICANT_DELTA_BIC,
+        significant,
+        eligible: significant && credited && !stand_in && excluded_by_bench.is_none(),
+        plausibility,
+        stand_in,
+        credited,
+        excluded_by_bench,
+        predictive: None,
         signature: spec.signature.clone(),
         evaluations,
         instrument: inst,
+        fitted_refs: params,
     })
 }
 
-/// Try every candidate on top of `base` (refitting `refit` too), in parallel.
+/// Try every candidate on top of `base` (refitting `refit` too), in parallel; eligible
+/// candidates first, each group by BIC.
 fn rank(
     base: &Instrument,
     refit: &[ParamRef],
@@ -396,8 +350,28 @@ fn rank(
             c
         })
         .collect::<Result<Vec<_>>>()?;
-    cands.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+    cands.sort_by(|a, b| b.eligible.cmp(&a.eligible).then(a.bic.total_cmp(&b.bic)));
     Ok((cands, skipped))
+}
+
+/// Significant candidates better (by BIC) than `best` that were not credited, and why.
+fn warnings(cands: &[Candidate], best: Option<&Candidate>) -> Vec<String> {
+    let limit = best.map_or(f64::INFINITY, |b| b.bic);
+    let mut w: Vec<&Candidate> = cands
+        .iter()
+        .filter(|c| c.significant && !c.eligible && c.bic < limit)
+        .collect();
+    w.sort_by(|a, b| a.bic.total_cmp(&b.bic));
+    w.iter()
+        .filter_map(|c| {
+            c.why_not().map(|why| {
+                format!(
+                    "{} would lower the BIC more (ΔBIC = {:.1}) but is not credited: {why}",
+                    c.effect, c.delta_bic
+                )
+            })
+        })
+        .collect()
 }
 
 fn at_floor(m: &Metrics, floor: [f64; 2]) -> bool {
@@ -431,13 +405,17 @@ fn sig(x: f64) -> String {
     format!("{x:.digits$}")
 }
 
-fn rmse_text(m: &Metrics) -> String {
+/// Every quantity's RMSE, for verdicts and the ladder.
+pub fn rmse_text(m: &Metrics) -> String {
     let mut parts = Vec::new();
     if let Some(p) = m.all.position_rmse_mm {
         parts.push(format!("position RMSE {p:.3} mm"));
     }
     if let Some(a) = m.all.angle_rmse_deg {
         parts.push(format!("angle RMSE {a:.2}°"));
+    }
+    if let Some(a) = m.all.notch_angle_rmse_deg {
+        parts.push(format!("notch-angle RMSE {a:.2}°"));
     }
     parts.join(", ")
 }
@@ -452,7 +430,7 @@ fn verdict(
         "noise floor: position {:.3} mm, angle {:.2}°",
         floor[1], floor[0]
     );
-    let Some(best) = cands.first() else {
+    let Some(first) = cands.first() else {
         return (
             None,
             false,
@@ -462,24 +440,35 @@ fn verdict(
             ),
         );
     };
-    if !best.significant {
+    let Some(best) = cands.iter().find(|c| c.eligible) else {
         let near = at_floor(&base.metrics, floor);
         let tail = if near {
             "the model already fits these data to the noise floor".to_string()
         } else {
             format!("the residual remains: {}", base.summary)
         };
+        let any_significant = cands.iter().any(|c| c.significant);
+        let lead = if any_significant {
+            "no physically credible library effect explains the residual significantly (see the warnings)".to_string()
+        } else {
+            let top = cands
+                .iter()
+                .min_by(|a, b| a.bic.total_cmp(&b.bic))
+                .unwrap_or(first);
+            format!(
+                "no library effect explains the residual significantly (best: {}, ΔBIC = {:.1}, needs < {SIGNIFICANT_DELTA_BIC})",
+                top.effect, top.delta_bic
+            )
+        };
         return (
             None,
             false,
             format!(
-                "no library effect explains the residual significantly (best: {}, ΔBIC = {:.1}, needs < {SIGNIFICANT_DELTA_BIC}); {tail} ({}; {floor_text}).",
-                best.effect,
-                best.delta_bic,
+                "{lead}; {tail} ({}; {floor_text}).",
                 rmse_text(&base.metrics)
             ),
         );
-    }
+    };
     let fixed = at_floor(&best.metrics, floor);
     let text = if fixed {
         format!(
@@ -519,11 +508,25 @@ pub fn diagnose(
     data: &Measurements,
     settings: &DiagnoseSettings<'_>,
 ) -> Result<Diagnosis> {
+    check_exclude(&settings.exclude)?;
     let noise = estimate(data);
     let model = base.model()?;
     let c0 = compare_model(&model, data, &noise)?;
-    let b0 = baseline(&c0, 0);
-    let (cands, skipped) = rank(base, &[], data, &noise, settings, &settings.exclude, b0.bic)?;
+    let mut b0 = baseline(&c0, 0);
+    let (mut cands, skipped) = rank(base, &[], data, &noise, settings, &settings.exclude, b0.bic)?;
+    let mut evaluations = cands.iter().map(|c| c.evaluations).sum::<usize>() + 1;
+    if !settings.no_predictive {
+        b0.predictive = predictive(base, &[], data, &noise, settings.fit)?;
+        if let Some(best) = cands.iter_mut().find(|c| c.eligible) {
+            best.predictive = predictive(
+                &best.instrument,
+                &best.fitted_refs,
+                data,
+                &noise,
+                settings.fit,
+            )?;
+        }
+    }
     let remaining = |inst: &Instrument| {
         inst.model()
             .ok()
@@ -533,7 +536,8 @@ pub fn diagnose(
     };
     let (best, fixed, text) = verdict(&b0, &cands, c0.noise_floor, remaining);
     let text = with_caveat(text, &noise, data);
-    let evaluations = cands.iter().map(|c| c.evaluations).sum::<usize>() + 1;
+    let warnings = warnings(&cands, cands.iter().find(|c| c.eligible));
+    evaluations += 1;
     Ok(Diagnosis {
         features: features(&c0.residuals, c0.noise_floor[0]),
         baseline: b0,
@@ -541,123 +545,10 @@ pub fn diagnose(
         best,
         fixed_to_noise_floor: fixed,
         verdict: text,
+        warnings,
         noise,
         noise_floor: c0.noise_floor,
         skipped,
         evaluations,
-    })
-}
-
-/// One rung of the error ladder.
-#[derive(Debug, Clone, Serialize)]
-pub struct Step {
-    /// The effect added at this step.
-    pub effect: String,
-    /// Every parameter after the joint refit.
-    pub params: BTreeMap<String, f64>,
-    /// Metrics after this step.
-    pub metrics: Metrics,
-    /// BIC after this step.
-    pub bic: f64,
-}
-
-/// The result of `diagnose --greedy`.
-#[derive(Debug, Clone, Serialize)]
-pub struct Greedy {
-    /// The first ranking (as `diagnose`).
-    #[serde(flatten)]
-    pub first: Diagnosis,
-    /// The effects in the order they were added.
-    pub ladder: Vec<Step>,
-    /// Metrics at the end.
-    #[serde(rename = "final")]
-    pub final_metrics: Metrics,
-    /// The final verdict.
-    pub final_verdict: String,
-    /// The final config.
-    #[serde(skip)]
-    pub instrument: Instrument,
-}
-
-/// Add the best significant effect, refit everything added so far together, rank again,
-/// until nothing significant is left.
-pub fn greedy(
-    base: &Instrument,
-    data: &Measurements,
-    settings: &DiagnoseSettings<'_>,
-) -> Result<Greedy> {
-    let first = diagnose(base, data, settings)?;
-    let noise = first.noise;
-    let mut current = base.clone();
-    let mut refit: Vec<ParamRef> = Vec::new();
-    let mut ladder = Vec::new();
-    let mut exclude = settings.exclude.clone();
-    let mut base_bic = first.baseline.bic;
-    let mut round: Option<Vec<Candidate>> = Some(first.candidates.clone());
-    let mut evaluations = first.evaluations;
-    loop {
-        let cands = match round.take() {
-            Some(c) => c,
-            None => {
-                let (c, _) = rank(&current, &refit, data, &noise, settings, &exclude, base_bic)?;
-                evaluations += c.iter().map(|c| c.evaluations).sum::<usize>();
-                c
-            }
-        };
-        let Some(best) = cands.into_iter().next().filter(|c| c.significant) else {
-            break;
-        };
-        // The parameters of the added effect join those refitted at every later step.
-        for name in best.params.keys() {
-            if let Ok(p) = ParamRef::parse(&best.instrument, name)
-                && !refit.contains(&p)
-            {
-                refit.push(p);
-            }
-        }
-        exclude.push(best.effect.clone());
-        base_bic = best.bic;
-        current = best.instrument.clone();
-        ladder.push(Step {
-            effect: best.effect.clone(),
-            params: best.params.clone(),
-            metrics: best.metrics,
-            bic: best.bic,
-        });
-    }
-    let model = current.model()?;
-    let c = compare_model(&model, data, &noise)?;
-    let final_verdict = if ladder.is_empty() {
-        first.verdict.clone()
-    } else {
-        let added = ladder
-            .iter()
-            .map(|s| s.effect.as_str())
-            .collect::<Vec<_>>()
-            .join(" → ");
-        let levels = format!(
-            "{}; floor {:.3} mm, {:.2}°",
-            rmse_text(&c.metrics),
-            c.noise_floor[1],
-            c.noise_floor[0]
-        );
-        if at_floor(&c.metrics, c.noise_floor) {
-            format!("added {added}: the error falls to the noise floor ({levels}).")
-        } else {
-            format!(
-                "added {added}; no further effect is significant, and the error stays above the noise floor ({levels}): {}.",
-                c.summary.text
-            )
-        }
-    };
-    let final_verdict = with_caveat(final_verdict, &noise, data);
-    let mut first = first;
-    first.evaluations = evaluations;
-    Ok(Greedy {
-        first,
-        ladder,
-        final_metrics: c.metrics,
-        final_verdict,
-        instrument: current,
     })
 }
