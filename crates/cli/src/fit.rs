@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::Args;
 use serde::Serialize;
+use sidenotch_measure::plausible::judge;
+use sidenotch_measure::predictive::{Predictive, predictive};
 use sidenotch_measure::{
     FitSettings, FittedParam, Metrics, ParamRef, compare, fit, noise::estimate,
 };
@@ -35,6 +37,9 @@ pub struct FitArgs {
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Skip the predictive checks (each refits on a part of the data).
+    #[arg(long)]
+    pub no_predictive: bool,
 }
 
 #[derive(Serialize)]
@@ -47,6 +52,8 @@ struct FitReport {
     residuals: usize,
     evaluations: usize,
     config: String,
+    plausibility: Vec<sidenotch_measure::plausible::Judgement>,
+    predictive: Option<Predictive>,
 }
 
 pub fn run(a: FitArgs) -> Result<()> {
@@ -68,6 +75,12 @@ pub fn run(a: FitArgs) -> Result<()> {
     };
     let r = fit(&inst, &data, &noise, &refs, settings)?;
     let after = compare(&r.instrument, &data)?;
+    let predictive = if a.no_predictive {
+        None
+    } else {
+        predictive(&inst, &refs, &data, &noise, settings)?
+    };
+    let plausibility = judge(&r.params, &r.instrument, &data);
     write_config(&r.instrument, &a.out)?;
     if a.json {
         let rep = FitReport {
@@ -79,6 +92,8 @@ pub fn run(a: FitArgs) -> Result<()> {
             residuals: r.residuals,
             evaluations: r.evaluations,
             config: a.out.display().to_string(),
+            plausibility,
+            predictive,
         };
         println!("{}", serde_json::to_string_pretty(&rep)?);
     } else {
@@ -112,6 +127,12 @@ pub fn run(a: FitArgs) -> Result<()> {
         println!("after (χ² = {:.1}):", r.chi2);
         print!("{}", metrics_text(&after));
         println!("{}", after.summary.text);
+        if let Some(p) = &predictive {
+            println!("{}", p.describe());
+        }
+        for j in plausibility.iter().filter(|j| j.stands_in()) {
+            println!("warning: {}: it may stand in for something else", j.text());
+        }
     }
     eprintln!("wrote {}", a.out.display());
     Ok(())

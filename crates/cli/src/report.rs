@@ -57,13 +57,56 @@ pub fn write(
     for note in ignored_text(data) {
         let _ = writeln!(h, "<p>{}</p>", esc(&note));
     }
-    for (k, svg) in svgs.iter().enumerate() {
-        let caption = if k == 0 {
-            "Shapes and Θ(F)"
-        } else {
-            "Residual map (notch × tension)"
+    for svg in &svgs {
+        let stem = svg
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let caption = match stem.as_str() {
+            "residual-map" => "Residual map (notch × tension)",
+            "residual-map-angle" => "Residual map (notch × bend angle Θ)",
+            _ => "Shapes and Θ(F)",
         };
         let _ = write!(h, "<h2>{caption}</h2>\n{}\n", inline_svg(svg));
+    }
+    for p in [&d.features.vs_tension, &d.features.vs_angle]
+        .into_iter()
+        .flatten()
+    {
+        let (axis, unit) = if p.axis == "tension_n" {
+            ("tension", "N")
+        } else {
+            ("bend angle Θ", "°")
+        };
+        let _ = write!(
+            h,
+            "<h3>Θ residual along {axis}</h3>\n<table><tr><th>{axis} [{unit}]</th><th>mean residual [°]</th><th>tensions</th><th>significant</th></tr>\n"
+        );
+        for b in &p.bins {
+            let _ = writeln!(
+                h,
+                "<tr><td>{:.2}–{:.2}</td><td>{:+.2}</td><td>{}</td><td>{}</td></tr>",
+                b.range[0],
+                b.range[1],
+                b.mean_residual_deg,
+                b.count,
+                if b.significant { "yes" } else { "" }
+            );
+        }
+        let changes: Vec<String> = p
+            .sign_changes
+            .iter()
+            .map(|x| format!("{x:.2} {unit}"))
+            .collect();
+        let _ = writeln!(
+            h,
+            "</table>\n<p>Sign changes: {}.</p>",
+            if changes.is_empty() {
+                "none".to_string()
+            } else {
+                changes.join(", ")
+            }
+        );
     }
     let _ = write!(
         h,
@@ -71,7 +114,13 @@ pub fn write(
         esc(&d.verdict),
         esc(&d.features.text)
     );
-    h += "<table><tr><th>candidate</th><th>ΔBIC</th><th>position RMSE [mm]</th><th>angle RMSE [°]</th><th>parameters</th><th>signature</th></tr>\n";
+    for w in &d.warnings {
+        let _ = writeln!(h, "<p><b>Warning:</b> {}</p>", esc(w));
+    }
+    if let Some(p) = &d.baseline.predictive {
+        let _ = writeln!(h, "<p>Config as given: {}.</p>", esc(&p.describe()));
+    }
+    h += "<table><tr><th>candidate</th><th>ΔBIC</th><th>position RMSE [mm]</th><th>angle RMSE [°]</th><th>parameters</th><th>credited</th><th>signature</th></tr>\n";
     for cand in &d.candidates {
         let params: Vec<String> = cand
             .params
@@ -80,7 +129,7 @@ pub fn write(
             .collect();
         let _ = writeln!(
             h,
-            "<tr><td>{}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{}</td><td style=\"text-align:left\">{}</td></tr>",
+            "<tr><td>{}</td><td>{:.1}</td><td>{}</td><td>{}</td><td>{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td></tr>",
             esc(&cand.effect),
             cand.delta_bic,
             cand.metrics
@@ -94,6 +143,11 @@ pub fn write(
                 .map(|a| format!("{a:.2}"))
                 .unwrap_or_default(),
             esc(&params.join(", ")),
+            esc(&match cand.why_not() {
+                Some(w) => format!("no: {w}"),
+                None if cand.eligible => "yes".to_string(),
+                None => "not significant".to_string(),
+            }),
             esc(&cand.signature)
         );
     }

@@ -323,6 +323,7 @@ fn figures(
                     columns: cols.clone(),
                     rows: rows.clone(),
                     values: grid(&|p| p.force_to_target_n),
+                    x_desc: rb.param.name(),
                 }],
             )?);
             crate::files::check_figure(&dir.join("sweep-tip-first"))?;
@@ -339,6 +340,7 @@ fn figures(
                             .is_none()
                             .then_some(if p.tip_first { 1.0 } else { 0.0 })
                     }),
+                    x_desc: rb.param.name(),
                 }],
             )?);
         }

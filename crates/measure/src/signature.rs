@@ -1,5 +1,9 @@
 //! Measured features of a residual, the evidence a diagnosis points to: a bend at zero
-//! tension, a loading–unloading gap the model lacks, a bias and its trend with tension.
+//! tension, a loading–unloading gap the model lacks, a bias and its trend with tension,
+//! and the residual's pattern along tension and along the bend angle Θ (binned means,
+//! significant sign changes, the trend), which averages hide: a load fixed in the base
+//! frame changes the sign of its effect as the tip turns past its direction, so the
+//! residual changes sign with Θ rather than with tension.
 
 use serde::Serialize;
 use sidenotch_model::Phase;
@@ -19,8 +23,90 @@ pub struct Features {
     pub load_bias_deg: Option<f64>,
     /// Slope of the loading Θ residual against tension \[deg/N\].
     pub load_trend_deg_per_n: Option<f64>,
+    /// The loading Θ residual along tension.
+    pub vs_tension: Option<Pattern>,
+    /// The loading Θ residual along the measured bend angle Θ.
+    pub vs_angle: Option<Pattern>,
     /// The features in words.
     pub text: String,
+}
+
+/// One bin of a residual pattern.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Bin {
+    /// Lowest and highest abscissa in the bin (N or deg).
+    pub range: [f64; 2],
+    /// Mean Θ residual (model − measured) \[deg\].
+    pub mean_residual_deg: f64,
+    /// Tensions in the bin.
+    pub count: usize,
+    /// |mean| above twice its noise (the angle floor / √count).
+    pub significant: bool,
+}
+
+/// The Θ residual along one abscissa (tension or bend angle).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Pattern {
+    /// `tension_n` or `theta_deg`.
+    pub axis: &'static str,
+    /// Equal-count bins, in increasing abscissa.
+    pub bins: Vec<Bin>,
+    /// Abscissae where the binned residual changes sign between significant bins.
+    pub sign_changes: Vec<f64>,
+    /// Least-squares slope of the residual against the abscissa (deg/N or deg/deg).
+    pub slope: Option<f64>,
+}
+
+/// Least-squares slope of `y` against `x`.
+fn slope(x: &[f64], y: &[f64]) -> Option<f64> {
+    if x.len() < 3 {
+        return None;
+    }
+    let n = x.len() as f64;
+    let (xm, ym) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let sxx: f64 = x.iter().map(|a| (a - xm).powi(2)).sum();
+    let sxy: f64 = x.iter().zip(y).map(|(a, b)| (a - xm) * (b - ym)).sum();
+    (sxx > 0.0).then(|| sxy / sxx)
+}
+
+/// The pattern of residuals `r` at abscissae `x`: up to 8 equal-count bins (about 4
+/// tensions each), a bin significant when its mean exceeds twice `floor_deg/√count`.
+pub fn pattern(axis: &'static str, x: &[f64], r: &[f64], floor_deg: f64) -> Option<Pattern> {
+    if x.len() < 6 {
+        return None;
+    }
+    let mut pts: Vec<(f64, f64)> = x.iter().copied().zip(r.iter().copied()).collect();
+    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let nb = (pts.len() / 4).clamp(2, 8);
+    let bins: Vec<Bin> = (0..nb)
+        .map(|b| {
+            let part = &pts[b * pts.len() / nb..(b + 1) * pts.len() / nb];
+            let mean = part.iter().map(|p| p.1).sum::<f64>() / part.len() as f64;
+            Bin {
+                range: [part[0].0, part[part.len() - 1].0],
+                mean_residual_deg: mean,
+                count: part.len(),
+                significant: mean.abs() > 2.0 * floor_deg / (part.len() as f64).sqrt(),
+            }
+        })
+        .collect();
+    let mut sign_changes = Vec::new();
+    let mut last: Option<&Bin> = None;
+    for b in bins.iter().filter(|b| b.significant) {
+        if let Some(l) = last
+            && l.mean_residual_deg.signum() != b.mean_residual_deg.signum()
+        {
+            sign_changes.push(0.5 * (l.range[1] + b.range[0]));
+        }
+        last = Some(b);
+    }
+    let (xs, ys): (Vec<f64>, Vec<f64>) = pts.iter().copied().unzip();
+    Some(Pattern {
+        axis,
+        bins,
+        sign_changes,
+        slope: slope(&xs, &ys),
+    })
 }
 
 fn mean(v: &[f64]) -> Option<f64> {
@@ -61,12 +147,19 @@ pub fn features(r: &Residuals, floor_deg: f64) -> Features {
     } else {
         None
     };
+    // Along tension and along Θ: the loading branch, else the unloading one.
+    let branch = if load.len() >= 6 { &load } else { &unload };
+    let rs: Vec<f64> = branch.iter().map(|a| a.residual_deg).collect();
+    let fs: Vec<f64> = branch.iter().map(|a| a.force_n).collect();
+    let ths: Vec<f64> = branch.iter().map(|a| a.measured_deg).collect();
     let mut f = Features {
         rest_angle_deg: rest.map(|a| a.measured_deg),
         rest_model_deg: rest.map(|a| a.model_deg),
         extra_loop_deg: mean(&gaps),
         load_bias_deg: mean(&res),
         load_trend_deg_per_n: trend,
+        vs_tension: pattern("tension_n", &fs, &rs, floor_deg),
+        vs_angle: pattern("theta_deg", &ths, &rs, floor_deg),
         text: String::new(),
     };
     let mut parts = Vec::new();
@@ -93,6 +186,39 @@ pub fn features(r: &Residuals, floor_deg: f64) -> Features {
         }
         parts.push(s);
     }
+    if let Some(p) = &f.vs_angle
+        && let Some(&at) = p.sign_changes.first()
+    {
+        let (below, above) = around(p, at);
+        let in_tension = f.vs_tension.as_ref().map_or(0, |t| t.sign_changes.len());
+        parts.push(format!(
+            "the Θ residual changes sign with the bend angle near Θ = {at:.0}° ({below:+.1}° below, {above:+.1}° above{}){}",
+            if p.sign_changes.len() > 1 {
+                format!("; {} sign changes in all", p.sign_changes.len())
+            } else {
+                String::new()
+            },
+            if in_tension <= p.sign_changes.len() {
+                ": a load fixed in the base frame turns its effect around as the tip turns past its direction"
+            } else {
+                ""
+            }
+        ));
+    } else if let Some(p) = &f.vs_angle
+        && let Some(sl) = p.slope
+        && p.bins.iter().any(|b| b.significant)
+        && let (Some(lo), Some(hi)) = (p.bins.first(), p.bins.last())
+        && clear(hi.mean_residual_deg - lo.mean_residual_deg)
+    {
+        parts.push(format!(
+            "the Θ residual drifts with the bend angle, {:+.1}° per 10° of bend ({:+.1}° at Θ ≈ {:.0}°, {:+.1}° at Θ ≈ {:.0}°)",
+            10.0 * sl,
+            lo.mean_residual_deg,
+            0.5 * (lo.range[0] + lo.range[1]),
+            hi.mean_residual_deg,
+            0.5 * (hi.range[0] + hi.range[1])
+        ));
+    }
     if let Some(g) = f.extra_loop_deg.filter(|g| clear(*g)) {
         let how = if g > 0.0 { "wider" } else { "narrower" };
         parts.push(format!(
@@ -108,7 +234,53 @@ pub fn features(r: &Residuals, floor_deg: f64) -> Features {
     f
 }
 
+/// Mean residual of the significant bins below and above `at`.
+fn around(p: &Pattern, at: f64) -> (f64, f64) {
+    let side = |below: bool| {
+        let v: Vec<f64> = p
+            .bins
+            .iter()
+            .filter(|b| b.significant && ((b.range[1] < at) == below))
+            .map(|b| b.mean_residual_deg)
+            .collect();
+        mean(&v).unwrap_or(0.0)
+    };
+    (side(true), side(false))
+}
+
 fn short(x: f64) -> String {
     let s = format!("{x:.3}");
     s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sign_changes_are_found_between_significant_bins_only() {
+        // +3° below 60°, −3° above: one change, near 60°.
+        let x: Vec<f64> = (0..24).map(|k| 5.0 * k as f64).collect();
+        let r: Vec<f64> = x
+            .iter()
+            .map(|&t| if t < 60.0 { 3.0 } else { -3.0 })
+            .collect();
+        let p = pattern("theta_deg", &x, &r, 1.0).unwrap();
+        assert_eq!(p.bins.len(), 6);
+        assert_eq!(p.sign_changes.len(), 1);
+        assert!(
+            (p.sign_changes[0] - 57.5).abs() < 1e-9,
+            "{:?}",
+            p.sign_changes
+        );
+        assert!(p.slope.unwrap() < 0.0);
+        // Noise-sized alternation is not a sign change.
+        let wiggle: Vec<f64> = (0..24)
+            .map(|k| if k % 8 < 4 { 0.3 } else { -0.3 })
+            .collect();
+        let q = pattern("theta_deg", &x, &wiggle, 1.0).unwrap();
+        assert!(q.sign_changes.is_empty());
+        assert!(q.bins.iter().all(|b| !b.significant));
+        assert!(pattern("theta_deg", &x[..5], &r[..5], 1.0).is_none());
+    }
 }

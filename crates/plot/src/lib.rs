@@ -247,6 +247,24 @@ pub struct Heatmap {
     pub rows: Vec<String>,
     /// `values[row][column]`; `None` = not measured.
     pub values: Vec<Vec<Option<f64>>>,
+    /// Label of the column axis (e.g. `tension [N]`).
+    pub x_desc: String,
+}
+
+/// A diverging colour, `x ∈ [−1, 1]`: blue below zero, white at zero, red above.
+pub fn diverging(x: f64) -> RGBColor {
+    let x = if x.is_finite() {
+        x.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    let (end, w) = if x < 0.0 {
+        ((33.0, 102.0, 172.0), -x)
+    } else {
+        ((178.0, 24.0, 43.0), x)
+    };
+    let mix = |e: f64| (247.0 + w * (e - 247.0)).round() as u8;
+    RGBColor(mix(end.0), mix(end.1), mix(end.2))
 }
 
 /// Heatmaps side by side on one colour scale, as SVG and PNG. Returns the files written.
@@ -273,13 +291,23 @@ fn draw_heatmaps<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 24))?;
-    let vmax = maps
-        .iter()
-        .flat_map(|m| m.values.iter().flatten().flatten())
-        .copied()
-        .filter(|v| v.is_finite())
-        .fold(0.0f64, f64::max)
-        .max(1e-12);
+    let finite = || {
+        maps.iter()
+            .flat_map(|m| m.values.iter().flatten().flatten())
+            .copied()
+            .filter(|v| v.is_finite())
+    };
+    // Signed values get a diverging scale symmetric about zero.
+    let signed = finite().any(|v| v < 0.0);
+    let vmax = finite().fold(0.0f64, |m, v| m.max(v.abs())).max(1e-12);
+    let vmin = if signed { -vmax } else { 0.0 };
+    let colour = |v: f64| {
+        if signed {
+            diverging(v / vmax)
+        } else {
+            palette(v / vmax)
+        }
+    };
     let (w, _) = root.dim_in_pixel();
     let (panels, bar) = root.split_horizontally(w - 170);
     let areas = panels.split_evenly((1, maps.len().max(1)));
@@ -312,12 +340,12 @@ fn draw_heatmaps<DB: DrawingBackend>(
             .x_label_formatter(&|x| at(*x, &cols))
             .y_label_formatter(&|y| at(*y, &rows))
             .label_style(("sans-serif", 13))
-            .x_desc("tension [N]")
+            .x_desc(m.x_desc.as_str())
             .draw()?;
         for (r, row) in m.values.iter().enumerate() {
             for (c, v) in row.iter().enumerate() {
                 let style = match v {
-                    Some(v) if v.is_finite() => palette(v / vmax).filled(),
+                    Some(v) if v.is_finite() => colour(*v).filled(),
                     _ => RGBColor(235, 235, 235).filled(),
                 };
                 chart.draw_series(std::iter::once(Rectangle::new(
@@ -337,7 +365,7 @@ fn draw_heatmaps<DB: DrawingBackend>(
         .margin_top(40)
         .margin_bottom(60)
         .y_label_area_size(60)
-        .build_cartesian_2d(0.0..1.0, 0.0..vmax)?;
+        .build_cartesian_2d(0.0..1.0, vmin..vmax)?;
     cb.configure_mesh()
         .disable_mesh()
         .disable_x_axis()
@@ -346,14 +374,9 @@ fn draw_heatmaps<DB: DrawingBackend>(
         .draw()?;
     let steps = 60;
     cb.draw_series((0..steps).map(|k| {
-        let (a, b) = (
-            vmax * k as f64 / steps as f64,
-            vmax * (k + 1) as f64 / steps as f64,
-        );
-        Rectangle::new(
-            [(0.0, a), (1.0, b)],
-            palette((k as f64 + 0.5) / steps as f64).filled(),
-        )
+        let at = |k: f64| vmin + (vmax - vmin) * k / steps as f64;
+        let (a, b) = (at(k as f64), at(k as f64 + 1.0));
+        Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b)).filled())
     }))?;
     Ok(())
 }
