@@ -11,6 +11,7 @@ pub mod data;
 pub mod diagnose;
 pub mod error;
 pub mod fit;
+pub mod lsq;
 pub mod metrics;
 pub mod noise;
 pub mod params;
