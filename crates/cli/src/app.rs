@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
-use crate::{compare, diagnose, error, export, fit, import, info, simulate, sweep, synth};
+use crate::{
+    calibrate, compare, diagnose, error, export, fit, import, info, simulate, sweep, synth,
+};
 
 /// Model superelastic (NiTi) side-notched tube instruments: bending under wire tension,
 /// loading and unloading, with friction, contact and hysteresis.
@@ -26,6 +28,8 @@ enum Command {
     Fit(fit::FitArgs),
     /// Find which physical effect is missing: add, fit and rank every library effect.
     Diagnose(diagnose::DiagnoseArgs),
+    /// Calibrate a tube stock once on several instruments (shared and per-instrument parameters) and predict the next.
+    Calibrate(calibrate::CalibrateArgs),
     /// Synthesize measurements from a config, with seeded noise (optionally as a bench writes them).
     Synth(synth::SynthArgs),
     /// Convert a wide bench table (one column per notch angle) to the measurement CSV.
@@ -50,6 +54,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Compare(a) => compare::run(a),
         Command::Fit(a) => fit::run(a),
         Command::Diagnose(a) => diagnose::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Import(a) => import::run(a),
         Command::Info(a) => info::run(a),

@@ -5,6 +5,7 @@
 
 pub mod app;
 pub mod args;
+pub mod calibrate;
 pub mod compare;
 pub mod config_out;
 pub mod design;

@@ -44,6 +44,15 @@ pub struct SynthArgs {
     /// Angles only (Θ, and θ_j with --per-notch): no tooth corners.
     #[arg(long)]
     pub angles_only: bool,
+    /// Round the recorded tensions to this step [N] (e.g. 0.001), as a load cell reads them.
+    #[arg(long, default_value_t = 0.0, value_name = "N")]
+    pub round_n: f64,
+    /// Round the angles to this step [deg] (e.g. 0.1).
+    #[arg(long, default_value_t = 0.0, value_name = "DEG")]
+    pub round_deg: f64,
+    /// Round the coordinates to this step [mm] (e.g. 0.001).
+    #[arg(long, default_value_t = 0.0, value_name = "MM")]
+    pub round_mm: f64,
     /// `long` (the measurement CSV) or `wide` (one row per trial and tension, one column
     /// per notch, as benches write them; read back with `sidenotch import`).
     #[arg(long, default_value = "long", value_name = "LAYOUT")]
@@ -77,6 +86,7 @@ pub fn run(a: SynthArgs) -> Result<()> {
         per_notch: a.per_notch,
         jitter: a.jitter,
         angles_only: a.angles_only,
+        round: [a.round_n, a.round_deg, a.round_mm],
     };
     let data = synth(&inst, &s)?;
     let (text, mapping) = match wide {

@@ -6,6 +6,7 @@
 //! diagnose which library effect is missing by an information criterion, and synthesize
 //! measurements for tutorials and tests.
 
+pub mod calibrate;
 pub mod compare;
 pub mod data;
 pub mod diagnose;

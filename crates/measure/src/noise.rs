@@ -55,8 +55,9 @@ pub const ASSUMED_POSITION_MM: f64 = 0.05;
 pub const MIN_DOF: usize = 10;
 
 /// Pseudo-residuals beyond this many robust standard deviations are taken for kinks of
-/// the curve (tooth closure), not noise, and left out.
-const REJECT_SIGMAS: f64 = 3.5;
+/// the curve (tooth closure, snap-through), not noise, and left out (a normal sample
+/// keeps 98.8 % of its values; the truncation is corrected for).
+const REJECT_SIGMAS: f64 = 2.5;
 
 fn kind(q: &Quantity) -> usize {
     match q {
@@ -71,9 +72,12 @@ fn kind(q: &Quantity) -> usize {
 /// the two estimators has more (the smooth-curve one on bench data whose tensions never
 /// repeat, where only the zero-tension readings are shared), else the assumed value.
 pub fn estimate(data: &Measurements) -> Noise {
+    choose(data, smooth_curve(data))
+}
+
+fn choose(data: &Measurements, smooth: [(f64, usize); 3]) -> Noise {
     let trials = trial_spread(data);
     let loaded = trial_spread_loaded(data);
-    let smooth = smooth_curve(data);
     let mut out = Noise {
         angle_deg: ASSUMED_ANGLE_DEG,
         notch_angle_deg: ASSUMED_ANGLE_DEG,
@@ -150,7 +154,7 @@ fn spread_of(data: &Measurements, keep: impl Fn(f64) -> bool) -> [(f64, usize); 
 /// interior reading gives the pseudo-residual `ẽ_i = (a y_{i−1} + b y_{i+1} − y_i) /
 /// √(a² + b² + 1)`, `a = (x_{i+1} − x_i)/(x_{i+1} − x_{i−1})`, `b = 1 − a` (Gasser et
 /// al. 1986), of variance σ² where the curve is locally straight. The robust scale
-/// `s₀ = 1.4826 · median |ẽ|` sets a cut at 3.5 s₀; σ² is the mean of ẽ² inside it,
+/// `s₀ = 1.4826 · median |ẽ|` sets a cut at 2.5 s₀; σ² is the mean of ẽ² inside it,
 /// divided by the variance of a unit normal truncated there. Neighbouring
 /// pseudo-residuals share readings, so n of them carry about `n · 18/35` degrees of
 /// freedom (the variance of their mean square is 35/18 times that of n independent
@@ -340,30 +344,40 @@ load,1,1.0,x_O2_mm,1,1
         assert_eq!(s[0].1, 5 * 18 / 35);
     }
 
-    /// Non-repeating tensions on a curved, kinked Θ(F): the estimate is the per-reading
-    /// noise, and the kinks do not inflate it.
+    /// Non-repeating tensions on a curved, kinked Θ(F): over 20 seeds the estimate is
+    /// the per-reading noise (mean within 5 %), and no seed is off by a quarter.
     #[test]
     fn smooth_curve_recovers_the_noise_of_a_kinked_curve() {
         let truth = |f: f64| {
             // Curvature, and a slope change of 60°/N at 0.8 N (a tooth closing).
             80.0 * f - 12.0 * f * f - 60.0 * (f - 0.8).max(0.0)
         };
-        let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(3);
         let noise = Normal::new(0.0, 0.8).unwrap();
-        let mut text = String::from("phase,trial,force_N,quantity,notch,value\n");
-        for trial in 1..=4 {
-            for k in 0..30 {
-                let f = 0.05 * k as f64 + 0.011 * trial as f64;
-                let v = truth(f) + noise.sample(&mut rng);
-                text.push_str(&format!("load,{trial},{f:.4},theta_deg,,{v:.4}\n"));
+        let mut all = Vec::new();
+        for seed in 1..=20 {
+            let mut rng = rand_xoshiro::Xoshiro256PlusPlus::seed_from_u64(seed);
+            let mut text = String::from("phase,trial,force_N,quantity,notch,value\n");
+            for trial in 1..=4 {
+                for k in 0..30 {
+                    let f = 0.05 * k as f64 + 0.011 * trial as f64;
+                    let v = truth(f) + noise.sample(&mut rng);
+                    text.push_str(&format!("load,{trial},{f:.4},theta_deg,,{v:.4}\n"));
+                }
             }
+            let m = Measurements::parse("d.csv", &text).unwrap();
+            let n = estimate(&m);
+            assert_eq!(n.method[0], NoiseMethod::Smooth);
+            assert!(n.dof[0] >= MIN_DOF);
+            assert!(n.describe().contains("smooth curve"), "{}", n.describe());
+            assert!(
+                (n.angle_deg - 0.8).abs() < 0.25 * 0.8,
+                "seed {seed}: {}",
+                n.angle_deg
+            );
+            all.push(n.angle_deg);
         }
-        let m = Measurements::parse("d.csv", &text).unwrap();
-        let n = estimate(&m);
-        assert_eq!(n.method[0], NoiseMethod::Smooth);
-        assert!((n.angle_deg - 0.8).abs() < 0.12, "{}", n.angle_deg);
-        assert!(n.dof[0] >= MIN_DOF);
-        assert!(n.describe().contains("smooth curve"), "{}", n.describe());
+        let mean = all.iter().sum::<f64>() / all.len() as f64;
+        assert!((mean - 0.8).abs() < 0.05 * 0.8, "{mean}: {all:?}");
     }
 
     #[test]

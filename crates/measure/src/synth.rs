@@ -36,6 +36,10 @@ pub struct SynthSettings {
     pub jitter: f64,
     /// Write angles only (Θ, and θ_j with `per_notch`), no tooth corners.
     pub angles_only: bool,
+    /// Round the recorded tensions \[N\], angles \[deg\] and coordinates \[mm\] to
+    /// these steps, as a bench's instruments read them (0: not rounded). The model is
+    /// solved at the tension applied, not at the rounded reading.
+    pub round: [f64; 3],
 }
 
 impl Default for SynthSettings {
@@ -50,6 +54,7 @@ impl Default for SynthSettings {
             per_notch: false,
             jitter: 0.0,
             angles_only: false,
+            round: [0.0; 3],
         }
     }
 }
@@ -86,6 +91,24 @@ pub fn synth(inst: &Instrument, s: &SynthSettings) -> Result<Measurements> {
             "tensions must increase (the unloading series is appended with --unload)",
         ));
     }
+    for (what, v) in ["--round-n", "--round-deg", "--round-mm"]
+        .iter()
+        .zip(s.round)
+    {
+        if !v.is_finite() || v < 0.0 {
+            return Err(MeasureError::request(
+                *what,
+                format!("{v}: a rounding step must be finite and ≥ 0"),
+            ));
+        }
+    }
+    let round = |x: f64, step: f64| {
+        if step > 0.0 {
+            ((x / step).round() * step * 1e9).round() / 1e9
+        } else {
+            x
+        }
+    };
     if !s.jitter.is_finite() || !(0.0..=0.5).contains(&s.jitter) {
         return Err(MeasureError::request(
             "--jitter",
@@ -147,16 +170,24 @@ pub fn synth(inst: &Instrument, s: &SynthSettings) -> Result<Measurements> {
         }];
         for p in path {
             let Some(st) = &p.state else { continue };
-            let g = *index.entry(key(p.phase, p.force_n)).or_insert_with(|| {
+            let reading = round(p.force_n, s.round[0]);
+            let g = *index.entry(key(p.phase, reading)).or_insert_with(|| {
                 groups.push(Group {
                     phase: p.phase,
-                    force_n: p.force_n,
+                    force_n: reading,
                     values: BTreeMap::new(),
                 });
                 groups.len() - 1
             });
             let g = &mut groups[g];
-            let mut put = |q: Quantity, v: f64| g.values.entry(q).or_default().push((trial, v));
+            let mut put = |q: Quantity, v: f64| {
+                let step = if matches!(q, Quantity::Theta | Quantity::ThetaJ(_)) {
+                    s.round[1]
+                } else {
+                    s.round[2]
+                };
+                g.values.entry(q).or_default().push((trial, round(v, step)))
+            };
             put(Quantity::Theta, st.theta_deg() + ang.sample(&mut rng));
             for (j, n) in st.notches.iter().enumerate() {
                 let j = j + 1;

@@ -88,9 +88,12 @@ pub struct ImportReport {
     pub trials: usize,
     /// Distinct (phase, tension) pairs.
     pub tensions: usize,
-    /// Whether any nonzero tension is shared by two trials (the trial spread then
-    /// estimates the noise; otherwise the smooth-curve estimate does).
+    /// Whether any nonzero tension is shared by two trials.
     pub tensions_repeat: bool,
+    /// Nonzero tensions shared by two trials or more (the trial spread estimates the
+    /// noise only when they give enough degrees of freedom; otherwise the smooth-curve
+    /// estimate does).
+    pub repeated_tensions: usize,
     /// Rows of each phase: `[load, unload]`.
     pub phase_rows: [usize; 2],
     /// Notch columns.
@@ -122,10 +125,9 @@ impl ImportReport {
                 self.rows,
                 self.trials,
                 self.tensions,
-                if self.tensions_repeat {
-                    "some repeat between trials"
-                } else {
-                    "no nonzero one repeats between trials: the noise will come from a smooth curve over tension"
+                match self.repeated_tensions {
+                    0 => "no nonzero one repeats between trials: the noise will come from a smooth curve over tension".to_string(),
+                    k => format!("{k} nonzero one(s) shared by several trials"),
                 },
                 self.phase_rows[0],
                 self.phase_rows[1],
@@ -159,13 +161,22 @@ impl ImportReport {
                     "{} rounded to {}{sp}{unit} (adds {}{sp}{unit} of noise, step/√12)",
                     r.kind,
                     num(s),
-                    num(sd)
+                    sig2(sd)
                 ),
                 _ => format!("{} in exponent notation (no fixed rounding)", r.kind),
             });
         }
         out
     }
+}
+
+/// Two significant digits.
+fn sig2(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return "0".into();
+    }
+    let d = (1 - x.abs().log10().floor() as i32).max(0) as usize;
+    format!("{x:.d$}")
 }
 
 /// The result of an import.
@@ -534,10 +545,12 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
     let mut trials: Vec<u32> = rows.iter().map(|r| r.trial).collect();
     trials.sort_unstable();
     trials.dedup();
-    let tensions_repeat = data
+    let repeated_tensions = data
         .groups
         .iter()
-        .any(|g| g.force_n > 0.0 && g.trials() > 1);
+        .filter(|g| g.force_n > 0.0 && g.trials() > 1)
+        .count();
+    let tensions_repeat = repeated_tensions > 0;
     let units = BTreeMap::from([
         (
             "force",
@@ -576,6 +589,7 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
         trials: trials.len(),
         tensions: data.groups.len(),
         tensions_repeat,
+        repeated_tensions,
         phase_rows: [
             rows.iter().filter(|r| !r.unload).count(),
             rows.iter().filter(|r| r.unload).count(),
