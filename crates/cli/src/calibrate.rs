@@ -26,8 +26,8 @@ pub struct CalibrateArgs {
     #[arg(long, value_name = "NAMES", value_delimiter = ',', required = true)]
     pub shared: Vec<String>,
     /// Parameters of each instrument's own, comma-separated: dotted names or an effect's
-    /// name for all its parameters (e.g. notch_set). Rest angles the data read at zero
-    /// tension are set from the readings.
+    /// name for all its parameters (e.g. notch_set). Fitted per instrument, rest angles
+    /// starting from the zero-tension readings.
     #[arg(long, value_name = "NAMES", value_delimiter = ',')]
     pub each: Vec<String>,
     /// An instrument to predict with the shared values, CONFIG=DATA (its --each
@@ -37,9 +37,10 @@ pub struct CalibrateArgs {
     /// Predict every --set from a calibration on the others.
     #[arg(long)]
     pub leave_one_out: bool,
-    /// Fit rest angles even where the data read them at zero tension.
+    /// Set the --each rest angles of the calibration sets from their zero-tension
+    /// readings instead of fitting them (starting from those readings).
     #[arg(long)]
-    pub fit_rest_angles: bool,
+    pub pin_each: bool,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -70,8 +71,10 @@ fn opt(x: Option<f64>, digits: usize, unit: &str) -> String {
 }
 
 fn rows(title: &str, list: &[InstrumentResult]) -> String {
+    let predicted = list.iter().any(|r| r.prediction_floor_deg.is_some());
     let mut s = format!(
-        "{title}\n  instrument        angle RMSE            × floor   position   θ_j RMSE   own parameters\n"
+        "{title}\n  instrument        angle RMSE            × floor{}   position   θ_j RMSE   own parameters\n",
+        if predicted { "  × pred. floor" } else { "" }
     );
     for r in list {
         let each: Vec<String> = r
@@ -86,8 +89,17 @@ fn rows(title: &str, list: &[InstrumentResult]) -> String {
                 format!("{} = {v:.3}{src}", k.rsplit('.').next().unwrap_or(k))
             })
             .collect();
+        let pred = if predicted {
+            let ratio = r
+                .angle_rmse_deg
+                .zip(r.prediction_floor_deg)
+                .map(|(a, f)| a / f);
+            format!(" {:>14}", opt(ratio, 2, "×"))
+        } else {
+            String::new()
+        };
         s += &format!(
-            "  {:<17} {:>8} ({:>6}) {:>7}  {:>9}  {:>9}   {}\n",
+            "  {:<17} {:>8} ({:>6}) {:>7}{pred}  {:>9}  {:>9}   {}\n",
             r.name,
             opt(r.angle_rmse_deg, 2, "°"),
             opt(r.angle_rmse_pct, 1, " %"),
@@ -182,7 +194,7 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
         shared: a.shared.iter().map(|s| s.trim().to_string()).collect(),
         each: a.each.iter().map(|s| s.trim().to_string()).collect(),
         fit: sidenotch_measure::FitSettings {
-            pin_rest_angles: !a.fit_rest_angles,
+            pin_rest_angles: a.pin_each,
             ..Default::default()
         },
     };

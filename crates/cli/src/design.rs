@@ -329,7 +329,30 @@ impl DesignArgs {
         let target = parse_angle(&self.target, "--target")?;
         let lumen = parse_length(&self.lumen, "--lumen")?;
         let base = match &self.like {
-            Some(path) => Instrument::load(path)?,
+            Some(path) => {
+                let mut inst = Instrument::load(path)?;
+                // An effect with one value per notch (rest angles) belongs to that
+                // instrument's notches, not to the stock: a new design starts without it.
+                let per_notch = |name: &str| {
+                    sidenotch_model::effects::lookup(name)
+                        .is_some_and(|e| (e.make)(1).params().len() != (e.make)(2).params().len())
+                };
+                let dropped: Vec<&'static str> = inst
+                    .effects
+                    .iter()
+                    .map(|e| e.name())
+                    .filter(|n| per_notch(n))
+                    .collect();
+                inst.effects.retain(|e| !per_notch(e.name()));
+                if !dropped.is_empty() {
+                    eprintln!(
+                        "--like {}: {} left out (one value per notch of that instrument, not a property of the stock)",
+                        path.display(),
+                        dropped.join(", ")
+                    );
+                }
+                inst
+            }
             None => {
                 let (od, id) = parse_tube(&self.tube)?;
                 base_instrument(od, id, &parse_material(&self.material)?, self.mu)?

@@ -20,7 +20,7 @@ use crate::compare::compare_model;
 use crate::data::Measurements;
 use crate::error::{MeasureError, Result};
 use crate::fit::FitSettings;
-use crate::lsq::{LeastSquares, minimize};
+use crate::lsq::{LeastSquares, Subset, minimize};
 use crate::metrics::{noise_floor, weighted};
 use crate::noise::{Noise, estimate};
 use crate::params::ParamRef;
@@ -51,7 +51,9 @@ pub struct CalibrateSettings {
     pub shared: Vec<String>,
     /// Parameters of each instrument's own.
     pub each: Vec<String>,
-    /// Fit settings (scan points, iterations, rest-angle pinning).
+    /// Fit settings (scan points, iterations). With `pin_rest_angles` the calibration
+    /// sets' `each` rest angles are set from their zero-tension readings instead of
+    /// fitted (from those readings); predictions always take them from the readings.
     pub fit: FitSettings,
 }
 
@@ -85,6 +87,10 @@ pub struct InstrumentResult {
     pub notch_angle_rmse_deg: Option<f64>,
     /// The Θ RMSE a perfect model would show on these data \[deg\].
     pub noise_floor_deg: f64,
+    /// Of a prediction: the Θ RMSE a perfect model would show when its own parameters
+    /// come from readings — the noise floor with the readings' uncertainty propagated
+    /// through the model \[deg\] (None for the calibrated instruments).
+    pub prediction_floor_deg: Option<f64>,
     /// The instrument's own parameters.
     pub each: BTreeMap<String, f64>,
     /// Where they come from: `fitted`, `zero-tension readings`, `config` (per name).
@@ -183,7 +189,18 @@ struct Prepared {
     n_residuals: usize,
 }
 
-fn prepare(set: &Set, shared: &[String], each: &[String], pin: bool) -> Result<Prepared> {
+/// How the `each` parameters of a set are treated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Each {
+    /// Fitted, starting from the zero-tension readings where the data have them.
+    Fit,
+    /// Set from the zero-tension readings where the data have them (the rest fitted).
+    Pin,
+    /// Set from the zero-tension readings; nothing fitted (a prediction).
+    Read,
+}
+
+fn prepare(set: &Set, shared: &[String], each: &[String], mode: Each) -> Result<Prepared> {
     set.data.check_notches(set.instrument.notches.len())?;
     let mut sh = Vec::new();
     for name in shared {
@@ -201,10 +218,13 @@ fn prepare(set: &Set, shared: &[String], each: &[String], pin: bool) -> Result<P
         ));
     }
     let mut base = set.instrument.clone();
-    let (free, pinned) = if pin {
-        crate::rest::pin(&mut base, &set.data, &all_each)
-    } else {
-        (all_each, Vec::new())
+    let (free, pinned) = match mode {
+        Each::Pin | Each::Read => crate::rest::pin(&mut base, &set.data, &all_each),
+        Each::Fit => {
+            // The readings start the fit.
+            let _ = crate::rest::pin(&mut base, &set.data, &all_each);
+            (all_each, Vec::new())
+        }
     };
     let n_residuals = set.data.groups.iter().map(|g| g.values.len()).sum();
     Ok(Prepared {
@@ -291,9 +311,87 @@ fn describe(
         position_rmse_mm: c.metrics.all.position_rmse_mm,
         notch_angle_rmse_deg: c.metrics.all.notch_angle_rmse_deg,
         noise_floor_deg: noise_floor(data, &noise).0,
+        prediction_floor_deg: None,
         each,
         each_source,
     })
+}
+
+/// The prediction floor of `inst` on `data` whose parameters `read` were set from
+/// readings with standard errors: `√(mean over the Θ tensions of σ²/T + Σ_j δΘ_j²)`,
+/// δΘ_j half the change of Θ between the reading ∓ its standard error (central
+/// differences, so that a closure or a snap-through the uncertainty moves across
+/// counts with the size it has).
+fn prediction_floor(
+    inst: &Instrument,
+    data: &Measurements,
+    read: &[crate::rest::Pinned],
+) -> Result<Option<f64>> {
+    let noise = estimate(data);
+    let theta = |i: &Instrument| -> Result<Vec<Option<f64>>> {
+        let states = predict(&i.model()?, data)?;
+        Ok(states
+            .iter()
+            .zip(&data.groups)
+            .map(|(s, g)| {
+                g.values
+                    .contains_key(&crate::data::Quantity::Theta)
+                    .then(|| s.as_ref().map(|s| s.theta_deg()))
+                    .flatten()
+            })
+            .collect())
+    };
+    let mut var: Vec<f64> = data
+        .groups
+        .iter()
+        .map(|g| {
+            let t = g.count(crate::data::Quantity::Theta).max(1) as f64;
+            noise.angle_deg.powi(2) / t
+        })
+        .collect();
+    // The standard error of a reading of θ_j at rest: the noise of one reading over
+    // √(trials read), steadier than the spread of those few readings.
+    let rest = data
+        .groups
+        .iter()
+        .find(|g| g.phase == sidenotch_model::Phase::Load && g.force_n == 0.0);
+    for p in read {
+        let j = p
+            .name
+            .strip_prefix("notch_set.theta0_deg[")
+            .and_then(|r| r.strip_suffix(']'))
+            .and_then(|j| j.parse::<usize>().ok());
+        let count = match (rest, j) {
+            (Some(g), Some(j)) => g.count(crate::data::Quantity::ThetaJ(j)),
+            _ => 0,
+        };
+        let se = if count > 0 {
+            noise.notch_angle_deg / (count as f64).sqrt()
+        } else {
+            match p.std_error.filter(|s| *s > 0.0) {
+                Some(se) => se,
+                None => continue,
+            }
+        };
+        let r = ParamRef::parse(inst, &p.name)?;
+        let (mut lo, mut hi) = (inst.clone(), inst.clone());
+        r.set(&mut lo, p.value - se);
+        r.set(&mut hi, p.value + se);
+        let (a, b) = (theta(&lo)?, theta(&hi)?);
+        for (k, v) in var.iter_mut().enumerate() {
+            if let (Some(x), Some(y)) = (a[k], b[k]) {
+                *v += (0.5 * (y - x)).powi(2);
+            }
+        }
+    }
+    let used: Vec<f64> = data
+        .groups
+        .iter()
+        .zip(&var)
+        .filter(|(g, _)| g.values.contains_key(&crate::data::Quantity::Theta))
+        .map(|(_, v)| *v)
+        .collect();
+    Ok((!used.is_empty()).then(|| (used.iter().sum::<f64>() / used.len() as f64).sqrt()))
 }
 
 /// The shared values of a calibration applied to `set`, its `each` parameters from its
@@ -303,7 +401,7 @@ fn predict_set(
     shared: &BTreeMap<String, SharedValue>,
     settings: &CalibrateSettings,
 ) -> Result<(Instrument, InstrumentResult)> {
-    let pr = prepare(set, &settings.shared, &settings.each, true)?;
+    let pr = prepare(set, &settings.shared, &settings.each, Each::Read)?;
     let mut inst = pr.base.clone();
     for r in &pr.shared {
         if let Some(v) = shared.get(&r.name()) {
@@ -320,7 +418,8 @@ fn predict_set(
         each.insert(r.name(), r.get(&inst));
         source.insert(r.name(), "config");
     }
-    let result = describe(&inst, &set.data, each, source)?;
+    let mut result = describe(&inst, &set.data, each, source)?;
+    result.prediction_floor_deg = prediction_floor(&inst, &set.data, &pr.pinned)?;
     Ok((inst, result))
 }
 
@@ -340,12 +439,12 @@ fn calibrate_only(sets: &[Set], settings: &CalibrateSettings) -> Result<Stock> {
     let prepared = sets
         .iter()
         .map(|s| {
-            prepare(
-                s,
-                &settings.shared,
-                &settings.each,
-                settings.fit.pin_rest_angles,
-            )
+            let mode = if settings.fit.pin_rest_angles {
+                Each::Pin
+            } else {
+                Each::Fit
+            };
+            prepare(s, &settings.shared, &settings.each, mode)
         })
         .collect::<Result<Vec<_>>>()?;
     let n_shared = prepared[0].shared.len();
@@ -404,13 +503,30 @@ fn calibrate_only(sets: &[Set], settings: &CalibrateSettings) -> Result<Stock> {
             at_bound: Vec::new(),
         }
     } else {
-        minimize(
-            &joint,
-            &start,
-            &ranges,
+        // First the shared parameters with every instrument's own held at its start
+        // (the readings), scanning their ranges; then everything together from there,
+        // without scans, which would send one instrument's rest angle across its whole
+        // range while the others are still wrong.
+        let stage = Subset {
+            inner: &joint,
+            full: start.clone(),
+            free: (0..n_shared).collect(),
+        };
+        let first = minimize(
+            &stage,
+            &start[..n_shared],
+            &ranges[..n_shared],
             settings.fit.scan_points,
             settings.fit.max_iter,
-        )?
+        )?;
+        let from = stage.expand(&first.p);
+        if at == n_shared {
+            first
+        } else {
+            let mut m = minimize(&joint, &from, &ranges, 0, settings.fit.max_iter)?;
+            m.chi2_start = joint.chi2(&start);
+            m
+        }
     };
     let mut shared = BTreeMap::new();
     for (k, r) in prepared[0].shared.iter().enumerate() {

@@ -56,7 +56,8 @@ pub trait LeastSquares: Sync {
 }
 
 /// Minimise `problem` from `start` with every parameter inside `ranges`: coordinate scans
-/// (one pass for one parameter, two for several), then the dogleg trust region on the
+/// (one pass for one parameter, two for several; none with `scan_points` = 0, to refine
+/// a start already near the optimum), then the dogleg trust region on the
 /// logistic-transformed variables; standard errors from the Jacobian at the optimum.
 pub fn minimize<P: LeastSquares + ?Sized>(
     obj: &P,
@@ -73,7 +74,11 @@ pub fn minimize<P: LeastSquares + ?Sized>(
         .collect();
     let mut chi2 = obj.chi2(&p);
     let k = p.len();
-    let passes = if k == 1 { 1 } else { 2 };
+    let passes = match (scan_points, k) {
+        (0, _) => 0,
+        (_, 1) => 1,
+        _ => 2,
+    };
     for _ in 0..passes {
         for i in 0..k {
             let (v, c) = line_search(obj, &p, i, ranges[i].0, ranges[i].1, scan_points)?;
@@ -337,5 +342,38 @@ fn std_errors<P: LeastSquares + ?Sized>(
             })
             .collect(),
         None => vec![None; k],
+    }
+}
+
+/// `inner` with only the parameters `free` varied, the others held at `full`'s values.
+pub struct Subset<'a, P: LeastSquares + ?Sized> {
+    /// The whole problem.
+    pub inner: &'a P,
+    /// Every parameter's value; those in `free` are replaced.
+    pub full: Vec<f64>,
+    /// Indices of the varied parameters.
+    pub free: Vec<usize>,
+}
+
+impl<P: LeastSquares + ?Sized> Subset<'_, P> {
+    /// The whole parameter vector for values `p` of the free ones.
+    pub fn expand(&self, p: &[f64]) -> Vec<f64> {
+        let mut q = self.full.clone();
+        for (&i, &v) in self.free.iter().zip(p) {
+            q[i] = v;
+        }
+        q
+    }
+}
+
+impl<P: LeastSquares + ?Sized> LeastSquares for Subset<'_, P> {
+    fn residuals(&self, p: &[f64]) -> Vec<f64> {
+        self.inner.residuals(&self.expand(p))
+    }
+    fn param_name(&self, i: usize) -> String {
+        self.inner.param_name(self.free[i])
+    }
+    fn n_residuals(&self) -> usize {
+        self.inner.n_residuals()
     }
 }

@@ -133,12 +133,32 @@ pub fn synth(inst: &Instrument, s: &SynthSettings) -> Result<Measurements> {
         if s.jitter == 0.0 && trial > 1 {
             break;
         }
-        let mut loads: Vec<f64> = s
-            .forces
-            .iter()
-            .map(|&f| jittered(f, s.jitter, &unit, &mut rng))
-            .collect();
-        loads.sort_by(f64::total_cmp);
+        // Redraw a trial whose jittered readings would round to one tension twice.
+        let mut tries = 0;
+        let loads = loop {
+            let mut loads: Vec<f64> = s
+                .forces
+                .iter()
+                .map(|&f| jittered(f, s.jitter, &unit, &mut rng))
+                .collect();
+            loads.sort_by(f64::total_cmp);
+            let distinct = loads
+                .windows(2)
+                .all(|w| round(w[1], s.round[0]) > round(w[0], s.round[0]));
+            if distinct || s.jitter == 0.0 {
+                break loads;
+            }
+            tries += 1;
+            if tries >= MAX_REDRAWS {
+                return Err(MeasureError::request(
+                    "--jitter",
+                    format!(
+                        "{}: the jittered tensions of a trial keep coinciding (at --round-n {}); use a smaller jitter or wider tension steps",
+                        s.jitter, s.round[0]
+                    ),
+                ));
+            }
+        };
         let mut series: Vec<(Phase, f64)> = loads.iter().map(|&f| (Phase::Load, f)).collect();
         if s.unload {
             let peak = loads.last().copied().unwrap_or(0.0);
@@ -212,12 +232,23 @@ pub fn synth(inst: &Instrument, s: &SynthSettings) -> Result<Measurements> {
         (Phase::Load, Phase::Load) => a.force_n.total_cmp(&b.force_n),
         (Phase::Unload, Phase::Unload) => b.force_n.total_cmp(&a.force_n),
     });
-    Ok(Measurements {
+    let out = Measurements {
         file: format!("synthetic data of {}", inst.name),
         groups,
         ignored: Vec::new(),
         ignored_columns: Vec::new(),
-    })
+    };
+    // Whatever is written must read back (a trial reading one rounded tension twice
+    // would not).
+    Measurements::parse(&out.file, &out.to_csv()).map_err(|e| {
+        MeasureError::request(
+            "synth",
+            format!(
+                "the synthesized data do not read back ({e}): use a smaller --jitter or --round-n"
+            ),
+        )
+    })?;
+    Ok(out)
 }
 
 #[cfg(test)]
