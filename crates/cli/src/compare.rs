@@ -156,7 +156,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         written.extend(figs.iter().cloned());
     }
     if let Some(path) = &a.report {
-        let d = diagnose::run_diagnosis(&inst, &data, &[], diagnose::Mode::default())?;
+        let d = diagnose::run_diagnosis(&inst, &data, &[], &[], diagnose::Mode::default())?;
         report::write(path, &inst, &data, &c, &d.first, &figs)?;
         written.push(path.clone());
     }

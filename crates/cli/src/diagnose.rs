@@ -46,6 +46,10 @@ pub struct DiagnoseArgs {
     /// Skip the predictive checks (leave one trial out, top-quarter extrapolation).
     #[arg(long)]
     pub no_predictive: bool,
+    /// Parameters of the config to refit with every candidate and for the baseline,
+    /// comma-separated: values the config only guesses (e.g. friction.mu).
+    #[arg(long, value_name = "NAMES", value_delimiter = ',')]
+    pub refit: Vec<String>,
 }
 
 /// Apply `--bench` items to the instrument's `[bench]`.
@@ -80,6 +84,7 @@ pub fn run_diagnosis(
     inst: &Instrument,
     data: &Measurements,
     exclude: &[String],
+    refit: &[String],
     mode: Mode,
 ) -> Result<Greedy> {
     let pb = bar(0, "fitting candidates");
@@ -96,6 +101,7 @@ pub fn run_diagnosis(
             ..Default::default()
         },
         no_predictive: mode.no_predictive,
+        refit: refit.to_vec(),
     };
     let g = if mode.greedy {
         greedy(inst, data, &settings)?
@@ -103,7 +109,10 @@ pub fn run_diagnosis(
         let first = diagnose(inst, data, &settings)?;
         let best = first.candidates.iter().find(|c| c.eligible);
         Greedy {
-            instrument: best.map_or_else(|| inst.clone(), |c| c.instrument.clone()),
+            instrument: best.map_or_else(
+                || first.baseline_instrument.clone(),
+                |c| c.instrument.clone(),
+            ),
             final_metrics: best.map_or(first.baseline.metrics, |c| c.metrics),
             final_chi2: best.map_or(first.baseline.chi2, |c| c.chi2),
             stopped: String::new(),
@@ -178,15 +187,33 @@ fn params(c: &Candidate) -> String {
 
 /// The diagnosis as text.
 pub fn text(inst: &Instrument, data: &Measurements, d: &Diagnosis) -> String {
+    let kinds = sidenotch_measure::noise::measured_kinds(data);
+    let mut floor = Vec::new();
+    if kinds[2] {
+        floor.push(format!("{:.3} mm", d.noise_floor[1]));
+    }
+    if kinds[0] {
+        floor.push(format!("{:.2}°", d.noise_floor[0]));
+    }
     let mut s = format!(
-        "{} against {}: {} (noise floor {:.3} mm, {:.2}°; {})\n",
+        "{} against {}: {} (noise floor {}; {})\n",
         inst.name,
         data.file,
         rmse(&d.baseline.metrics).trim(),
-        d.noise_floor[1],
-        d.noise_floor[0],
+        floor.join(", "),
         d.noise.describe()
     );
+    if !d.refitted.is_empty() {
+        let v: Vec<String> = d
+            .refitted
+            .iter()
+            .map(|(k, v)| format!("{k} = {v:.4}"))
+            .collect();
+        s += &format!(
+            "baseline refitted: {} (refitted with every candidate)\n",
+            v.join(", ")
+        );
+    }
     s += &format!("residual: {}\n{}\n", d.features.text, d.baseline.summary);
     s += " rank candidate             ΔBIC   position    angle   parameters\n";
     for (k, c) in d.candidates.iter().enumerate() {
@@ -279,7 +306,7 @@ pub fn run(a: DiagnoseArgs) -> Result<()> {
         fit_rest_angles: a.fit_rest_angles,
         no_predictive: a.no_predictive,
     };
-    let g = run_diagnosis(&inst, &data, &a.exclude, mode)?;
+    let g = run_diagnosis(&inst, &data, &a.exclude, &a.refit, mode)?;
     let seconds = t.elapsed().as_secs_f64();
     let mut written = Vec::new();
     if a.greedy && !g.ladder.is_empty() {

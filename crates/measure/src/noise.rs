@@ -67,17 +67,16 @@ fn kind(q: &Quantity) -> usize {
     }
 }
 
-/// The noise of `data`: per kind, the trial spread when the trials repeat nonzero
-/// tensions with at least [`MIN_DOF`] degrees of freedom between them, else whichever of
-/// the two estimators has more (the smooth-curve one on bench data whose tensions never
-/// repeat, where only the zero-tension readings are shared), else the assumed value.
+/// The noise of `data`: per kind, whichever of the two estimators has more degrees of
+/// freedom (the trial spread on a tie: with trials repeating their tensions it wins; on
+/// bench data whose tensions never repeat, where only the zero-tension readings are
+/// shared, the smooth curve does), else the assumed value.
 pub fn estimate(data: &Measurements) -> Noise {
     choose(data, smooth_curve(data))
 }
 
 fn choose(data: &Measurements, smooth: [(f64, usize); 3]) -> Noise {
     let trials = trial_spread(data);
-    let loaded = trial_spread_loaded(data);
     let mut out = Noise {
         angle_deg: ASSUMED_ANGLE_DEG,
         notch_angle_deg: ASSUMED_ANGLE_DEG,
@@ -87,7 +86,7 @@ fn choose(data: &Measurements, smooth: [(f64, usize); 3]) -> Noise {
     };
     for k in 0..3 {
         let (t, s) = (trials[k], smooth[k]);
-        let pick = if loaded[k].1 >= MIN_DOF || (t.1 > 0 && t.1 >= s.1) {
+        let pick = if t.1 > 0 && t.1 >= s.1 {
             Some((t, NoiseMethod::Trials))
         } else if s.1 > 0 {
             Some((s, NoiseMethod::Smooth))
@@ -117,18 +116,9 @@ fn choose(data: &Measurements, smooth: [(f64, usize); 3]) -> Noise {
 /// Pooled standard deviation over trials of every group and quantity of each kind:
 /// `σ² = Σ_groups Σ_trials (v − v̄)² / Σ_groups (T − 1)`, with its degrees of freedom.
 pub fn trial_spread(data: &Measurements) -> [(f64, usize); 3] {
-    spread_of(data, |_| true)
-}
-
-/// [`trial_spread`] over the groups at a nonzero tension only.
-fn trial_spread_loaded(data: &Measurements) -> [(f64, usize); 3] {
-    spread_of(data, |f| f > 0.0)
-}
-
-fn spread_of(data: &Measurements, keep: impl Fn(f64) -> bool) -> [(f64, usize); 3] {
     let mut ss = [0.0f64; 3];
     let mut dof = [0usize; 3];
-    for g in data.groups.iter().filter(|g| keep(g.force_n)) {
+    for g in &data.groups {
         for (q, v) in &g.values {
             if v.len() < 2 {
                 continue;

@@ -23,9 +23,9 @@ pub struct Features {
     pub load_bias_deg: Option<f64>,
     /// Slope of the loading Θ residual against tension \[deg/N\].
     pub load_trend_deg_per_n: Option<f64>,
-    /// The loading Θ residual along tension.
+    /// The Θ residual along tension (both phases).
     pub vs_tension: Option<Pattern>,
-    /// The loading Θ residual along the measured bend angle Θ.
+    /// The Θ residual along the measured bend angle Θ (both phases).
     pub vs_angle: Option<Pattern>,
     /// The features in words.
     pub text: String,
@@ -147,11 +147,13 @@ pub fn features(r: &Residuals, floor_deg: f64) -> Features {
     } else {
         None
     };
-    // Along tension and along Θ: the loading branch, else the unloading one.
-    let branch = if load.len() >= 6 { &load } else { &unload };
-    let rs: Vec<f64> = branch.iter().map(|a| a.residual_deg).collect();
-    let fs: Vec<f64> = branch.iter().map(|a| a.force_n).collect();
-    let ths: Vec<f64> = branch.iter().map(|a| a.measured_deg).collect();
+    // Along tension and along Θ, both phases pooled: at one tension loading and
+    // unloading stand at different bend angles, so a residual that follows the pose
+    // (a load fixed in the base frame) stays sharp along Θ and blurs along tension.
+    let both = !load.is_empty() && !unload.is_empty();
+    let rs: Vec<f64> = r.angles.iter().map(|a| a.residual_deg).collect();
+    let fs: Vec<f64> = r.angles.iter().map(|a| a.force_n).collect();
+    let ths: Vec<f64> = r.angles.iter().map(|a| a.measured_deg).collect();
     let mut f = Features {
         rest_angle_deg: rest.map(|a| a.measured_deg),
         rest_model_deg: rest.map(|a| a.model_deg),
@@ -198,8 +200,8 @@ pub fn features(r: &Residuals, floor_deg: f64) -> Features {
             } else {
                 String::new()
             },
-            if in_tension <= p.sign_changes.len() {
-                ": a load fixed in the base frame turns its effect around as the tip turns past its direction"
+            if both && in_tension < p.sign_changes.len() {
+                ": sharper along Θ than along tension, as from a load fixed in the base frame that the tip turns past"
             } else {
                 ""
             }

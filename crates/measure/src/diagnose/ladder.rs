@@ -74,8 +74,8 @@ pub fn greedy(
 ) -> Result<Greedy> {
     let first = diagnose(base, data, settings)?;
     let noise = first.noise;
-    let mut current = base.clone();
-    let mut refit: Vec<ParamRef> = Vec::new();
+    let mut current = first.baseline_instrument.clone();
+    let mut refit: Vec<ParamRef> = first.refit_refs.clone();
     let mut ladder = Vec::new();
     let mut exclude = settings.exclude.clone();
     let mut base_bic = first.baseline.bic;
@@ -145,12 +145,16 @@ pub fn greedy(
             .map(|s| s.effect.as_str())
             .collect::<Vec<_>>()
             .join(" → ");
-        let levels = format!(
-            "{}; floor {:.3} mm, {:.2}°",
-            rmse_text(&c.metrics),
-            c.noise_floor[1],
-            c.noise_floor[0]
-        );
+        let levels = if c.metrics.all.position_rmse_mm.is_some() {
+            format!(
+                "{}; floor {:.3} mm, {:.2}°",
+                rmse_text(&c.metrics),
+                c.noise_floor[1],
+                c.noise_floor[0]
+            )
+        } else {
+            format!("{}; floor {:.2}°", rmse_text(&c.metrics), c.noise_floor[0])
+        };
         let text = if at_floor(&c.metrics, c.noise_floor) {
             format!("added {added}: the error falls to the noise floor ({levels}).")
         } else {

@@ -76,6 +76,9 @@ pub struct DiagnoseSettings<'a> {
     /// Skip the predictive checks (leave one trial out, extrapolation): faster, and the
     /// greedy ladder then stops only when nothing significant is left.
     pub no_predictive: bool,
+    /// Parameters of the config refitted with every candidate (and for the baseline):
+    /// values the config only guesses, such as `friction.mu`.
+    pub refit: Vec<String>,
 }
 
 /// The metrics and criterion of a model.
@@ -210,6 +213,14 @@ pub struct Diagnosis {
     pub skipped: Vec<Skipped>,
     /// Model evaluations in all.
     pub evaluations: usize,
+    /// The config's parameters refitted for the baseline (`--refit`), with their values.
+    pub refitted: BTreeMap<String, f64>,
+    /// The baseline instrument (the config with `refitted` applied).
+    #[serde(skip)]
+    pub baseline_instrument: Instrument,
+    /// The parameters refitted with every candidate.
+    #[serde(skip)]
+    pub refit_refs: Vec<ParamRef>,
 }
 
 fn bic(chi2: f64, k: usize, n: usize) -> f64 {
@@ -426,10 +437,14 @@ fn verdict(
     floor: [f64; 2],
     remaining: impl Fn(&Instrument) -> String,
 ) -> (Option<String>, bool, String) {
-    let floor_text = format!(
-        "noise floor: position {:.3} mm, angle {:.2}°",
-        floor[1], floor[0]
-    );
+    let floor_text = if base.metrics.all.position_rmse_mm.is_some() {
+        format!(
+            "noise floor: position {:.3} mm, angle {:.2}°",
+            floor[1], floor[0]
+        )
+    } else {
+        format!("noise floor: angle {:.2}°", floor[0])
+    };
     let Some(first) = cands.first() else {
         return (
             None,
@@ -510,13 +525,46 @@ pub fn diagnose(
 ) -> Result<Diagnosis> {
     check_exclude(&settings.exclude)?;
     let noise = estimate(data);
-    let model = base.model()?;
+    let mut refs: Vec<ParamRef> = Vec::new();
+    for name in &settings.refit {
+        for p in ParamRef::parse_list(base, name).map_err(|e| match e {
+            crate::error::MeasureError::Request { message, .. } => {
+                crate::error::MeasureError::Request {
+                    what: format!("--refit {name}"),
+                    message,
+                }
+            }
+            other => other,
+        })? {
+            if !refs.contains(&p) {
+                refs.push(p);
+            }
+        }
+    }
+    let mut evaluations = 1;
+    let (start, refitted) = if refs.is_empty() {
+        (base.clone(), BTreeMap::new())
+    } else {
+        let r = fit(base, data, &noise, &refs, settings.fit)?;
+        evaluations += r.evaluations;
+        let values = r.params.iter().map(|p| (p.name.clone(), p.value)).collect();
+        (r.instrument, values)
+    };
+    let model = start.model()?;
     let c0 = compare_model(&model, data, &noise)?;
-    let mut b0 = baseline(&c0, 0);
-    let (mut cands, skipped) = rank(base, &[], data, &noise, settings, &settings.exclude, b0.bic)?;
-    let mut evaluations = cands.iter().map(|c| c.evaluations).sum::<usize>() + 1;
+    let mut b0 = baseline(&c0, refs.len());
+    let (mut cands, skipped) = rank(
+        &start,
+        &refs,
+        data,
+        &noise,
+        settings,
+        &settings.exclude,
+        b0.bic,
+    )?;
+    evaluations += cands.iter().map(|c| c.evaluations).sum::<usize>();
     if !settings.no_predictive {
-        b0.predictive = predictive(base, &[], data, &noise, settings.fit)?;
+        b0.predictive = predictive(base, &refs, data, &noise, settings.fit)?;
         if let Some(best) = cands.iter_mut().find(|c| c.eligible) {
             best.predictive = predictive(
                 &best.instrument,
@@ -550,5 +598,8 @@ pub fn diagnose(
         noise_floor: c0.noise_floor,
         skipped,
         evaluations,
+        refitted,
+        baseline_instrument: start,
+        refit_refs: refs,
     })
 }
