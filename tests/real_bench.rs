@@ -169,7 +169,7 @@ fn import_round_trips_wide_tables() {
     assert_eq!(v["units"]["force"]["unit"], "N");
     assert_eq!(v["units"]["force"]["source"], "header");
     assert_eq!(v["trials"], 4);
-    assert_eq!(v["phase_rows"][1].as_u64().unwrap() > 0, true);
+    assert!(v["phase_rows"][1].as_u64().unwrap() > 0);
 }
 
 /// Five trials at tensions of their own (no nonzero tension shared): the noise of every
