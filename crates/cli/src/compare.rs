@@ -61,13 +61,25 @@ pub fn metrics_text(c: &Comparison) -> String {
     if c.metrics.unload.forces > 0 {
         let _ = writeln!(s, "{}", row("unload", &c.metrics.unload));
     }
-    let _ = writeln!(
-        s,
-        "  noise floor: angle {:.2}°, position {:.3} mm ({})",
-        c.noise_floor[0],
-        c.noise_floor[1],
-        c.noise.describe()
-    );
+    if c.metrics.all.position_rmse_mm.is_some() {
+        let _ = writeln!(
+            s,
+            "  noise floor: angle {:.2}°, position {:.3} mm ({})",
+            c.noise_floor[0],
+            c.noise_floor[1],
+            c.noise.describe()
+        );
+    } else {
+        let _ = writeln!(
+            s,
+            "  noise floor: angle {:.2}° ({})",
+            c.noise_floor[0],
+            c.noise.describe()
+        );
+    }
+    if let Some(n) = c.metrics.all.notch_angle_rmse_deg {
+        let _ = writeln!(s, "  notch angles θ_j: RMSE {n:.2}°");
+    }
     s
 }
 

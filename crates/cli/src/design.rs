@@ -1103,7 +1103,7 @@ fn print_report(
         num(problem.base.outer_diameter_mm),
         num(problem.base.inner_diameter_mm),
         problem.material_name(),
-        num(problem.mu())
+        num((problem.mu() * 1e4).round() / 1e4)
     );
     let length: f64 = inst
         .notches

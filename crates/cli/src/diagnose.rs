@@ -312,25 +312,31 @@ pub fn run(a: DiagnoseArgs) -> Result<()> {
     if a.greedy && !g.ladder.is_empty() {
         let dir = output_dir(a.plot_dir.as_deref(), "diagnose", &inst.name);
         create_dir(&dir)?;
-        let mut steps = vec![(
-            "baseline".to_string(),
-            g.first
-                .baseline
-                .metrics
-                .all
-                .position_rmse_mm
-                .unwrap_or(f64::NAN),
-        )];
-        steps.extend(g.ladder.iter().map(|s| {
-            (
-                format!("+{}", s.effect),
-                s.metrics.all.position_rmse_mm.unwrap_or(f64::NAN),
-            )
-        }));
+        // Angles-only data: the ladder of the Θ RMSE.
+        let by_angle = g.first.baseline.metrics.all.position_rmse_mm.is_none();
+        let value = |m: &sidenotch_measure::Metrics| {
+            if by_angle {
+                m.all.angle_rmse_deg.unwrap_or(f64::NAN)
+            } else {
+                m.all.position_rmse_mm.unwrap_or(f64::NAN)
+            }
+        };
+        let mut steps = vec![("baseline".to_string(), value(&g.first.baseline.metrics))];
+        steps.extend(
+            g.ladder
+                .iter()
+                .map(|s| (format!("+{}", s.effect), value(&s.metrics))),
+        );
+        let (floor, label) = if by_angle {
+            (g.first.noise_floor[0], "Θ RMSE [deg]")
+        } else {
+            (g.first.noise_floor[1], "position RMSE [mm]")
+        };
         written.extend(figures::ladder_figure(
             &dir.join("ladder"),
             &steps,
-            g.first.noise_floor[1],
+            floor,
+            label,
         )?);
     }
     if let Some(out) = &a.out {

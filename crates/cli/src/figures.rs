@@ -559,8 +559,15 @@ pub fn residual_map(base: &Path, data: &Measurements, c: &Comparison) -> Result<
     Ok(files)
 }
 
-/// The error ladder of `diagnose --greedy`: position RMSE after each added effect.
-pub fn ladder_figure(base: &Path, steps: &[(String, f64)], floor_mm: f64) -> Result<Vec<PathBuf>> {
+/// The error ladder of `diagnose --greedy`: the RMSE after each added effect.
+/// `y_label` names the quantity (position RMSE in mm, or Θ RMSE in degrees for
+/// angles-only data).
+pub fn ladder_figure(
+    base: &Path,
+    steps: &[(String, f64)],
+    floor_mm: f64,
+    y_label: &str,
+) -> Result<Vec<PathBuf>> {
     let names: Vec<String> = steps
         .iter()
         .enumerate()
@@ -569,10 +576,10 @@ pub fn ladder_figure(base: &Path, steps: &[(String, f64)], floor_mm: f64) -> Res
     let chart = Chart {
         title: format!("Error ladder: {}", names.join(" → ")),
         x_label: "effects added".into(),
-        y_label: "position RMSE [mm] (log scale)".into(),
+        y_label: format!("{y_label} (log scale)"),
         series: vec![
             Series {
-                label: "position RMSE".into(),
+                label: y_label.split(" [").next().unwrap_or(y_label).to_string(),
                 points: steps
                     .iter()
                     .enumerate()

@@ -260,13 +260,10 @@ impl Noise {
             NoiseMethod::Smooth => format!("from {} dof about a smooth curve", self.dof[k]),
             NoiseMethod::Assumed => "assumed".to_string(),
         };
-        let mut s = format!(
-            "noise per trial: Θ {:.3}° ({}), positions {:.4} mm ({})",
-            self.angle_deg,
-            src(0),
-            self.position_mm,
-            src(2)
-        );
+        let mut s = format!("noise per trial: Θ {:.3}° ({})", self.angle_deg, src(0));
+        if self.method[2] != NoiseMethod::Assumed || self.method[1] == NoiseMethod::Assumed {
+            s.push_str(&format!(", positions {:.4} mm ({})", self.position_mm, src(2)));
+        }
         if self.method[1] != NoiseMethod::Assumed {
             s.push_str(&format!(", θ_j {:.3}° ({})", self.notch_angle_deg, src(1)));
         }

@@ -207,18 +207,22 @@ pub fn features(r: &Residuals, floor_deg: f64) -> Features {
             }
         ));
     } else if let Some(p) = &f.vs_angle
-        && let Some(sl) = p.slope
         && p.bins.iter().any(|b| b.significant)
         && let (Some(lo), Some(hi)) = (p.bins.first(), p.bins.last())
         && clear(hi.mean_residual_deg - lo.mean_residual_deg)
     {
-        parts.push(format!(
-            "the Θ residual drifts with the bend angle, {:+.1}° per 10° of bend ({:+.1}° at Θ ≈ {:.0}°, {:+.1}° at Θ ≈ {:.0}°)",
-            10.0 * sl,
-            lo.mean_residual_deg,
+        let (a, b) = (
             0.5 * (lo.range[0] + lo.range[1]),
-            hi.mean_residual_deg,
-            0.5 * (hi.range[0] + hi.range[1])
+            0.5 * (hi.range[0] + hi.range[1]),
+        );
+        let per10 = if b > a {
+            10.0 * (hi.mean_residual_deg - lo.mean_residual_deg) / (b - a)
+        } else {
+            0.0
+        };
+        parts.push(format!(
+            "the Θ residual drifts with the bend angle, {per10:+.1}° per 10° of bend ({:+.1}° at Θ ≈ {a:.0}°, {:+.1}° at Θ ≈ {b:.0}°)",
+            lo.mean_residual_deg, hi.mean_residual_deg
         ));
     }
     if let Some(g) = f.extra_loop_deg.filter(|g| clear(*g)) {

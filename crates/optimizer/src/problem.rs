@@ -369,7 +369,7 @@ impl DesignProblem {
                 if *plateau_scale == 1.0 {
                     name.clone()
                 } else {
-                    format!("{name} × {plateau_scale}")
+                    format!("{name} × {}", short(*plateau_scale))
                 }
             }
             MaterialChoice::Curve {
@@ -380,11 +380,17 @@ impl DesignProblem {
                 if *plateau_scale == 1.0 {
                     path.clone()
                 } else {
-                    format!("{path} × {plateau_scale}")
+                    format!("{path} × {}", short(*plateau_scale))
                 }
             }
         }
     }
+}
+
+/// A scale with 4 decimals at most, trailing zeros trimmed.
+fn short(x: f64) -> String {
+    let s = format!("{x:.4}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
 /// The material of a design problem built from options.
