@@ -105,14 +105,17 @@ pub fn run(a: SynthArgs) -> Result<()> {
             }
             crate::files::write(p, &text)?;
             let rows = text.lines().count().saturating_sub(1);
+            let noise = if a.angles_only {
+                format!("{}°", a.noise_deg)
+            } else {
+                format!("{} mm / {}°", a.noise_mm, a.noise_deg)
+            };
             eprintln!(
-                "{}: {rows} rows ({} tensions, {} trials) from {} with noise {} mm / {}°, seed {}",
+                "{}: {rows} rows ({} tensions, {} trials) from {} with noise {noise}, seed {}",
                 p.display(),
                 data.groups.len(),
                 a.trials,
                 inst.name,
-                a.noise_mm,
-                a.noise_deg,
                 a.seed
             );
             if let Some(m) = &mapping {

@@ -394,6 +394,24 @@ fn prediction_floor(
     Ok((!used.is_empty()).then(|| (used.iter().sum::<f64>() / used.len() as f64).sqrt()))
 }
 
+/// An instrument's own parameters and where each came from: the pinned ones from the
+/// zero-tension readings, the free ones (`free`: `fitted`, or `config` in a prediction).
+type Own = (BTreeMap<String, f64>, BTreeMap<String, &'static str>);
+
+fn own_values(pr: &Prepared, inst: &Instrument, free: &'static str) -> Own {
+    let mut each = BTreeMap::new();
+    let mut source = BTreeMap::new();
+    for p in &pr.pinned {
+        each.insert(p.name.clone(), p.value);
+        source.insert(p.name.clone(), "zero-tension readings");
+    }
+    for r in &pr.each {
+        each.insert(r.name(), r.get(inst));
+        source.insert(r.name(), free);
+    }
+    (each, source)
+}
+
 /// The shared values of a calibration applied to `set`, its `each` parameters from its
 /// own zero-tension readings alone (those it has no reading for keep the config's value).
 fn predict_set(
@@ -408,16 +426,7 @@ fn predict_set(
             r.set(&mut inst, v.value);
         }
     }
-    let mut each = BTreeMap::new();
-    let mut source = BTreeMap::new();
-    for p in &pr.pinned {
-        each.insert(p.name.clone(), p.value);
-        source.insert(p.name.clone(), "zero-tension readings");
-    }
-    for r in &pr.each {
-        each.insert(r.name(), r.get(&inst));
-        source.insert(r.name(), "config");
-    }
+    let (each, source) = own_values(&pr, &inst, "config");
     let mut result = describe(&inst, &set.data, each, source)?;
     result.prediction_floor_deg = prediction_floor(&inst, &set.data, &pr.pinned)?;
     Ok((inst, result))
@@ -545,16 +554,7 @@ fn calibrate_only(sets: &[Set], settings: &CalibrateSettings) -> Result<Stock> {
     let mut results = Vec::with_capacity(sets.len());
     for (i, (set, pr)) in sets.iter().zip(&prepared).enumerate() {
         let inst = joint.instrument(i, &m.p);
-        let mut each = BTreeMap::new();
-        let mut source = BTreeMap::new();
-        for p in &pr.pinned {
-            each.insert(p.name.clone(), p.value);
-            source.insert(p.name.clone(), "zero-tension readings");
-        }
-        for r in &pr.each {
-            each.insert(r.name(), r.get(&inst));
-            source.insert(r.name(), "fitted");
-        }
+        let (each, source) = own_values(pr, &inst, "fitted");
         results.push(describe(&inst, &set.data, each, source)?);
         instruments.push(inst);
     }

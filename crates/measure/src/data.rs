@@ -457,6 +457,18 @@ impl Measurements {
         self.groups.iter().filter(move |g| g.phase == phase)
     }
 
+    /// Every trial number that has a reading, in increasing order.
+    pub fn trial_numbers(&self) -> Vec<u32> {
+        let mut t: Vec<u32> = self
+            .groups
+            .iter()
+            .flat_map(|g| g.values.values().flatten().map(|x| x.0))
+            .collect();
+        t.sort_unstable();
+        t.dedup();
+        t
+    }
+
     /// True when the data hold an unloading series.
     pub fn has_unloading(&self) -> bool {
         self.groups.iter().any(|g| g.phase == Phase::Unload)

@@ -246,21 +246,26 @@ pub fn weighted(data: &Measurements, states: &[Option<State>], noise: &Noise) ->
                 out.push(UNSOLVED);
                 continue;
             };
-            let (model, sigma) = match *q {
-                Quantity::Theta => (s.theta_deg(), noise.angle_deg),
-                Quantity::ThetaJ(j) => (
-                    s.notches[j - 1].theta_rad.to_degrees(),
-                    noise.notch_angle_deg,
-                ),
-                Quantity::XO2(j) => (s.notches[j - 1].o2[0], noise.position_mm),
-                Quantity::YO2(j) => (s.notches[j - 1].o2[1], noise.position_mm),
-                Quantity::XO3(j) => (s.notches[j - 1].o3[0], noise.position_mm),
-                Quantity::YO3(j) => (s.notches[j - 1].o3[1], noise.position_mm),
-            };
+            let (model, sigma) = model_and_noise(s, *q, noise);
             out.push((model - mean) * t / sigma);
         }
     }
     out
+}
+
+/// The model's value of quantity `q` in state `s`, and the noise of one reading of it.
+pub fn model_and_noise(s: &State, q: Quantity, noise: &Noise) -> (f64, f64) {
+    match q {
+        Quantity::Theta => (s.theta_deg(), noise.angle_deg),
+        Quantity::ThetaJ(j) => (
+            s.notches[j - 1].theta_rad.to_degrees(),
+            noise.notch_angle_deg,
+        ),
+        Quantity::XO2(j) => (s.notches[j - 1].o2[0], noise.position_mm),
+        Quantity::YO2(j) => (s.notches[j - 1].o2[1], noise.position_mm),
+        Quantity::XO3(j) => (s.notches[j - 1].o3[0], noise.position_mm),
+        Quantity::YO3(j) => (s.notches[j - 1].o3[1], noise.position_mm),
+    }
 }
 
 /// The RMSE a perfect model would show on these data, from the noise: the mean distance

@@ -262,7 +262,11 @@ impl Noise {
         };
         let mut s = format!("noise per trial: Θ {:.3}° ({})", self.angle_deg, src(0));
         if self.method[2] != NoiseMethod::Assumed || self.method[1] == NoiseMethod::Assumed {
-            s.push_str(&format!(", positions {:.4} mm ({})", self.position_mm, src(2)));
+            s.push_str(&format!(
+                ", positions {:.4} mm ({})",
+                self.position_mm,
+                src(2)
+            ));
         }
         if self.method[1] != NoiseMethod::Assumed {
             s.push_str(&format!(", θ_j {:.3}° ({})", self.notch_angle_deg, src(1)));

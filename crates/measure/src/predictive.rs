@@ -131,17 +131,7 @@ fn score(
                     w.push(UNSOLVED);
                     continue;
                 };
-                let (model, sigma) = match *q {
-                    Quantity::Theta => (s.theta_deg(), noise.angle_deg),
-                    Quantity::ThetaJ(j) => (
-                        s.notches[j - 1].theta_rad.to_degrees(),
-                        noise.notch_angle_deg,
-                    ),
-                    Quantity::XO2(j) => (s.notches[j - 1].o2[0], noise.position_mm),
-                    Quantity::YO2(j) => (s.notches[j - 1].o2[1], noise.position_mm),
-                    Quantity::XO3(j) => (s.notches[j - 1].o3[0], noise.position_mm),
-                    Quantity::YO3(j) => (s.notches[j - 1].o3[1], noise.position_mm),
-                };
+                let (model, sigma) = crate::metrics::model_and_noise(s, *q, noise);
                 w.push((model - x) / sigma);
                 match *q {
                     Quantity::Theta => ang.push(model - x),
@@ -234,13 +224,7 @@ pub fn predictive(
     noise: &Noise,
     settings: FitSettings,
 ) -> Result<Option<Predictive>> {
-    let mut trials: Vec<u32> = data
-        .groups
-        .iter()
-        .flat_map(|g| g.values.values().flatten().map(|x| x.0))
-        .collect();
-    trials.sort_unstable();
-    trials.dedup();
+    let mut trials = data.trial_numbers();
     trials.truncate(MAX_FOLDS);
     let loo = if trials.len() >= 2 {
         let folds = trials

@@ -69,13 +69,7 @@ pub fn to_wide(data: &Measurements, order: NotchOrder) -> (String, String) {
         mapping.push("theta=Total (deg)".into());
         columns.push(Quantity::Theta);
     }
-    let mut trials: Vec<u32> = data
-        .groups
-        .iter()
-        .flat_map(|g| g.values.values().flatten().map(|x| x.0))
-        .collect();
-    trials.sort_unstable();
-    trials.dedup();
+    let trials = data.trial_numbers();
     let mut w = csv::Writer::from_writer(Vec::new());
     let _ = w.write_record(&header);
     for t in trials {
