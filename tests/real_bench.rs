@@ -508,9 +508,8 @@ fn bad_real_bench_input_is_refused_in_one_line() {
         &["--angles-only", "--force"],
         "a.csv",
     );
-    assert_refused(
-        &sidenotch(
-            d,
+    let refusals: [(&[&str], &[&str]); 9] = [
+        (
             &[
                 "calibrate",
                 "--set",
@@ -518,12 +517,9 @@ fn bad_real_bench_input_is_refused_in_one_line() {
                 "--shared",
                 "friction.nu",
             ],
+            &["--shared friction.nu", "friction has friction.mu"],
         ),
-        &["--shared friction.nu", "friction has friction.mu"],
-    );
-    assert_refused(
-        &sidenotch(
-            d,
+        (
             &[
                 "calibrate",
                 "--set",
@@ -532,12 +528,9 @@ fn bad_real_bench_input_is_refused_in_one_line() {
                 "friction.mu",
                 "--leave-one-out",
             ],
+            &["--leave-one-out", "at least two --set"],
         ),
-        &["--leave-one-out", "at least two --set"],
-    );
-    assert_refused(
-        &sidenotch(
-            d,
+        (
             &[
                 "calibrate",
                 "--set",
@@ -545,12 +538,9 @@ fn bad_real_bench_input_is_refused_in_one_line() {
                 "--shared",
                 "friction.mu",
             ],
+            &["--set wrist-a.toml", "CONFIG=DATA"],
         ),
-        &["--set wrist-a.toml", "CONFIG=DATA"],
-    );
-    assert_refused(
-        &sidenotch(
-            d,
+        (
             &[
                 "calibrate",
                 "--set",
@@ -560,12 +550,9 @@ fn bad_real_bench_input_is_refused_in_one_line() {
                 "--shared",
                 "friction.mu",
             ],
+            &["two instruments are named `wrist-a`"],
         ),
-        &["two instruments are named `wrist-a`"],
-    );
-    assert_refused(
-        &sidenotch(
-            d,
+        (
             &[
                 "calibrate",
                 "--set",
@@ -573,16 +560,25 @@ fn bad_real_bench_input_is_refused_in_one_line() {
                 "--shared",
                 "material.compression_ratio",
             ],
+            &[
+                "--shared material.compression_ratio",
+                "wrist-a.toml",
+                "section_law",
+            ],
         ),
-        &[
-            "--shared material.compression_ratio",
-            "wrist-a.toml",
-            "section_law",
-        ],
-    );
-    assert_refused(
-        &sidenotch(
-            d,
+        (
+            &[
+                "calibrate",
+                "--set",
+                "wrist-a.toml=a.csv",
+                "--shared",
+                "friction.mu",
+                "--each",
+                "friction.mu",
+            ],
+            &["--each friction.mu", "also --shared"],
+        ),
+        (
             &[
                 "diagnose",
                 "--config",
@@ -592,12 +588,9 @@ fn bad_real_bench_input_is_refused_in_one_line() {
                 "--exclude",
                 "insert",
             ],
+            &["--exclude insert", "not a candidate"],
         ),
-        &["--exclude insert", "not a candidate"],
-    );
-    assert_refused(
-        &sidenotch(
-            d,
+        (
             &[
                 "diagnose",
                 "--config",
@@ -607,12 +600,9 @@ fn bad_real_bench_input_is_refused_in_one_line() {
                 "--bench",
                 "camera",
             ],
+            &["--bench camera"],
         ),
-        &["--bench camera"],
-    );
-    assert_refused(
-        &sidenotch(
-            d,
+        (
             &[
                 "diagnose",
                 "--config",
@@ -622,7 +612,10 @@ fn bad_real_bench_input_is_refused_in_one_line() {
                 "--refit",
                 "friction.nu",
             ],
+            &["--refit friction.nu"],
         ),
-        &["--refit friction.nu"],
-    );
+    ];
+    for (args, needles) in refusals {
+        assert_refused(&sidenotch(d, args), needles);
+    }
 }
