@@ -16,9 +16,9 @@ cd "$(dirname "$0")"
 command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
 TOOLCHAIN=${TOOLCHAIN:-nightly}
 
-readers=(config measurements curve units gcode)
-declare -A runs=([config]=2000000 [measurements]=2000000 [curve]=2000000 [units]=3000000 [gcode]=2000000 [solver]=1000000)
-declare -A seconds=([config]=240 [measurements]=600 [curve]=450 [units]=200 [gcode]=300 [solver]=600)
+readers=(config measurements curve units gcode wide)
+declare -A runs=([config]=2000000 [measurements]=2000000 [curve]=2000000 [units]=3000000 [gcode]=2000000 [wide]=2000000 [solver]=1000000 [calibrate]=100000)
+declare -A seconds=([config]=240 [measurements]=600 [curve]=450 [units]=200 [gcode]=300 [wide]=600 [solver]=600 [calibrate]=600)
 
 seed() {
     local t=$1 dir=corpus/$1
@@ -30,11 +30,12 @@ seed() {
         units) for u in 0:2:0.05 2N 500mN 180deg 3.14rad 12mm 1.2cm 2.3x2.0mm 4..10 -0.2:0.2:0.02 1,2,3; do printf '%s' "$u" > "$dir/$(echo "$u" | tr -c 'a-zA-Z0-9' _)"; done ;;
         gcode) cp ../results/export/*/*.nc "$dir"/ 2>/dev/null || true ;;
         solver) head -c 64 /dev/zero > "$dir/zero" ;;
+        wide|calibrate) cp ../fuzz/regressions/"$t"/* "$dir"/ 2>/dev/null || true ;;
     esac
 }
 
 targets=("$@")
-if [ ${#targets[@]} -eq 0 ]; then targets=("${readers[@]}" solver); fi
+if [ ${#targets[@]} -eq 0 ]; then targets=("${readers[@]}" solver calibrate); fi
 if [ ${#targets[@]} -eq 2 ] && [[ ${targets[1]} =~ ^[0-9]+$ ]]; then
     seconds[${targets[0]}]=${targets[1]}; targets=("${targets[0]}")
 fi

@@ -88,5 +88,5 @@ fn an_output_folder_that_cannot_be_created_is_a_clear_input_error() {
             "--no-plot",
         ],
     );
-    assert_refused(&o, &["file/sub", "cannot create the output folder"]);
+    assert_refused(&o, &["file/sub", "cannot write", "Not a directory"]);
 }

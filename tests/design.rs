@@ -304,12 +304,14 @@ fn infeasible_requests_name_the_constraint_and_the_amount() {
     assert_refused_by(
         &o,
         "sidenotch-design",
-        &[
-            "infeasible",
-            "force",
-            "limit 0.05 N",
-            "short of the target 180.0° by",
-        ],
+        &["infeasible", "force", "limit 0.05 N"],
+    );
+    // By how much: the force some design needs above the limit, or (when none reaches
+    // the target below the search's force ceiling) the angle short of the target.
+    let err = stderr(&o);
+    assert!(
+        err.contains("above the limit 0.05 N by") || err.contains("short of the target 180.0° by"),
+        "{err}"
     );
     let o = sidenotch_design(
         tmp.path(),

@@ -70,7 +70,10 @@ fn huge_files_are_refused_with_the_limit() {
     );
     assert_refused(
         &o,
-        &["big.csv", "40 MB: a measurement file may be at most 32 MB"],
+        &[
+            "big.csv",
+            "a measurement file may be at most 32 MB (this one has 40 MB)",
+        ],
     );
     let cfg = tmp.path().join("big.toml");
     std::fs::File::create(&cfg)

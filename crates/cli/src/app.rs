@@ -48,8 +48,8 @@ pub fn run() -> anyhow::Result<()> {
         Ok(cli) => cli,
         Err(e) => return clap_exit(e),
     };
-    crate::files::set_force(cli.force);
-    match cli.command {
+    crate::files::begin(cli.force);
+    let result = match cli.command {
         Command::Simulate(a) => simulate::run(a),
         Command::Compare(a) => compare::run(a),
         Command::Fit(a) => fit::run(a),
@@ -60,7 +60,8 @@ pub fn run() -> anyhow::Result<()> {
         Command::Info(a) => info::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Export(a) => export::run(a),
-    }
+    };
+    crate::files::finish(result)
 }
 
 /// What to do with a clap parse failure: help and version are printed (exit 0, or 2

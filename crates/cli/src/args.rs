@@ -176,12 +176,7 @@ pub fn sanitize(name: &str) -> String {
 
 /// Create a folder for outputs, with a message naming it on failure.
 pub fn create_dir(dir: &Path) -> Result<()> {
-    std::fs::create_dir_all(dir).map_err(|e| {
-        input(format!(
-            "{}: cannot create the output folder: {e}",
-            dir.display()
-        ))
-    })
+    crate::files::create_dir(dir)
 }
 
 #[cfg(test)]

@@ -187,9 +187,7 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
             .collect(),
         None => Vec::new(),
     };
-    for t in &targets {
-        crate::files::check_new(t)?;
-    }
+    crate::files::plan_all(&targets)?;
     let settings = CalibrateSettings {
         shared: a.shared.iter().map(|s| s.trim().to_string()).collect(),
         each: a.each.iter().map(|s| s.trim().to_string()).collect(),

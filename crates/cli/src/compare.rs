@@ -85,24 +85,7 @@ pub fn metrics_text(c: &Comparison) -> String {
 
 /// Notes on what the reader set aside.
 pub fn ignored_text(data: &Measurements) -> Vec<String> {
-    let mut v: Vec<String> = data
-        .ignored
-        .iter()
-        .map(|i| {
-            format!(
-                "{}: ignored {} row(s) of unknown quantity `{}` (first on line {})",
-                data.file, i.rows, i.quantity, i.first_line
-            )
-        })
-        .collect();
-    if !data.ignored_columns.is_empty() {
-        v.push(format!(
-            "{}: ignored column(s) {}",
-            data.file,
-            data.ignored_columns.join(", ")
-        ));
-    }
-    v
+    data.ignored_notes()
 }
 
 fn residual_tables(c: &Comparison) -> (String, String) {
@@ -145,9 +128,18 @@ fn residual_tables(c: &Comparison) -> (String, String) {
 
 pub fn run(a: CompareArgs) -> Result<()> {
     let (inst, data) = a.input.load()?;
+    let dir = output_dir(a.out.as_deref(), "compare", &inst.name);
+    // Every output refused before any work.
+    crate::files::plan_all(&[dir.join("residuals.csv"), dir.join("angles.csv")])?;
+    if !a.no_plot || a.report.is_some() {
+        crate::files::check_figure(&dir.join("compare"))?;
+        crate::files::check_figure(&dir.join("residual-map"))?;
+    }
+    if let Some(path) = &a.report {
+        crate::files::check_new(path)?;
+    }
     let c = compare(&inst, &data)?;
     let model = inst.model()?;
-    let dir = output_dir(a.out.as_deref(), "compare", &inst.name);
     create_dir(&dir)?;
     let (pts, ang) = residual_tables(&c);
     let mut written = Vec::new();

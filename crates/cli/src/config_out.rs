@@ -5,13 +5,11 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use sidenotch_model::{Instrument, MaterialChoice};
 
-use crate::error::input;
-
 /// Write `inst` as TOML to `path`; a measured curve's path is made to resolve from there.
-pub fn write_config(inst: &Instrument, path: &Path) -> Result<()> {
+/// Returns the text written.
+pub fn write_config(inst: &Instrument, path: &Path) -> Result<String> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| input(format!("{}: cannot create the folder: {e}", dir.display())))?;
+        crate::files::create_dir(dir)?;
     }
     let mut inst = inst.clone();
     if let MaterialChoice::Curve {
@@ -32,11 +30,13 @@ pub fn write_config(inst: &Instrument, path: &Path) -> Result<()> {
             Err(_) => abs.display().to_string(),
         };
     }
+    // The source may hold any character (a newline in a path would end the comment).
     let text = format!(
         "# Written by sidenotch {} from {}.\n{}",
         env!("CARGO_PKG_VERSION"),
-        inst.source,
+        sidenotch_files::quoted(&inst.source),
         inst.to_toml_string()
     );
-    crate::files::write(path, text)
+    crate::files::write(path, &text)?;
+    Ok(text)
 }

@@ -506,13 +506,76 @@ struct DesignOut {
     notches: Vec<NotchOut>,
 }
 
+/// Above this planned work (about a minute on two cores) a run announces itself.
+const LONG_RUN_NOTCH_EVALUATIONS: u64 = 3_000_000;
+
 /// Run `sidenotch-design`.
 pub fn run() -> Result<()> {
     let a = match DesignArgs::try_parse() {
         Ok(a) => a,
         Err(e) => return crate::app::clap_exit(e),
     };
-    crate::files::set_force(a.force);
+    crate::files::begin(a.force);
+    let result = run_design(&a);
+    crate::files::finish(result)
+}
+
+/// The files of a design folder (relative to it): what any run of `sidenotch-design`
+/// writes there. Others in the folder (a user's notes) are never touched.
+fn design_family(rel: &Path) -> bool {
+    let name = rel.to_string_lossy();
+    let top = [
+        "design.toml",
+        "summary.json",
+        "evaluations.csv",
+        "pareto.csv",
+        "design.svg",
+        "design.png",
+        "envelope.svg",
+        "envelope.png",
+        "pareto-length.svg",
+        "pareto-length.png",
+        "pareto-strain.svg",
+        "pareto-strain.png",
+    ];
+    if rel.components().count() == 1 {
+        return top.contains(&name.as_ref());
+    }
+    let in_cut = rel.parent().is_some_and(|p| p == Path::new("cut"));
+    let cut_file = ["dxf", "nc", "svg"]
+        .iter()
+        .any(|e| rel.extension().is_some_and(|x| x == *e))
+        || name.ends_with("-sheet.md")
+        || name.ends_with("-sheet.csv");
+    in_cut && cut_file
+}
+
+/// Every file a run with these options writes (the cut files by the design's name).
+fn design_outputs(a: &DesignArgs, problem: &DesignProblem, dir: &Path, name: &str) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = ["design.toml", "summary.json", "evaluations.csv"]
+        .iter()
+        .map(|f| dir.join(f))
+        .collect();
+    if problem.pareto {
+        v.push(dir.join("pareto.csv"));
+    }
+    if !a.no_plot {
+        let mut figs = vec!["design", "envelope"];
+        if problem.pareto {
+            figs.extend(["pareto-length", "pareto-strain"]);
+        }
+        for f in figs {
+            v.extend(crate::files::figure_files(&dir.join(f)));
+        }
+    }
+    let stem = crate::args::sanitize(name);
+    for f in [".dxf", ".nc", ".svg", "-sheet.md", "-sheet.csv"] {
+        v.push(dir.join("cut").join(format!("{stem}{f}")));
+    }
+    v
+}
+
+fn run_design(a: &DesignArgs) -> Result<()> {
     let problem = a.problem()?;
     problem.validate()?;
     let name = format!(
@@ -524,11 +587,25 @@ pub fn run() -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&name));
-    // Refuse an earlier run's files before searching, not after.
-    for f in ["design.toml", "summary.json"] {
-        crate::files::check_new(&dir.join(f))?;
+    // Refuse an earlier run's files before searching, not after: every file this run
+    // writes, and the files of an earlier run that it would not replace.
+    crate::files::own_folder(&dir, design_family);
+    crate::files::plan_all(&design_outputs(a, &problem, &dir, &name))?;
+    crate::files::check_stale()?;
+    // A long run says so before it starts, and off a terminal prints its stages.
+    let work = problem.work();
+    let long = work.notch_evaluations > LONG_RUN_NOTCH_EVALUATIONS;
+    if long {
+        eprintln!(
+            "sidenotch-design: planned {:.1e} notch evaluations ({} samples, up to {} refinement evaluations, {} Monte Carlo parts): this takes minutes",
+            work.notch_evaluations as f64, work.explore, work.refine, work.parts
+        );
     }
-    let observer = BarObserver::default();
+    let observer = if long {
+        BarObserver::with_stage_lines()
+    } else {
+        BarObserver::default()
+    };
     let outcome = design(&problem, &observer)?;
     observer.clear();
     let chosen = outcome.design();
@@ -538,9 +615,10 @@ pub fn run() -> Result<()> {
     inst.name = name.clone();
     create_dir(&dir)?;
     let toml_path = dir.join("design.toml");
-    write_config(&inst, &toml_path)?;
+    let text = write_config(&inst, &toml_path)?;
     // The proof: the written file, read back, through the forward model's public API.
-    let written = Instrument::load(&toml_path)?;
+    let written =
+        Instrument::from_toml_str(&text, &toml_path.display().to_string(), &dir, "design")?;
     let verification = verify(&problem, &written, 400)?;
     let model = written.model()?;
     let mut files = vec![toml_path.clone()];
@@ -572,7 +650,7 @@ pub fn run() -> Result<()> {
             serde_json::json!({ "error": format!("{e:#}") })
         }
     };
-    let summary = summary_json(&problem, &a, &outcome, &written, &verification, &name, &cut);
+    let summary = summary_json(&problem, a, &outcome, &written, &verification, &name, &cut);
     let summary_path = dir.join("summary.json");
     crate::files::write(&summary_path, &summary)?;
     files.push(summary_path);
@@ -607,6 +685,8 @@ pub fn run() -> Result<()> {
         print_report(&problem, &outcome, &written, &verification, &files);
     }
     if !verification.ok {
+        // Written for inspection, as the message says.
+        crate::files::commit_now()?;
         let bad: Vec<&str> = verification
             .constraints
             .iter()
@@ -954,10 +1034,9 @@ fn design_figure(
         problem.target_rad.to_degrees(),
         num(problem.lumen_mm)
     );
-    crate::files::check_figure(base)?;
-    Ok(sidenotch_plot::shapes_with_guides_and_curve(
-        base, &title, &shapes, &guides, &chart,
-    )?)
+    crate::files::figure(base, |b| {
+        sidenotch_plot::shapes_with_guides_and_curve(b, &title, &shapes, &guides, &chart)
+    })
 }
 
 /// The lumen measure along the loading, against the lumen diameter.
@@ -1015,8 +1094,7 @@ fn envelope_figure(
         )],
         y_log: false,
     };
-    crate::files::check_figure(base)?;
-    Ok(sidenotch_plot::chart(base, &chart)?)
+    crate::files::figure(base, |b| sidenotch_plot::chart(b, &chart))
 }
 
 fn pareto_figures(dir: &Path, outcome: &DesignOutcome, front: &[usize]) -> Result<Vec<PathBuf>> {
@@ -1082,8 +1160,9 @@ fn pareto_figures(dir: &Path, outcome: &DesignOutcome, front: &[usize]) -> Resul
             hlines: Vec::new(),
             y_log: false,
         };
-        crate::files::check_figure(&dir.join(name))?;
-        files.extend(sidenotch_plot::chart(&dir.join(name), &chart)?);
+        files.extend(crate::files::figure(&dir.join(name), |b| {
+            sidenotch_plot::chart(b, &chart)
+        })?);
     }
     Ok(files)
 }

@@ -306,6 +306,14 @@ pub fn run(a: DiagnoseArgs) -> Result<()> {
         fit_rest_angles: a.fit_rest_angles,
         no_predictive: a.no_predictive,
     };
+    // Every output refused before any work.
+    if a.greedy {
+        let dir = output_dir(a.plot_dir.as_deref(), "diagnose", &inst.name);
+        crate::files::check_figure(&dir.join("ladder"))?;
+    }
+    if let Some(out) = &a.out {
+        crate::files::check_new(out)?;
+    }
     let g = run_diagnosis(&inst, &data, &a.exclude, &a.refit, mode)?;
     let seconds = t.elapsed().as_secs_f64();
     let mut written = Vec::new();

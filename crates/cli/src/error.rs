@@ -25,6 +25,9 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
         if cause.downcast_ref::<InputError>().is_some() {
             return 2;
         }
+        if let Some(m) = cause.downcast_ref::<sidenotch_files::FileError>() {
+            return if m.is_input_error() { 2 } else { 1 };
+        }
         if let Some(m) = cause.downcast_ref::<sidenotch_model::ModelError>() {
             return if m.is_input_error() { 2 } else { 1 };
         }

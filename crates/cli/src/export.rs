@@ -93,6 +93,9 @@ pub struct CutArgs {
     pub tolerance: String,
 }
 
+/// The largest machine dialect file read (a few hundred bytes in practice).
+pub const MAX_DIALECT_BYTES: u64 = 64 << 10;
+
 impl CutArgs {
     /// The settings, every length parsed with its unit.
     pub fn settings(&self) -> Result<CutSettings> {
@@ -123,12 +126,11 @@ impl CutArgs {
         if !path.exists() {
             return Err(input(format!(
                 "--dialect: `{}` is neither a built-in dialect ({}) nor a file",
-                self.dialect,
+                sidenotch_files::quoted(&self.dialect),
                 sidenotch_export::dialect::BUILT_IN.join(", ")
             )));
         }
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| input(format!("{}: cannot read: {e}", path.display())))?;
+        let text = sidenotch_files::read_text(path, MAX_DIALECT_BYTES, "a dialect file")?;
         Ok(Dialect::from_toml_str(&text, &path.display().to_string())?)
     }
 }
@@ -156,6 +158,10 @@ pub struct ExportSummary {
     pub max_deviation_mm: f64,
     /// Geometry id (matches the program, drawing and sheet).
     pub geometry_id: String,
+    /// User text written with characters replaced (outside printable ASCII, or reserved
+    /// by the file at that place); absent when there were none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// Build and write the cut files of `inst` into `dir`; file names from the instrument's name.
@@ -169,6 +175,13 @@ pub fn write_cut_files(
     let profile = Profile::new(inst, settings)?;
     let stem = crate::args::sanitize(&inst.name);
     let e = export(&profile, dialect, formats, &stem)?;
+    // Every file refused before the first is written.
+    crate::files::plan_all(
+        &e.files
+            .iter()
+            .map(|f| dir.join(&f.name))
+            .collect::<Vec<_>>(),
+    )?;
     create_dir(dir)?;
     let mut files = Vec::new();
     for f in &e.files {
@@ -177,6 +190,10 @@ pub fn write_cut_files(
         files.push(path.display().to_string());
     }
     let d = &e.deviation;
+    let warnings = e.warnings();
+    for w in &warnings {
+        eprintln!("warning: cut files: {w}");
+    }
     Ok(ExportSummary {
         name: inst.name.clone(),
         files,
@@ -188,6 +205,7 @@ pub fn write_cut_files(
         rapid_length_mm: e.inspection.rapid_length_mm,
         max_deviation_mm: d.position_mm.max(d.opening_mm).max(d.depth_mm),
         geometry_id: sidenotch_export::sheet::geometry_id(&profile),
+        warnings,
     })
 }
 
@@ -204,7 +222,11 @@ pub fn run(a: ExportArgs) -> Result<()> {
     }
     println!(
         "{}: {} notches, kerf radius {:.4} mm, corner radius {:.4} mm, compensation {}",
-        s.name, s.notches, s.kerf_radius_mm, s.corner_radius_mm, s.compensation
+        sidenotch_files::quoted(&s.name),
+        s.notches,
+        s.kerf_radius_mm,
+        s.corner_radius_mm,
+        s.compensation
     );
     println!(
         "program read back: every notch within {:.1e} mm of the config, no cut into a tooth; {:.2} mm cutting, {:.2} mm air moves",

@@ -104,8 +104,11 @@ pub fn simulate_figure(
             });
         }
     }
+    // The same snap-throughs as the table's (simulate leaves them out where they cannot
+    // be solved).
     let vlines = solver
-        .snap_throughs()?
+        .snap_throughs()
+        .unwrap_or_default()
         .iter()
         .filter(|s| s.force_n <= fmax)
         .enumerate()
@@ -130,10 +133,9 @@ pub fn simulate_figure(
         hlines: Vec::new(),
     };
     let title = format!("{}: shapes under wire tension", model.spec.name);
-    crate::files::check_figure(base)?;
-    Ok(sidenotch_plot::shapes_and_curve(
-        base, &title, &shapes, &chart,
-    )?)
+    crate::files::figure(base, |b| {
+        sidenotch_plot::shapes_and_curve(b, &title, &shapes, &chart)
+    })
 }
 
 /// Shapes at several strokes beside the tension the stroke needs, F_t(u), with the jumps
@@ -233,10 +235,9 @@ pub fn stroke_figure(
         hlines: Vec::new(),
     };
     let title = format!("{}: shapes under wire stroke", model.spec.name);
-    crate::files::check_figure(base)?;
-    Ok(sidenotch_plot::shapes_and_curve(
-        base, &title, &shapes, &chart,
-    )?)
+    crate::files::figure(base, |b| {
+        sidenotch_plot::shapes_and_curve(b, &title, &shapes, &chart)
+    })
 }
 
 /// Smooth Θ(F) of the model from `lo` to `hi`: loading from rest, and unloading from `hi`.
@@ -245,14 +246,23 @@ pub fn dense_curves(solver: &mut Solver, lo: f64, hi: f64, unload: bool) -> Resu
         .map(|k| lo + (hi - lo) * k as f64 / CURVE_POINTS as f64)
         .collect();
     let mut series = Vec::new();
-    let load_curve = solver.loading_curve(&dense)?;
-    series.push(Series {
-        label: "model, loading".into(),
-        points: dense
+    // The dense curves only draw the model between the tensions asked for: a tension of
+    // theirs the solver cannot solve is left out of the line, so that drawing never fails
+    // where the table succeeds (the exit code does not depend on --no-plot).
+    let load_points: Vec<(f64, f64)> = match solver.loading_curve(&dense) {
+        Ok(states) => dense
             .iter()
-            .zip(&load_curve)
+            .zip(&states)
             .map(|(f, s)| (*f, s.theta_deg()))
             .collect(),
+        Err(_) => dense
+            .iter()
+            .filter_map(|&f| solver.loading(f).ok().map(|s| (f, s.theta_deg())))
+            .collect(),
+    };
+    series.push(Series {
+        label: "model, loading".into(),
+        points: load_points,
         style: Style::Line,
         color: 0,
         ..Series::default()
@@ -262,14 +272,24 @@ pub fn dense_curves(solver: &mut Solver, lo: f64, hi: f64, unload: bool) -> Resu
             .map(|k| hi * k as f64 / CURVE_POINTS as f64)
             .collect();
         let history: Vec<f64> = up.iter().chain(up.iter().rev().skip(1)).copied().collect();
-        let hist = solver.history(&history)?;
-        series.push(Series {
-            label: "model, unloading".into(),
-            points: hist
+        let points = match solver.history(&history) {
+            Ok(hist) => hist
                 .iter()
                 .filter(|p| p.phase == Phase::Unload && p.force_n >= lo)
                 .filter_map(|p| p.state.as_ref().map(|s| (p.force_n, s.theta_deg())))
                 .collect(),
+            // Unloading from `hi` state by state, leaving out what cannot be solved.
+            Err(_) => up
+                .iter()
+                .rev()
+                .skip(1)
+                .filter(|&&f| f >= lo)
+                .filter_map(|&f| solver.unloading(hi, f).ok().map(|s| (f, s.theta_deg())))
+                .collect(),
+        };
+        series.push(Series {
+            label: "model, unloading".into(),
+            points,
             style: Style::Line,
             color: 1,
             ..Series::default()
@@ -364,10 +384,9 @@ pub fn compare_figure(
         model.spec.name,
         file_name(&data.file)
     );
-    crate::files::check_figure(base)?;
-    Ok(sidenotch_plot::shapes_and_curve(
-        base, &title, &shapes, &chart,
-    )?)
+    crate::files::figure(base, |b| {
+        sidenotch_plot::shapes_and_curve(b, &title, &shapes, &chart)
+    })
 }
 
 fn file_name(p: &str) -> String {
@@ -548,13 +567,9 @@ pub fn residual_map(base: &Path, data: &Measurements, c: &Comparison) -> Result<
         if maps.is_empty() {
             continue;
         }
-        crate::files::check_figure(b)?;
-        files.extend(sidenotch_plot::heatmaps(
-            b,
-            &format!("{what} over {axis}"),
-            unit,
-            maps,
-        )?);
+        files.extend(crate::files::figure(b, |b| {
+            sidenotch_plot::heatmaps(b, &format!("{what} over {axis}"), unit, maps)
+        })?);
     }
     Ok(files)
 }
@@ -601,8 +616,7 @@ pub fn ladder_figure(
         y_log: true,
         hlines: Vec::new(),
     };
-    crate::files::check_figure(base)?;
-    Ok(sidenotch_plot::chart(base, &chart)?)
+    crate::files::figure(base, |b| sidenotch_plot::chart(b, &chart))
 }
 
 #[cfg(test)]

@@ -67,6 +67,7 @@ pub fn run(a: FitArgs) -> Result<()> {
             refs.push(p);
         }
     }
+    crate::files::check_new(&a.out)?;
     let noise = estimate(&data);
     let before = compare(&inst, &data)?;
     let settings = FitSettings {

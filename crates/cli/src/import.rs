@@ -62,28 +62,13 @@ struct Report<'a> {
 }
 
 fn read_table(path: &std::path::Path) -> Result<String> {
-    let meta = std::fs::metadata(path)
-        .map_err(|e| input(format!("{}: cannot read: {e}", path.display())))?;
-    if !meta.is_file() {
-        return Err(input(format!("{}: not a regular file", path.display())));
+    match sidenotch_files::read_text(path, MAX_FILE_BYTES, "a table") {
+        Err(sidenotch_files::FileError::NotText { offset, .. }) => Err(input(format!(
+            "{}: not UTF-8 text (byte {offset}): export the sheet as CSV UTF-8",
+            sidenotch_files::shown(path)
+        ))),
+        r => Ok(r?),
     }
-    if meta.len() > MAX_FILE_BYTES {
-        return Err(input(format!(
-            "{}: {} MB; a table may be at most {} MB",
-            path.display(),
-            meta.len() >> 20,
-            MAX_FILE_BYTES >> 20
-        )));
-    }
-    let bytes =
-        std::fs::read(path).map_err(|e| input(format!("{}: cannot read: {e}", path.display())))?;
-    String::from_utf8(bytes).map_err(|e| {
-        input(format!(
-            "{}: not UTF-8 text (byte {}): export the sheet as CSV UTF-8",
-            path.display(),
-            e.utf8_error().valid_up_to()
-        ))
-    })
 }
 
 pub fn run(a: ImportArgs) -> Result<()> {

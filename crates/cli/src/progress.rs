@@ -25,9 +25,19 @@ pub fn bar(total: u64, message: &str) -> ProgressBar {
 #[derive(Default)]
 pub struct BarObserver {
     bar: std::sync::Mutex<Option<ProgressBar>>,
+    /// Also print a line per stage when standard error is not a terminal (long runs).
+    lines: bool,
 }
 
 impl BarObserver {
+    /// An observer that, off a terminal, prints one line as each stage starts.
+    pub fn with_stage_lines() -> BarObserver {
+        BarObserver {
+            bar: std::sync::Mutex::new(None),
+            lines: !std::io::stderr().is_terminal(),
+        }
+    }
+
     /// Remove the last bar.
     pub fn clear(&self) {
         if let Ok(mut b) = self.bar.lock()
@@ -41,6 +51,13 @@ impl BarObserver {
 impl sidenotch_optimizer::Observer for BarObserver {
     fn stage(&self, name: &str, total: u64) {
         self.clear();
+        if self.lines {
+            if total > 0 {
+                eprintln!("{name}: {total} evaluations");
+            } else {
+                eprintln!("{name}");
+            }
+        }
         if let Ok(mut b) = self.bar.lock() {
             *b = Some(bar(total, name));
         }

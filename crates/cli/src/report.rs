@@ -3,7 +3,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use sidenotch_measure::{Comparison, Diagnosis, Measurements};
 use sidenotch_model::Instrument;
 
@@ -17,7 +17,7 @@ fn esc(s: &str) -> String {
 
 /// An SVG file's content, to be placed inline.
 fn inline_svg(path: &Path) -> String {
-    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let text = std::fs::read_to_string(crate::files::current(path)).unwrap_or_default();
     match text.find("<svg") {
         Some(k) => text[k..].to_string(),
         None => String::new(),
@@ -161,9 +161,5 @@ pub fn write(
         );
     }
     h += "</body></html>\n";
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
-    }
     crate::files::write(path, h)
 }

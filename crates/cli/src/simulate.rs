@@ -58,6 +58,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     }
     let inst = load_instrument(a.config.as_deref())?;
     let model = inst.model()?;
+    plan_outputs(&a, &model.spec.name)?;
     let mut solver = Solver::new(&model);
     let load_forces = match &a.forces {
         Some(text) => parse_forces(text)?,
@@ -72,6 +73,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         }
         series.extend(load_forces.iter().rev().map(|&f| (Phase::Unload, f)));
     }
+    check_budget(&a, series.len(), model.len())?;
     let points = if a.unload {
         solver.history_phased(&series)
     } else {
@@ -99,8 +101,10 @@ pub fn run(a: SimulateArgs) -> Result<()> {
 fn run_stroke(a: SimulateArgs) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
     let model = inst.model()?;
+    plan_outputs(&a, &model.spec.name)?;
     let mut solver = Solver::new(&model);
     let strokes = parse_strokes(a.stroke.as_deref().unwrap_or_default())?;
+    check_budget(&a, strokes.len(), model.len())?;
     let solved = solver
         .stroke_curve(&strokes)
         .with_context(|| inst.source.clone())?;
@@ -150,6 +154,63 @@ fn run_stroke(a: SimulateArgs) -> Result<()> {
     Ok(())
 }
 
+/// Most notch states (tensions × notches) one run may solve and hold.
+pub const MAX_NOTCH_STATES: usize = 2_000_000;
+
+/// Largest table one run may write (estimated before the work).
+pub const MAX_TABLE_BYTES: u64 = 512 << 20;
+
+/// Refuse a series whose states or table would be too large, before solving.
+fn check_budget(a: &SimulateArgs, states: usize, notches: usize) -> Result<()> {
+    let what = if a.stroke.is_some() {
+        "--stroke"
+    } else {
+        "--forces"
+    };
+    let unload = if a.unload { " (with --unload)" } else { "" };
+    let cells = states.saturating_mul(notches.max(1));
+    if cells > MAX_NOTCH_STATES {
+        return Err(input(format!(
+            "{what}: {states} states{unload} × {notches} notches = {cells} notch states, at most {MAX_NOTCH_STATES}: use a larger STEP"
+        )));
+    }
+    // Bytes per notch state of each layout (measured on sample 1, rounded up).
+    let per_cell: u64 = if a.json { 1200 } else { 200 };
+    let bytes = cells as u64 * per_cell;
+    if bytes > MAX_TABLE_BYTES {
+        return Err(input(format!(
+            "{what}: {states} states{unload} × {notches} notches make a table of about {} MB, at most {} MB: use a larger STEP{}",
+            bytes >> 20,
+            MAX_TABLE_BYTES >> 20,
+            if a.json { " or CSV" } else { "" }
+        )));
+    }
+    Ok(())
+}
+
+/// The output folder and the table's file name.
+fn table_target(a: &SimulateArgs, name: &str) -> (PathBuf, &'static str) {
+    let file = if a.json {
+        "table.json"
+    } else {
+        match a.format {
+            Format::Table => "table.csv",
+            Format::Measurements => "measurements.csv",
+        }
+    };
+    (output_dir(a.out.as_deref(), "simulate", name), file)
+}
+
+/// Every output refused before any work.
+fn plan_outputs(a: &SimulateArgs, name: &str) -> Result<()> {
+    let (dir, file) = table_target(a, name);
+    crate::files::check_new(&dir.join(file))?;
+    if !a.no_plot {
+        crate::files::check_figure(&dir.join("shapes"))?;
+    }
+    Ok(())
+}
+
 /// The table in the layout asked for (with a `stroke_mm` column when `strokes` are given),
 /// written to the output folder: `(text, folder, files written)`.
 fn write_table(
@@ -164,18 +225,15 @@ fn write_table(
         .as_ref()
         .map(|p| p.display().to_string())
         .unwrap_or_else(|| "<embedded sample-1>".into());
-    let (text, file) = if a.json {
-        (
-            output::table_json(model, &source, snaps, points, strokes),
-            "table.json",
-        )
+    let text = if a.json {
+        output::table_json(model, &source, snaps, points, strokes)
     } else {
         match a.format {
-            Format::Table => (output::table_csv(model, points, strokes), "table.csv"),
-            Format::Measurements => (output::measurements_csv(points), "measurements.csv"),
+            Format::Table => output::table_csv(model, points, strokes),
+            Format::Measurements => output::measurements_csv(points),
         }
     };
-    let dir = output_dir(a.out.as_deref(), "simulate", &model.spec.name);
+    let (dir, file) = table_target(a, &model.spec.name);
     create_dir(&dir)?;
     let table_path = dir.join(file);
     crate::files::write(&table_path, &text)?;

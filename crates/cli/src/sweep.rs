@@ -111,11 +111,22 @@ pub fn run(a: SweepArgs) -> Result<()> {
         Some(t) => parse_angle(t, "--target")?,
         None => 0.9 * model.theta_max_total(),
     };
+    let dir = output_dir(a.out.as_deref(), "sweep", &inst.name);
+    crate::files::check_new(&dir.join("sweep.csv"))?;
+    if !a.no_plot {
+        let names: &[&str] = match axes.len() {
+            1 => &["sweep-force", "sweep-closing", "sweep-shape"],
+            2 => &["sweep-force", "sweep-tip-first"],
+            _ => &[],
+        };
+        for name in names {
+            crate::files::check_figure(&dir.join(name))?;
+        }
+    }
     let observer = BarObserver::default();
     let points = sweep(&inst, &axes, target, &observer)?;
     observer.clear();
     let n = inst.notches.len();
-    let dir = output_dir(a.out.as_deref(), "sweep", &inst.name);
     create_dir(&dir)?;
     let csv_path = dir.join("sweep.csv");
     write_csv(&csv_path, &axes, &points, n)?;
@@ -227,8 +238,7 @@ fn line_chart(
         hlines: Vec::new(),
         y_log: false,
     };
-    crate::files::check_figure(&dir.join(name))?;
-    Ok(sidenotch_plot::chart(&dir.join(name), &chart)?)
+    crate::files::figure(&dir.join(name), |b| sidenotch_plot::chart(b, &chart))
 }
 
 fn figures(
@@ -313,36 +323,38 @@ fn figures(
             let rows: Vec<String> = ra.values.iter().map(|&v| num(v)).collect();
             let cols: Vec<String> = rb.values.iter().map(|&v| num(v)).collect();
             let title = format!("rows: {}, columns: {}", ra.param.name(), rb.param.name());
-            crate::files::check_figure(&dir.join("sweep-force"))?;
-            files.extend(sidenotch_plot::heatmaps(
-                &dir.join("sweep-force"),
-                &title,
-                "N",
-                &[Heatmap {
-                    title: format!("force to {deg:.0}°"),
-                    columns: cols.clone(),
-                    rows: rows.clone(),
-                    values: grid(&|p| p.force_to_target_n),
-                    x_desc: rb.param.name(),
-                }],
-            )?);
-            crate::files::check_figure(&dir.join("sweep-tip-first"))?;
-            files.extend(sidenotch_plot::heatmaps(
-                &dir.join("sweep-tip-first"),
-                &title,
-                "1 = tip first",
-                &[Heatmap {
-                    title: "notches close in order from the tip".into(),
-                    columns: cols,
-                    rows,
-                    values: grid(&|p| {
-                        p.error
-                            .is_none()
-                            .then_some(if p.tip_first { 1.0 } else { 0.0 })
-                    }),
-                    x_desc: rb.param.name(),
-                }],
-            )?);
+            files.extend(crate::files::figure(&dir.join("sweep-force"), |b| {
+                sidenotch_plot::heatmaps(
+                    b,
+                    &title,
+                    "N",
+                    &[Heatmap {
+                        title: format!("force to {deg:.0}°"),
+                        columns: cols.clone(),
+                        rows: rows.clone(),
+                        values: grid(&|p| p.force_to_target_n),
+                        x_desc: rb.param.name(),
+                    }],
+                )
+            })?);
+            files.extend(crate::files::figure(&dir.join("sweep-tip-first"), |b| {
+                sidenotch_plot::heatmaps(
+                    b,
+                    &title,
+                    "1 = tip first",
+                    &[Heatmap {
+                        title: "notches close in order from the tip".into(),
+                        columns: cols,
+                        rows,
+                        values: grid(&|p| {
+                            p.error
+                                .is_none()
+                                .then_some(if p.tip_first { 1.0 } else { 0.0 })
+                        }),
+                        x_desc: rb.param.name(),
+                    }],
+                )
+            })?);
         }
         _ => {}
     }

@@ -4,8 +4,9 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
+use sidenotch_measure::SynthSettings;
+use sidenotch_measure::synth::synthesize;
 use sidenotch_measure::wide::{NotchOrder, to_wide};
-use sidenotch_measure::{SynthSettings, synth};
 
 use crate::args::{load_instrument, parse_forces};
 use crate::error::input;
@@ -88,7 +89,20 @@ pub fn run(a: SynthArgs) -> Result<()> {
         angles_only: a.angles_only,
         round: [a.round_n, a.round_deg, a.round_mm],
     };
-    let data = synth(&inst, &s)?;
+    // Budgets and every output refused before any work.
+    sidenotch_measure::synth::check_settings(&s, inst.notches.len())?;
+    if let Some(p) = &a.out {
+        crate::files::check_new(p)?;
+    }
+    let made = synthesize(&inst, &s)?;
+    if made.unsolved > 0 {
+        eprintln!(
+            "{}: {} tension(s) had no solution and were left out",
+            sidenotch_files::quoted(&inst.name),
+            made.unsolved
+        );
+    }
+    let data = made.data;
     let (text, mapping) = match wide {
         None => (data.to_csv(), None),
         Some(order) => {
@@ -98,11 +112,6 @@ pub fn run(a: SynthArgs) -> Result<()> {
     };
     match &a.out {
         Some(p) => {
-            if let Some(dir) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
-                std::fs::create_dir_all(dir).map_err(|e| {
-                    input(format!("{}: cannot create the folder: {e}", dir.display()))
-                })?;
-            }
             crate::files::write(p, &text)?;
             let rows = text.lines().count().saturating_sub(1);
             let noise = if a.angles_only {

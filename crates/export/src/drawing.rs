@@ -6,8 +6,10 @@
 
 use std::fmt::Write;
 
+use crate::Format;
 use crate::geometry::{Pt, Segment, Turn};
 use crate::profile::Profile;
+use crate::safe_text::{self, Sanitized};
 
 struct Frame {
     scale: f64,
@@ -59,10 +61,7 @@ fn text(out: &mut String, x: f64, y: f64, size: f64, anchor: &str, rotate: bool,
     } else {
         String::new()
     };
-    let body = body
-        .replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;");
+    let body = safe_text::xml_escape(body);
     let _ = writeln!(
         out,
         "<text x=\"{x:.2}\" y=\"{y:.2}\" font-size=\"{size}\" text-anchor=\"{anchor}\"{rot}>{body}</text>"
@@ -76,8 +75,24 @@ fn line(out: &mut String, x0: f64, y0: f64, x1: f64, y1: f64, class: &str) {
     );
 }
 
-/// The drawing of a profile with its wire-centre path.
-pub fn svg(p: &Profile, wire: &[Segment]) -> String {
+/// The drawing of a profile with its wire-centre path. User text (the design's name, the
+/// material) enters through [`safe_text::clean`] (printable ASCII, replacements added to
+/// `report`), and every text is XML-escaped.
+pub fn svg(p: &Profile, wire: &[Segment], report: &mut Vec<Sanitized>) -> String {
+    let name = safe_text::clean(
+        Format::Svg,
+        "name",
+        &p.name,
+        safe_text::SVG_RESERVED,
+        report,
+    );
+    let material = safe_text::clean(
+        Format::Svg,
+        "material",
+        &p.material,
+        safe_text::SVG_RESERVED,
+        report,
+    );
     let od = p.outer_diameter_mm;
     let len = p.length_mm();
     // Edges from the tip, sorted: the scale keeps neighbouring ordinate labels apart.
@@ -119,8 +134,7 @@ pub fn svg(p: &Profile, wire: &[Segment]) -> String {
         "start",
         false,
         &format!(
-            "{}: side profile for wire-EDM, mm, geometry id {}",
-            p.name,
+            "{name}: side profile for wire-EDM, mm, geometry id {}",
             crate::sheet::geometry_id(p)
         ),
     );
@@ -294,8 +308,8 @@ pub fn svg(p: &Profile, wire: &[Segment]) -> String {
     let s = &p.settings;
     let notes = [
         format!(
-            "Tube OD {od:.3} / ID {:.3} mm, {}. Tolerance ±{:.3} mm unless stated.",
-            p.inner_diameter_mm, p.material, s.tolerance_mm
+            "Tube OD {od:.3} / ID {:.3} mm, {material}. Tolerance ±{:.3} mm unless stated.",
+            p.inner_diameter_mm, s.tolerance_mm
         ),
         format!(
             "Wire {:.3} mm, spark gap {:.3} mm, kerf radius {:.3} mm; compensation {}.",

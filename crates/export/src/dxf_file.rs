@@ -9,9 +9,11 @@ use dxf::enums::AcadVersion;
 use dxf::tables::Layer;
 use dxf::{Color, Drawing, Point};
 
+use crate::Format;
 use crate::error::{ExportError, Result};
 use crate::geometry::{Pt, Segment, Turn};
 use crate::profile::Profile;
+use crate::safe_text::{self, Sanitized};
 
 /// Layer names and their ACI colours.
 pub const LAYERS: [(&str, u8); 4] = [("CUT", 1), ("OUTLINE", 7), ("LUMEN", 8), ("WIRE", 3)];
@@ -91,8 +93,11 @@ pub fn layers(p: &Profile, wire: &[Segment]) -> Vec<LayerSegment> {
     out
 }
 
-/// Write the drawing.
-pub fn write(segments: &[LayerSegment]) -> Result<Vec<u8>> {
+/// Write the drawing. Layer names are the only text the drawing holds (no text
+/// entities; the header has fixed values only); each enters through
+/// [`safe_text::clean`] (printable ASCII without the characters AutoCAD refuses in a
+/// name), replacements added to `report`.
+pub fn write(segments: &[LayerSegment], report: &mut Vec<Sanitized>) -> Result<Vec<u8>> {
     let mut d = Drawing::new();
     d.header.version = AcadVersion::R12;
     // Fixed dates (the DXF epoch, the same in every time zone) instead of "now".
@@ -108,15 +113,25 @@ pub fn write(segments: &[LayerSegment]) -> Result<Vec<u8>> {
     }
     d.header.default_drawing_units = dxf::enums::Units::Millimeters;
     d.header.drawing_units = dxf::enums::DrawingUnits::Metric;
+    let mut layer_name = |name: &str| {
+        safe_text::clean(
+            Format::Dxf,
+            "layer",
+            name,
+            safe_text::DXF_NAME_RESERVED,
+            report,
+        )
+        .into_owned()
+    };
     for (name, aci) in LAYERS {
         d.add_layer(Layer {
-            name: name.to_string(),
+            name: layer_name(name),
             color: Color::from_index(aci),
             ..Default::default()
         });
     }
     for s in segments {
-        d.add_entity(entity(&s.layer, &s.seg));
+        d.add_entity(entity(&layer_name(&s.layer), &s.seg));
     }
     let mut bytes = Vec::new();
     d.save(&mut bytes)

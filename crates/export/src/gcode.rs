@@ -4,9 +4,11 @@
 //! Comments carry the design and its dimensions and no timestamp: the same input gives
 //! the same bytes.
 
+use crate::Format;
 use crate::dialect::{CommentStyle, Dialect};
 use crate::geometry::Segment;
 use crate::profile::Profile;
+use crate::safe_text::{self, Sanitized};
 use crate::settings::Compensation;
 use crate::toolpath::{CompWord, Motion, Toolpath};
 
@@ -23,24 +25,42 @@ fn fmt(v: f64, decimals: usize) -> String {
 struct Writer<'a> {
     d: &'a Dialect,
     out: String,
-    n: u32,
+    n: u64,
+    report: &'a mut Vec<Sanitized>,
 }
 
 impl Writer<'_> {
     fn line(&mut self, text: &str) {
         if let Some(step) = self.d.line_number_step {
-            self.n += step;
+            self.n += u64::from(step);
             self.out += &format!("N{} ", self.n);
         }
-        self.out += text;
-        self.out.push('\n');
+        self.raw(text);
     }
+    /// Every line leaves through here: printable ASCII only, so no character of it can
+    /// end the block early (dialect codes are checked by `Dialect::validate`; this catches
+    /// a dialect that was not).
     fn raw(&mut self, text: &str) {
-        self.out += text;
+        let text = safe_text::clean(Format::Gcode, "block", text, &[], self.report);
+        self.out += &text;
         self.out.push('\n');
     }
+    /// User text for a comment: printable ASCII without comment delimiters, replacements
+    /// reported under `field`.
+    fn user(&mut self, field: &str, text: &str) -> String {
+        safe_text::clean(
+            Format::Gcode,
+            field,
+            text,
+            safe_text::GCODE_COMMENT_RESERVED,
+            self.report,
+        )
+        .into_owned()
+    }
+    /// A comment. Its user parts come through [`Writer::user`]; the whole text is checked
+    /// again (reported as `comment`) so that no delimiter can close it early.
     fn comment(&mut self, text: &str) {
-        let text = text.replace(['(', ')'], "");
+        let text = self.user("comment", text);
         match self.d.comment {
             CommentStyle::Parens => self.raw(&format!("({text})")),
             CommentStyle::Semicolon => self.raw(&format!("; {text}")),
@@ -67,13 +87,16 @@ pub fn header_comment(p: &Profile, offset_letter: char) -> String {
     h
 }
 
-/// Write the program for a route.
-pub fn write(p: &Profile, path: &Toolpath, d: &Dialect) -> String {
+/// Write the program for a route. User text (the design's name and config file name,
+/// the dialect's name) enters through one gate, [`safe_text::clean`]: printable ASCII,
+/// without `(` `)` `;` `%`; what was replaced is added to `report`.
+pub fn write(p: &Profile, path: &Toolpath, d: &Dialect, report: &mut Vec<Sanitized>) -> String {
     let k = d.decimals;
     let mut w = Writer {
         d,
         out: String::new(),
         n: 0,
+        report,
     };
     if d.percent {
         w.raw("%");
@@ -83,10 +106,9 @@ pub fn write(p: &Profile, path: &Toolpath, d: &Dialect) -> String {
     }
     w.comment(&header_comment(p, d.offset_letter));
     let od = p.outer_diameter_mm;
+    let (name, source) = (w.user("name", &p.name), w.user("source", &p.source));
     w.comment(&format!(
-        "design {} from {}, geometry id {}",
-        p.name,
-        p.source,
+        "design {name} from {source}, geometry id {}",
         crate::sheet::geometry_id(p)
     ));
     w.comment(&format!(
@@ -116,7 +138,8 @@ pub fn write(p: &Profile, path: &Toolpath, d: &Dialect) -> String {
         )),
     }
     w.comment("start point in the air above the first notch: no start hole");
-    w.comment(&format!("dialect {}", d.name));
+    let dialect = w.user("dialect.name", &d.name);
+    w.comment(&format!("dialect {dialect}"));
     let mut g90 = "G90".to_string();
     if let Some(m) = &d.metric {
         g90 += &format!(" {m}");
@@ -133,6 +156,7 @@ pub fn write(p: &Profile, path: &Toolpath, d: &Dialect) -> String {
     let mut notch_open = false;
     for b in &path.blocks {
         if let Some(note) = &b.note {
+            let note = w.user("note", note);
             if note.starts_with("notch") || note.starts_with("air") || note.starts_with("lead-out")
             {
                 if notch_open {
@@ -142,7 +166,7 @@ pub fn write(p: &Profile, path: &Toolpath, d: &Dialect) -> String {
                 }
                 notch_open = note.starts_with("notch");
             }
-            w.comment(note);
+            w.comment(&note);
         }
         let end = b.seg.end();
         let xy = format!("X{} Y{}", fmt(end.x, k), fmt(end.y, k));

@@ -205,9 +205,15 @@ impl Segment {
             }
         }
     }
-    /// Points along the segment no further apart than `step_mm`, both ends included.
+    /// Number of pieces `n` of [`Segment::sample`]: the points are `at(k / n)` for
+    /// k = 0..=n, no further apart than `step_mm`.
+    pub fn sample_count(&self, step_mm: f64) -> usize {
+        ((self.length() / step_mm).ceil() as usize).max(1)
+    }
+    /// Points along the segment no further apart than `step_mm`, both ends included
+    /// (1 + [`Segment::sample_count`] of them: bound the length before calling).
     pub fn sample(&self, step_mm: f64, out: &mut Vec<Pt>) {
-        let n = ((self.length() / step_mm).ceil() as usize).max(1);
+        let n = self.sample_count(step_mm);
         for k in 0..=n {
             out.push(self.at(k as f64 / n as f64));
         }

@@ -4,7 +4,7 @@
 //! path is checked against the part's material (teeth, beams, clamp).
 
 use crate::geometry::Pt;
-use crate::machine::Run;
+use crate::machine::{Run, WireMove};
 use crate::profile::Profile;
 
 /// Sampling step along the wire path \[mm\] (the edge error it leaves is step²/(8 r),
@@ -79,25 +79,38 @@ impl Deviation {
     }
 }
 
-/// Left and right edge of the removed region along the line Y = `y0`, over `pts`.
-fn edges_at(pts: &[Pt], r: f64, y0: f64) -> Option<(f64, f64)> {
-    let mut lo = f64::INFINITY;
-    let mut hi = f64::NEG_INFINITY;
-    for p in pts {
+/// Left and right edge of the removed region along the line Y = `y0`, gathered point by
+/// point: a kerf of radius r centred at `p` covers X ∈ [p.x − h, p.x + h] there, with
+/// h = √(r² − (p.y − y0)²).
+#[derive(Clone, Copy)]
+struct Edges {
+    lo: f64,
+    hi: f64,
+}
+
+impl Edges {
+    const NONE: Edges = Edges {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+    };
+    fn add(&mut self, p: Pt, r: f64, y0: f64) {
         let dy = p.y - y0;
         if dy.abs() <= r {
             let h = (r * r - dy * dy).sqrt();
-            lo = lo.min(p.x - h);
-            hi = hi.max(p.x + h);
+            self.lo = self.lo.min(p.x - h);
+            self.hi = self.hi.max(p.x + h);
         }
     }
-    (lo <= hi).then_some((lo, hi))
+    fn get(self) -> Option<(f64, f64)> {
+        (self.lo <= self.hi).then_some((self.lo, self.hi))
+    }
 }
 
 /// How far a kerf of radius r centred at `p` reaches into the part's material, and into
 /// what: the tube band Y ∈ [0, OD] for X ≥ 0 minus the notches (rounded by ρ); beyond the
-/// tip (X < 0) is scrap.
-fn intrusion(p: &Profile, c: Pt) -> (f64, &'static str) {
+/// tip (X < 0) is scrap. `sorted`: the notches are in order along X, so only those near
+/// `c` are looked at.
+fn intrusion(p: &Profile, c: Pt, sorted: bool) -> (f64, &'static str) {
     let r = p.kerf_radius_mm();
     let od = p.outer_diameter_mm;
     let rho = p.corner_radius_mm();
@@ -106,8 +119,23 @@ fn intrusion(p: &Profile, c: Pt) -> (f64, &'static str) {
     if air <= 0.0 {
         return (air, "none");
     }
+    // A notch reaches no closer than max(start + r − c.x, c.x − end + r) (both branches
+    // below), so one with that bound ≥ `air` cannot lower the best: skip it. The margin
+    // keeps the skip exact under rounding; the rest are visited in order, so the result
+    // is that of visiting all.
+    let margin = 1e-6;
+    let (from, to) = if sorted {
+        (
+            p.notches
+                .partition_point(|n| n.end_mm <= c.x + r - air - margin),
+            p.notches
+                .partition_point(|n| n.start_mm < c.x - r + air + margin),
+        )
+    } else {
+        (0, p.notches.len())
+    };
     let mut best = (air, "tooth");
-    for (k, n) in p.notches.iter().enumerate() {
+    for (k, n) in p.notches.iter().enumerate().take(to).skip(from) {
         // Distance outside the notch shrunk by r (a rectangle with corners of radius ρ − r).
         let yb = p.bottom_y_mm(k);
         let (x0, x1, y0) = (n.start_mm + rho, n.end_mm - rho, yb + rho);
@@ -136,12 +164,58 @@ fn intrusion(p: &Profile, c: Pt) -> (f64, &'static str) {
     best
 }
 
-/// Inspect a run against the profile.
+/// The plunges of the wire into the tube: a cut point touching the tube opens one (or
+/// continues the open one), a point clear above the wire-side wall closes it. Calls `f`
+/// with every sampled point of every move, and the index of the plunge it belongs to.
+/// Points are computed one by one (nothing grows with the path's length); the path is
+/// bounded by the reader ([`crate::limits::MAX_READ_PATH_MM`]).
+fn walk(p: &Profile, run: &Run, mut f: impl FnMut(&WireMove, Pt, Option<usize>)) {
+    let r = p.kerf_radius_mm();
+    let od = p.outer_diameter_mm;
+    let mut inside = false;
+    let mut plunges = 0;
+    for m in &run.moves {
+        let n = m.seg.sample_count(STEP_MM);
+        for k in 0..=n {
+            let c = m.seg.at(k as f64 / n as f64);
+            let touches = c.y - r < od && c.x + r > 0.0;
+            let mut plunge = None;
+            if touches && !m.rapid {
+                if !inside {
+                    plunges += 1;
+                    inside = true;
+                }
+                plunge = Some(plunges - 1);
+            } else if c.y - r >= od {
+                inside = false;
+            }
+            f(m, c, plunge);
+        }
+    }
+}
+
+struct Plunge {
+    /// Lowest reach of the kerf, min(c.y − r) \[mm\].
+    lowest: f64,
+    /// Program lines, first and last.
+    lines: (usize, usize),
+    /// Edges at the wire-side wall.
+    top: Edges,
+    /// Edges halfway down the straight part of the walls (second pass).
+    mid: Edges,
+}
+
+/// Inspect a run against the profile. Two passes over the sampled path, so that memory
+/// does not grow with its length: the first measures each plunge's depth and top edges
+/// and the intrusions, the second the edges halfway down (which depend on the depth).
 pub fn inspect(p: &Profile, run: &Run) -> Inspection {
     let r = p.kerf_radius_mm();
     let od = p.outer_diameter_mm;
-    let mut plunges: Vec<(Vec<Pt>, usize, usize)> = Vec::new();
-    let mut inside = false;
+    let sorted = p
+        .notches
+        .windows(2)
+        .all(|w| w[0].start_mm <= w[1].start_mm && w[0].end_mm <= w[1].end_mm);
+    let mut plunges: Vec<Plunge> = Vec::new();
     let mut worst = Intrusion {
         depth_mm: f64::NEG_INFINITY,
         line: 0,
@@ -150,7 +224,6 @@ pub fn inspect(p: &Profile, run: &Run) -> Inspection {
     };
     let mut rapids_in_tube = Vec::new();
     let (mut cut_length_mm, mut rapid_length_mm) = (0.0, 0.0);
-    let mut pts = Vec::new();
     for m in &run.moves {
         let len = m.seg.length();
         if m.rapid {
@@ -158,51 +231,61 @@ pub fn inspect(p: &Profile, run: &Run) -> Inspection {
         } else {
             cut_length_mm += len;
         }
-        pts.clear();
-        m.seg.sample(STEP_MM, &mut pts);
-        for &c in &pts {
-            let (depth, into) = intrusion(p, c);
-            if depth > worst.depth_mm {
-                worst = Intrusion {
-                    depth_mm: depth,
-                    line: m.line,
-                    at_mm: [c.x, c.y],
-                    into,
-                };
-            }
-            let touches = c.y - r < od && c.x + r > 0.0;
-            if m.rapid && touches && rapids_in_tube.last() != Some(&m.line) {
-                rapids_in_tube.push(m.line);
-            }
-            if touches && !m.rapid {
-                if !inside {
-                    plunges.push((Vec::new(), m.line, m.line));
-                    inside = true;
-                }
-                if let Some(last) = plunges.last_mut() {
-                    last.0.push(c);
-                    last.2 = m.line;
-                }
-            } else if c.y - r >= od {
-                inside = false;
-            }
-        }
     }
+    walk(p, run, |m, c, plunge| {
+        let (depth, into) = intrusion(p, c, sorted);
+        if depth > worst.depth_mm {
+            worst = Intrusion {
+                depth_mm: depth,
+                line: m.line,
+                at_mm: [c.x, c.y],
+                into,
+            };
+        }
+        let touches = c.y - r < od && c.x + r > 0.0;
+        if m.rapid && touches && rapids_in_tube.last() != Some(&m.line) {
+            rapids_in_tube.push(m.line);
+        }
+        if let Some(i) = plunge {
+            if i == plunges.len() {
+                plunges.push(Plunge {
+                    lowest: f64::INFINITY,
+                    lines: (m.line, m.line),
+                    top: Edges::NONE,
+                    mid: Edges::NONE,
+                });
+            }
+            let pl = &mut plunges[i];
+            pl.lowest = pl.lowest.min(c.y - r);
+            pl.lines.1 = m.line;
+            pl.top.add(c, r, od);
+        }
+    });
     let rho = p.corner_radius_mm();
+    let mid_y = |pl: &Plunge| {
+        let depth = od - pl.lowest;
+        od - 0.5 * (depth - rho).max(0.0)
+    };
+    if !plunges.is_empty() {
+        walk(p, run, |_, c, plunge| {
+            if let Some(i) = plunge {
+                let y = mid_y(&plunges[i]);
+                plunges[i].mid.add(c, r, y);
+            }
+        });
+    }
     let mut notches: Vec<MeasuredNotch> = plunges
         .iter()
-        .filter_map(|(pts, first, last)| {
-            let depth = od - pts.iter().map(|c| c.y - r).fold(f64::INFINITY, f64::min);
-            let mid = od - 0.5 * (depth - rho).max(0.0);
-            let (s, e) = edges_at(pts, r, od)?;
-            let (sm, em) = edges_at(pts, r, mid)?;
+        .filter_map(|pl| {
+            let (s, e) = pl.top.get()?;
+            let (sm, em) = pl.mid.get()?;
             Some(MeasuredNotch {
                 start_mm: s,
                 end_mm: e,
                 start_mid_mm: sm,
                 end_mid_mm: em,
-                depth_mm: depth,
-                lines: (*first, *last),
+                depth_mm: od - pl.lowest,
+                lines: pl.lines,
             })
         })
         .collect();

@@ -7,7 +7,9 @@
 //! Modules, one concept each: [`settings`] (wire, gap, approach, compensation),
 //! [`profile`] (the side profile), [`geometry`] (lines and arcs), [`toolpath`] (the comb
 //! route), [`dialect`] and [`gcode`] (the program), [`machine`] (the reader),
-//! [`inspect`] (the removed region measured), [`dxf_file`], [`drawing`], [`sheet`].
+//! [`inspect`] (the removed region measured), [`dxf_file`], [`drawing`], [`sheet`],
+//! [`safe_text`] (the one gate of user text into every file), [`limits`] (the bounds
+//! checked before anything grows with a user's number).
 
 pub mod dialect;
 pub mod drawing;
@@ -16,8 +18,10 @@ pub mod error;
 pub mod gcode;
 pub mod geometry;
 pub mod inspect;
+pub mod limits;
 pub mod machine;
 pub mod profile;
+pub mod safe_text;
 pub mod settings;
 pub mod sheet;
 pub mod toolpath;
@@ -27,6 +31,7 @@ pub use error::{ExportError, Result};
 pub use inspect::{Deviation, Inspection};
 pub use machine::Machine;
 pub use profile::Profile;
+pub use safe_text::Sanitized;
 pub use settings::{Compensation, CutSettings};
 pub use toolpath::Toolpath;
 
@@ -34,7 +39,8 @@ pub use toolpath::Toolpath;
 pub const PROGRAM_TOLERANCE_MM: f64 = 1e-3;
 
 /// A kind of cut file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Format {
     /// DXF R12 drawing (`.dxf`).
     Dxf,
@@ -49,6 +55,16 @@ pub enum Format {
 impl Format {
     /// Every format.
     pub const ALL: [Format; 4] = [Format::Dxf, Format::Gcode, Format::Svg, Format::Sheet];
+
+    /// The word of `--format`: `dxf`, `gcode`, `svg` or `sheet`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Format::Dxf => "dxf",
+            Format::Gcode => "gcode",
+            Format::Svg => "svg",
+            Format::Sheet => "sheet",
+        }
+    }
 
     /// Parse `dxf`, `gcode`, `svg`, `sheet`, or `all`.
     pub fn parse_list(text: &str) -> Result<Vec<Format>> {
@@ -98,13 +114,48 @@ pub struct Export {
     pub deviation: Deviation,
     /// Largest difference of the DXF as read back from the geometry written \[mm\].
     pub dxf_difference_mm: Option<f64>,
+    /// User text that could not be written as it was (characters outside printable ASCII,
+    /// or reserved by the file at that place), one entry per file kind and field, in the
+    /// order of the files; empty for ordinary names. [`Export::warnings`] words it.
+    pub sanitized: Vec<Sanitized>,
 }
 
+impl Export {
+    /// The replacements in [`Export::sanitized`] as lines for the user, e.g.
+    /// `name: 2 characters outside printable ASCII replaced by '_'`.
+    pub fn warnings(&self) -> Vec<String> {
+        safe_text::warnings(&self.sanitized)
+    }
+}
+
+/// Characters a file stem may not contain besides those outside printable ASCII: path
+/// separators and what Windows refuses in a file name.
+const STEM_RESERVED: &[char] = &['/', '\\', ':', '*', '?', '"', '<', '>', '|'];
+
 /// Build the cut files of a profile; `stem` names them (`stem.dxf`, `stem.nc`, ...).
+///
+/// Refuses (an input error) a dialect that [`Dialect::validate`] refuses and a stem that
+/// is not a plain file name (printable ASCII without `/ \\ : * ? " < > |`).
 pub fn export(p: &Profile, dialect: &Dialect, formats: &[Format], stem: &str) -> Result<Export> {
     dialect.validate("--dialect")?;
+    if stem
+        .chars()
+        .any(|c| !safe_text::is_printable_ascii(c) || STEM_RESERVED.contains(&c))
+    {
+        return Err(ExportError::input(
+            "file stem",
+            format!(
+                "`{}`: a file name must be printable ASCII without / \\ : * ? \" < > |",
+                safe_text::shown(stem)
+            ),
+        ));
+    }
     let path = toolpath::toolpath(p);
-    let program = gcode::write(p, &path, dialect);
+    // Checked by `Profile::new` already; again here for a profile built field by field.
+    p.check_wire_path(&path, &p.source)?;
+    let mut sanitized = Vec::new();
+    let mut program_report = Vec::new();
+    let program = gcode::write(p, &path, dialect, &mut program_report);
     let run = Machine::new()
         .with_offset(p.settings.offset_register, p.kerf_radius_mm())
         .run(&program)
@@ -151,7 +202,7 @@ pub fn export(p: &Profile, dialect: &Dialect, formats: &[Format], stem: &str) ->
         match f {
             Format::Dxf => {
                 let segs = dxf_file::layers(p, &wire);
-                let bytes = dxf_file::write(&segs)?;
+                let bytes = dxf_file::write(&segs, &mut sanitized)?;
                 let back = dxf_file::read(&bytes)?;
                 let diff = dxf_file::max_difference(&segs, &back).ok_or_else(|| {
                     ExportError::Inspection(
@@ -169,18 +220,22 @@ pub fn export(p: &Profile, dialect: &Dialect, formats: &[Format], stem: &str) ->
                     bytes,
                 });
             }
-            Format::Gcode => files.push(CutFile {
-                name: format!("{stem}.nc"),
-                bytes: program.clone().into_bytes(),
-            }),
+            Format::Gcode => {
+                sanitized.append(&mut program_report);
+                files.push(CutFile {
+                    name: format!("{stem}.nc"),
+                    bytes: program.clone().into_bytes(),
+                });
+            }
             Format::Svg => files.push(CutFile {
                 name: format!("{stem}.svg"),
-                bytes: drawing::svg(p, &wire).into_bytes(),
+                bytes: drawing::svg(p, &wire, &mut sanitized).into_bytes(),
             }),
             Format::Sheet => {
                 files.push(CutFile {
                     name: format!("{stem}-sheet.md"),
-                    bytes: sheet::markdown(p, &path, &inspection, &names).into_bytes(),
+                    bytes: sheet::markdown(p, &path, &inspection, &names, &mut sanitized)
+                        .into_bytes(),
                 });
                 files.push(CutFile {
                     name: format!("{stem}-sheet.csv"),
@@ -195,5 +250,6 @@ pub fn export(p: &Profile, dialect: &Dialect, formats: &[Format], stem: &str) ->
         inspection,
         deviation,
         dxf_difference_mm,
+        sanitized,
     })
 }

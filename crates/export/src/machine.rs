@@ -12,6 +12,8 @@ use std::collections::BTreeMap;
 
 use crate::error::{ExportError, Result};
 use crate::geometry::{Pt, Segment, Turn, carrier_intersection};
+use crate::limits::{MAX_PROGRAM_LINES, MAX_READ_PATH_MM};
+use crate::safe_text;
 
 /// One move of the wire centre.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,27 +68,28 @@ pub struct Machine {
     offsets: BTreeMap<u32, f64>,
 }
 
-fn words(line_no: usize, text: &str) -> Result<Vec<(char, f64)>> {
+/// The words of a block's code (comments removed): a letter and a number each.
+pub(crate) fn words(line_no: usize, text: &str) -> Result<Vec<(char, f64)>> {
     let mut out = Vec::new();
-    let chars: Vec<char> = text.chars().collect();
-    let mut i = 0;
-    while i < chars.len() {
-        let c = chars[i];
+    let mut rest = text;
+    while let Some(c) = rest.chars().next() {
         if c.is_whitespace() {
-            i += 1;
+            rest = &rest[c.len_utf8()..];
             continue;
         }
         if !c.is_ascii_alphabetic() {
-            return Err(ExportError::program(line_no, format!("unexpected `{c}`")));
+            return Err(ExportError::program(
+                line_no,
+                format!("unexpected `{}`", safe_text::shown(&c.to_string())),
+            ));
         }
         let letter = c.to_ascii_uppercase();
-        i += 1;
-        let from = i;
-        while i < chars.len() && (chars[i].is_ascii_digit() || matches!(chars[i], '.' | '-' | '+'))
-        {
-            i += 1;
-        }
-        let num: String = chars[from..i].iter().collect();
+        rest = &rest[1..];
+        let len = rest
+            .find(|ch: char| !(ch.is_ascii_digit() || matches!(ch, '.' | '-' | '+')))
+            .unwrap_or(rest.len());
+        let num = &rest[..len];
+        rest = &rest[len..];
         let value: f64 = num.parse().map_err(|_| {
             ExportError::program(line_no, format!("`{letter}` needs a number (got `{num}`)"))
         })?;
@@ -149,7 +152,9 @@ impl Machine {
         self
     }
 
-    /// Execute a program.
+    /// Execute a program of at most [`MAX_PROGRAM_LINES`] lines whose wire path is at
+    /// most [`MAX_READ_PATH_MM`] long (so that what it returns, and its inspection, stay
+    /// bounded); longer programs are refused at the line that crosses the limit.
     pub fn run(&self, program: &str) -> Result<Run> {
         let mut run = Run {
             start: None,
@@ -168,8 +173,36 @@ impl Machine {
         let mut register: Option<u32> = None;
         let mut buffer: Vec<Programmed> = Vec::new();
         let mut buffer_start = Pt::new(0.0, 0.0);
+        let mut path_mm: f64 = 0.0;
         for (i, raw) in program.lines().enumerate() {
             let line_no = i + 1;
+            if line_no > MAX_PROGRAM_LINES {
+                return Err(ExportError::program(
+                    line_no,
+                    format!(
+                        "the program is longer than {MAX_PROGRAM_LINES} lines, the most this reader executes"
+                    ),
+                ));
+            }
+            if path_mm.is_nan() || path_mm > MAX_READ_PATH_MM {
+                return Err(ExportError::program(
+                    i,
+                    format!(
+                        "the wire path reaches {path_mm:.0} mm here: at most {MAX_READ_PATH_MM} mm"
+                    ),
+                ));
+            }
+            // A controller may end a block at any of these (a bare CR above all), so a
+            // program that has one inside a line does not say what it does.
+            if let Some(c) = raw.chars().find(|&c| c.is_control() && c != '\t') {
+                return Err(ExportError::program(
+                    line_no,
+                    format!(
+                        "control character U+{:04X} inside the line: a controller may end the block there",
+                        c as u32
+                    ),
+                ));
+            }
             let trimmed = raw.trim();
             if trimmed.is_empty() || trimmed == "%" {
                 continue;
@@ -322,6 +355,7 @@ impl Machine {
             let rapid = mode == Mode::Rapid;
             match (side, comp_change) {
                 (None, None) | (None, Some(None)) => {
+                    path_mm += seg.length();
                     run.moves.push(WireMove {
                         seg,
                         rapid,
@@ -364,12 +398,19 @@ impl Machine {
                     });
                     let r = self.offset(register, line_no)?;
                     let out = offset_run(&buffer, buffer_start, s, r)?;
+                    path_mm += out.iter().map(|m| m.seg.length()).sum::<f64>();
                     run.moves.extend(out);
                     buffer.clear();
                     side = None;
                     wire = to;
                 }
             }
+        }
+        if path_mm.is_nan() || path_mm > MAX_READ_PATH_MM {
+            return Err(ExportError::program(
+                program.lines().count(),
+                format!("the wire path reaches {path_mm:.0} mm: at most {MAX_READ_PATH_MM} mm"),
+            ));
         }
         if side.is_some() {
             let line = buffer.first().map(|b| b.line).unwrap_or(0);
@@ -573,5 +614,48 @@ mod tests {
                 "{prog:?}: {text}"
             );
         }
+    }
+
+    #[test]
+    fn the_reader_stays_bounded_and_refuses_block_ends_inside_a_line() {
+        let m = Machine::new();
+        // A bare CR inside a comment: a controller may end the block there.
+        let e = m
+            .run("G92 X0 Y0\n(design x\rG00 X-50 Y-50)\nM02\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with("G-code line 2: control character U+000D"),
+            "{e}"
+        );
+        // CRLF line ends are ordinary.
+        m.run("G92 X0 Y0\r\nG01 X1 Y0\r\nM02\r\n").unwrap();
+        // A move of 10^9 mm is refused at the next line, before anything samples it.
+        let e = m
+            .run("G92 X0 Y0\nG01 X1000000000 Y0\nG01 X0 Y0\nM02\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(
+                "G-code line 2: the wire path reaches 1000000000 mm here: at most 10000 mm"
+            ),
+            "{e}"
+        );
+        // Also on the last move, and with a scale that overflows.
+        let e = m
+            .run(&format!("G92 X0 Y0\nG20\nG01 X1{}\nM02", "0".repeat(307)))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("the wire path reaches inf mm"), "{e}");
+        // More lines than the reader executes.
+        let long = "G92 X0 Y0\n".to_string() + &"G01 X0 Y0\n".repeat(MAX_PROGRAM_LINES) + "M02\n";
+        let e = m.run(&long).unwrap_err().to_string();
+        assert!(
+            e.starts_with(&format!(
+                "G-code line {}: the program is longer than {MAX_PROGRAM_LINES} lines",
+                MAX_PROGRAM_LINES + 1
+            )),
+            "{e}"
+        );
     }
 }

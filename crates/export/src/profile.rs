@@ -8,6 +8,9 @@ use sidenotch_model::{Cut, Instrument, MaterialChoice};
 
 use crate::error::{ExportError, Result};
 use crate::geometry::{Pt, Segment, Turn};
+use crate::limits::{
+    MAX_NOTCHES, MAX_OUTER_DIAMETER_MM, MAX_PART_LENGTH_MM, MAX_WIRE_PATH_MM, shown_mm,
+};
 use crate::settings::CutSettings;
 
 /// One notch as cut.
@@ -66,8 +69,70 @@ impl Profile {
             });
         }
         let od = inst.outer_diameter_mm;
+        if !(od.is_finite() && od > 0.0 && od <= MAX_OUTER_DIAMETER_MM) {
+            return Err(ExportError::input(
+                format!("{}: tube.outer_diameter_mm", inst.source),
+                format!(
+                    "a {} mm tube: at most {MAX_OUTER_DIAMETER_MM} mm can be cut",
+                    shown_mm(od)
+                ),
+            ));
+        }
+        if inst.notches.len() > MAX_NOTCHES {
+            return Err(ExportError::input(
+                format!("{}: notches", inst.source),
+                format!("{} notches: at most {MAX_NOTCHES}", inst.notches.len()),
+            ));
+        }
         let rho = settings.corner_radius_mm();
         let r = settings.kerf_radius_mm();
+        // Every length is bounded before anything is built from it (limits.rs).
+        for (k, n) in inst.notches.iter().enumerate() {
+            let field = |f: &str| format!("{}: notches[{}].{f}", inst.source, k + 1);
+            for (f, what, v) in [
+                ("beam_length_mm", "opening", n.beam_length_mm),
+                ("tooth_height_mm", "tooth height", n.tooth_height_mm),
+            ] {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(ExportError::input(
+                        field(f),
+                        format!("{what} {v} mm: must be zero or a positive number of mm"),
+                    ));
+                }
+                if v > MAX_PART_LENGTH_MM {
+                    return Err(ExportError::input(
+                        field(f),
+                        format!(
+                            "{what} {} mm: at most {MAX_PART_LENGTH_MM} mm (the longest part that is cut)",
+                            shown_mm(v)
+                        ),
+                    ));
+                }
+            }
+            if !n.depth_mm.is_finite() {
+                return Err(ExportError::input(
+                    field("depth_mm"),
+                    format!("depth {} mm is not a number of mm", n.depth_mm),
+                ));
+            }
+        }
+        let notched: f64 = inst
+            .notches
+            .iter()
+            .map(|n| n.tooth_height_mm + n.beam_length_mm)
+            .sum();
+        let part = notched + settings.clamp_length_mm;
+        if part > MAX_PART_LENGTH_MM {
+            return Err(ExportError::input(
+                format!("{}: notches", inst.source),
+                format!(
+                    "part length {} mm ({} mm of notches and teeth + {} mm clamp): at most {MAX_PART_LENGTH_MM} mm",
+                    shown_mm(part),
+                    shown_mm(notched),
+                    shown_mm(settings.clamp_length_mm)
+                ),
+            ));
+        }
         let mut x = 0.0;
         let mut notches = Vec::with_capacity(inst.notches.len());
         for (k, n) in inst.notches.iter().enumerate() {
@@ -146,7 +211,7 @@ impl Profile {
                 .find(|p| p.name == "dg_mm")
                 .map(|p| p.value)
         });
-        Ok(Profile {
+        let profile = Profile {
             name: inst.name.clone(),
             source: std::path::Path::new(&inst.source)
                 .file_name()
@@ -158,7 +223,50 @@ impl Profile {
             settings: settings.clone(),
             material,
             modelled_depth_offset_mm,
-        })
+        };
+        profile.check_wire_path(&crate::toolpath::toolpath(&profile), &inst.source)?;
+        Ok(profile)
+    }
+
+    /// The programmed wire path within [`MAX_WIRE_PATH_MM`]; the message breaks it down
+    /// and names the largest part (every part is bounded on its own already, so only many
+    /// deep notches with a large clearance get here). `source` names the config.
+    pub(crate) fn check_wire_path(&self, path: &crate::Toolpath, source: &str) -> Result<()> {
+        let total: f64 = path.blocks.iter().map(|b| b.seg.length()).sum();
+        if total <= MAX_WIRE_PATH_MM {
+            return Ok(());
+        }
+        let s = &self.settings;
+        let n = self.notches.len() as f64;
+        let leads = s.lead_in_mm + s.lead_out_mm;
+        let air = 2.0 * n * s.clearance_mm;
+        let walls: f64 = self.notches.iter().map(|c| 2.0 * c.depth_mm).sum();
+        let along = (total - leads - air - walls).max(0.0);
+        let parts = [
+            ("--lead-in", leads),
+            ("--clearance", air),
+            ("notches[].depth_mm", walls),
+            ("notches", along),
+        ];
+        let field = parts
+            .iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|p| p.0)
+            .unwrap_or("notches");
+        let field = if field.starts_with("--") {
+            field.to_string()
+        } else {
+            format!("{source}: {field}")
+        };
+        Err(ExportError::input(
+            field,
+            format!(
+                "wire path {total:.0} mm: at most {MAX_WIRE_PATH_MM} mm (the program would hold {} moves): lead-in + lead-out {leads:.0} mm, {} notches entered through the {:.3} mm clearance {air:.0} mm, notch walls {walls:.0} mm, along the tube {along:.0} mm",
+                path.blocks.len(),
+                self.notches.len(),
+                s.clearance_mm
+            ),
+        ))
     }
 
     /// True when the material is a superelastic preset whose name says it is annealed.

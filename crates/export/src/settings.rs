@@ -2,6 +2,7 @@
 //! the wire offset is handled. Every setting is checked before any geometry is built.
 
 use crate::error::{ExportError, Result};
+use crate::limits::{MAX_APPROACH_MM, MAX_CLAMP_MM, MAX_SPARK_GAP_MM, MAX_TOLERANCE_MM, shown_mm};
 
 /// How the wire's offset from the part contour is handled in the G-code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
@@ -97,6 +98,19 @@ fn positive(field: &str, what: &str, v: f64) -> Result<()> {
     Ok(())
 }
 
+/// A length that must be positive and at most `max` (see [`crate::limits`]); checked
+/// before anything is built from it.
+fn positive_at_most(field: &str, what: &str, v: f64, max: f64) -> Result<()> {
+    positive(field, what, v)?;
+    if v > max {
+        return Err(ExportError::input(
+            field,
+            format!("{what} {} mm: at most {} mm", shown_mm(v), shown_mm(max)),
+        ));
+    }
+    Ok(())
+}
+
 impl CutSettings {
     /// Distance from the wire centre to the cut edge: wire radius + spark gap \[mm\].
     pub fn kerf_radius_mm(&self) -> f64 {
@@ -130,11 +144,40 @@ impl CutSettings {
                 ),
             ));
         }
-        positive("--lead-in", "the lead-in", self.lead_in_mm)?;
-        positive("--lead-out", "the lead-out", self.lead_out_mm)?;
-        positive("--clamp", "the clamp length", self.clamp_length_mm)?;
-        positive("--clearance", "the clearance", self.clearance_mm)?;
-        positive("--tolerance", "the tolerance", self.tolerance_mm)?;
+        if self.spark_gap_mm > MAX_SPARK_GAP_MM {
+            return Err(ExportError::input(
+                "--spark-gap",
+                format!(
+                    "the spark gap {} mm: at most {MAX_SPARK_GAP_MM} mm (typical 0.005–0.05)",
+                    shown_mm(self.spark_gap_mm)
+                ),
+            ));
+        }
+        positive_at_most("--lead-in", "the lead-in", self.lead_in_mm, MAX_APPROACH_MM)?;
+        positive_at_most(
+            "--lead-out",
+            "the lead-out",
+            self.lead_out_mm,
+            MAX_APPROACH_MM,
+        )?;
+        positive_at_most(
+            "--clamp",
+            "the clamp length",
+            self.clamp_length_mm,
+            MAX_CLAMP_MM,
+        )?;
+        positive_at_most(
+            "--clearance",
+            "the clearance",
+            self.clearance_mm,
+            MAX_APPROACH_MM,
+        )?;
+        positive_at_most(
+            "--cut-tolerance",
+            "the tolerance",
+            self.tolerance_mm,
+            MAX_TOLERANCE_MM,
+        )?;
         let r = self.kerf_radius_mm();
         if self.clearance_mm <= r {
             return Err(ExportError::input(
@@ -167,5 +210,71 @@ impl CutSettings {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lengths_beyond_the_limits_are_refused_naming_the_option_and_the_limit() {
+        for (s, want) in [
+            (
+                CutSettings {
+                    lead_in_mm: 1e9,
+                    ..CutSettings::default()
+                },
+                "--lead-in: the lead-in 1e9 mm: at most 100 mm",
+            ),
+            (
+                CutSettings {
+                    lead_out_mm: 150.0,
+                    ..CutSettings::default()
+                },
+                "--lead-out: the lead-out 150 mm: at most 100 mm",
+            ),
+            (
+                CutSettings {
+                    clearance_mm: f64::INFINITY,
+                    ..CutSettings::default()
+                },
+                "--clearance: the clearance must be a positive number of mm (got inf)",
+            ),
+            (
+                CutSettings {
+                    clamp_length_mm: 1e6,
+                    ..CutSettings::default()
+                },
+                "--clamp: the clamp length 1e6 mm: at most 1000 mm",
+            ),
+            (
+                CutSettings {
+                    spark_gap_mm: 2.0,
+                    ..CutSettings::default()
+                },
+                "--spark-gap: the spark gap 2 mm: at most 0.5 mm",
+            ),
+            (
+                CutSettings {
+                    tolerance_mm: 5.0,
+                    ..CutSettings::default()
+                },
+                "--cut-tolerance: the tolerance 5 mm: at most 1 mm",
+            ),
+        ] {
+            let e = s.validate().unwrap_err();
+            assert!(e.is_input_error());
+            assert!(e.to_string().starts_with(want), "{e}");
+        }
+        CutSettings {
+            lead_in_mm: 100.0,
+            lead_out_mm: 100.0,
+            clearance_mm: 100.0,
+            clamp_length_mm: 1000.0,
+            ..CutSettings::default()
+        }
+        .validate()
+        .unwrap();
     }
 }

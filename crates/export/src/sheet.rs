@@ -4,8 +4,10 @@
 
 use std::fmt::Write;
 
+use crate::Format;
 use crate::inspect::Inspection;
 use crate::profile::Profile;
+use crate::safe_text::{self, Sanitized};
 use crate::settings::Compensation;
 use crate::toolpath::Toolpath;
 
@@ -72,21 +74,43 @@ fn heat_treatment(p: &Profile) -> &'static str {
     }
 }
 
-/// The cut sheet (Markdown).
-pub fn markdown(p: &Profile, path: &Toolpath, inspection: &Inspection, files: &[String]) -> String {
+/// The cut sheet (Markdown). User text (the design's name, its config file name, the
+/// material, the file names) enters through [`safe_text::clean`]: printable ASCII without
+/// `|` `<` `>`, replacements added to `report`.
+pub fn markdown(
+    p: &Profile,
+    path: &Toolpath,
+    inspection: &Inspection,
+    files: &[String],
+    report: &mut Vec<Sanitized>,
+) -> String {
+    let mut user = |field: &str, text: &str| {
+        safe_text::clean(
+            Format::Sheet,
+            field,
+            text,
+            safe_text::MARKDOWN_RESERVED,
+            report,
+        )
+        .into_owned()
+    };
+    let name = user("name", &p.name);
+    let source = user("source", &p.source);
+    let material = user("material", &p.material);
+    let files: Vec<String> = files.iter().map(|f| user("file", f)).collect();
     let s = &p.settings;
     let od = p.outer_diameter_mm;
     let mut m = String::new();
-    let _ = writeln!(m, "# Cut sheet: {}\n", p.name);
+    let _ = writeln!(m, "# Cut sheet: {name}\n");
     let _ = writeln!(m, "| | |\n|---|---|");
-    let _ = writeln!(m, "| Part | {} (config `{}`) |", p.name, p.source);
+    let _ = writeln!(m, "| Part | {name} (config `{source}`) |");
     let _ = writeln!(
         m,
         "| Geometry id | `{}` (same in the program and drawing) |",
         geometry_id(p)
     );
     let _ = writeln!(m, "| Units | mm, 1:1 |");
-    let _ = writeln!(m, "| Material | {} |", p.material);
+    let _ = writeln!(m, "| Material | {material} |");
     let _ = writeln!(m, "| Heat treatment | {} |", heat_treatment(p));
     let _ = writeln!(
         m,
@@ -183,7 +207,7 @@ pub fn markdown(p: &Profile, path: &Toolpath, inspection: &Inspection, files: &[
     );
     if !files.is_empty() {
         m += "\n## Files\n\n";
-        for f in files {
+        for f in &files {
             let _ = writeln!(m, "- `{f}`");
         }
     }

@@ -18,7 +18,7 @@ fn sample(name: &str) -> Instrument {
 }
 
 fn program(p: &Profile, d: &Dialect) -> String {
-    gcode::write(p, &toolpath::toolpath(p), d)
+    gcode::write(p, &toolpath::toolpath(p), d, &mut Vec::new())
 }
 
 fn read(p: &Profile, text: &str) -> sidenotch_export::Inspection {

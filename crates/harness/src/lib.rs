@@ -9,13 +9,15 @@ use std::path::Path;
 use sidenotch_model::{Instrument, LoadPoint, Model, Phase, Solver};
 
 /// The targets, by name (the fuzz target and regression folder of each).
-pub const TARGETS: [&str; 6] = [
+pub const TARGETS: [&str; 8] = [
     "config",
     "measurements",
     "curve",
     "units",
     "solver",
     "gcode",
+    "wide",
+    "calibrate",
 ];
 
 /// Run the harness `name` on `data`; `false` for an unknown name.
@@ -27,6 +29,8 @@ pub fn run(name: &str, data: &[u8]) -> bool {
         "units" => units(data),
         "solver" => solver(data),
         "gcode" => gcode(data),
+        "wide" => wide(data),
+        "calibrate" => calibrate(data),
         _ => return false,
     }
     true
@@ -39,6 +43,28 @@ fn text(data: &[u8]) -> String {
 fn refused<E: std::fmt::Display>(e: &E) {
     let m = e.to_string();
     assert!(!m.trim().is_empty(), "an error without a message");
+}
+
+/// Most characters of a message of the measurement readers: a file name, a line, a
+/// column and a rule, with at most a couple of quotations of 80 characters of what the
+/// user typed, whatever the size of the input.
+pub const MAX_MESSAGE_CHARS: usize = 600;
+
+/// A refusal of the measurement readers: one line, no control character, bounded length
+/// (so that no content of the input is echoed beyond a quotation).
+pub fn one_line<E: std::fmt::Display>(e: &E) -> String {
+    let m = e.to_string();
+    assert!(!m.trim().is_empty(), "an error without a message");
+    assert!(
+        !m.chars().any(|c| c.is_control()),
+        "a control character in the message: {m:?}"
+    );
+    assert!(
+        m.chars().count() <= MAX_MESSAGE_CHARS,
+        "a message of {} characters: {m:?}",
+        m.chars().count()
+    );
+    m
 }
 
 fn finite(what: &str, v: f64) {
@@ -83,11 +109,20 @@ pub fn config(data: &[u8]) {
 pub fn measurements(data: &[u8]) {
     let t = text(data);
     match sidenotch_measure::Measurements::parse("fuzz.csv", &t) {
-        Err(e) => refused(&e),
+        Err(e) => {
+            one_line(&e);
+        }
         Ok(m) => {
             for g in &m.groups {
                 finite("force", g.force_n);
                 assert!(g.force_n >= 0.0);
+                for v in g.values.values().flatten() {
+                    finite("value", v.1);
+                }
+            }
+            assert!(m.ignored.len() <= sidenotch_measure::data::MAX_IGNORED_LISTED);
+            for n in m.ignored_notes() {
+                one_line(&n);
             }
             let again = m.to_csv();
             if let Err(e) = sidenotch_measure::Measurements::parse("again.csv", &again) {
@@ -101,7 +136,9 @@ pub fn measurements(data: &[u8]) {
 pub fn curve(data: &[u8]) {
     let t = text(data);
     match sidenotch_model::material::parse_curve_csv("fuzz.csv", &t) {
-        Err(e) => refused(&e),
+        Err(e) => {
+            one_line(&e);
+        }
         Ok(c) => {
             for (e, s) in c.loading.iter() {
                 finite("strain", *e);
@@ -289,6 +326,247 @@ pub fn gcode(data: &[u8]) {
                 let ins = sidenotch_export::inspect::inspect(&p, &run);
                 finite("cut length", ins.cut_length_mm);
             }
+        }
+    }
+}
+
+/// Input of the `wide` target: the first byte picks the options (notch order, phase
+/// rule, units), the first line after it is the `--columns` mapping (at most
+/// [`MAX_MAPPING`] bytes), the rest is the table.
+pub fn wide_input(data: &[u8]) -> (u8, String, String) {
+    let (flags, rest) = data.split_first().map_or((0, &[][..]), |(f, r)| (*f, r));
+    let cut = rest
+        .iter()
+        .position(|&b| b == b'\n')
+        .unwrap_or(rest.len())
+        .min(MAX_MAPPING);
+    let mapping = String::from_utf8_lossy(&rest[..cut]).into_owned();
+    let table = String::from_utf8_lossy(rest.get(cut + 1..).unwrap_or(&[])).into_owned();
+    (flags, mapping, table)
+}
+
+/// Longest `--columns` mapping the `wide` target takes \[bytes\].
+pub const MAX_MAPPING: usize = 256;
+
+/// The wide-table importer: the mapping parsed, the table imported; a refusal is one
+/// line without control characters and of bounded length; an import holds finite
+/// numbers, and the measurement CSV it writes reads back, to the same data, with the
+/// measurement reader.
+pub fn wide(data: &[u8]) {
+    wide_imported(data);
+}
+
+/// [`wide`], telling whether the table was imported (true) or refused.
+pub fn wide_imported(data: &[u8]) -> bool {
+    use sidenotch_measure::wide::{
+        AngleUnit, ColumnSpec, ForceUnit, ImportSettings, LengthUnit, NotchOrder, PhaseRule, import,
+    };
+    let (flags, mapping, table) = wide_input(data);
+    let columns = match ColumnSpec::parse(&mapping) {
+        Ok(c) => c,
+        Err(e) => {
+            one_line(&e);
+            return false;
+        }
+    };
+    let s = ImportSettings {
+        columns,
+        notch_order: match flags & 3 {
+            0 => None,
+            1 => Some(NotchOrder::BaseFirst),
+            _ => Some(NotchOrder::DistalFirst),
+        },
+        force_unit: [
+            None,
+            Some(ForceUnit::N),
+            Some(ForceUnit::MilliN),
+            Some(ForceUnit::GramForce),
+        ][(flags >> 2 & 3) as usize],
+        angle_unit: [None, Some(AngleUnit::Deg), Some(AngleUnit::Rad), None]
+            [(flags >> 4 & 3) as usize],
+        length_unit: if flags & 0x40 != 0 {
+            Some(LengthUnit::Um)
+        } else {
+            None
+        },
+        phase: if flags & 0x80 != 0 {
+            PhaseRule::Infer
+        } else {
+            PhaseRule::Column
+        },
+        notches: None,
+    };
+    match import("fuzz.csv", &table, &s) {
+        Err(e) => {
+            one_line(&e);
+            false
+        }
+        Ok(got) => {
+            for g in &got.data.groups {
+                finite("force", g.force_n);
+                assert!(g.force_n >= 0.0);
+                for v in g.values.values().flatten() {
+                    finite("reading", v.1);
+                }
+            }
+            for r in &got.report.rounding {
+                r.step
+                    .iter()
+                    .chain(&r.added_sd)
+                    .for_each(|x| finite("rounding", *x));
+            }
+            assert_eq!(
+                got.report.readings,
+                got.data
+                    .groups
+                    .iter()
+                    .flat_map(|g| g.values.values())
+                    .map(Vec::len)
+                    .sum::<usize>()
+            );
+            match sidenotch_measure::Measurements::parse("again.csv", &got.csv) {
+                Ok(again) => assert!(
+                    again.groups == got.data.groups,
+                    "the imported CSV reads back to other data"
+                ),
+                Err(e) => panic!("an imported table does not read back: {e}"),
+            }
+            for line in got.report.lines() {
+                assert!(!line.contains("NaN") && !line.contains("inf"), "{line}");
+            }
+            true
+        }
+    }
+}
+
+/// Most measurement groups a `calibrate` input keeps per set (the solver work of an
+/// input stays bounded: every evaluation solves every set at every group).
+pub const CALIBRATE_MAX_GROUPS: usize = 8;
+
+/// Input of the `calibrate` target: byte 0 the sets (1–3), their instruments and the
+/// modes; then lines: the `--shared` names, the `--each` names, and the measurement CSV
+/// of each set, the sets separated by a line `---`.
+pub fn calibrate_input(data: &[u8]) -> (u8, String, String, Vec<String>) {
+    let (flags, rest) = data.split_first().map_or((0, &[][..]), |(f, r)| (*f, r));
+    let text = String::from_utf8_lossy(rest).into_owned();
+    let mut lines = text.splitn(3, '\n');
+    let shared = lines.next().unwrap_or("").to_string();
+    let each = lines.next().unwrap_or("").to_string();
+    let sets = lines
+        .next()
+        .unwrap_or("")
+        .split("\n---\n")
+        .map(str::to_string)
+        .collect();
+    (flags, shared, each, sets)
+}
+
+/// Calibration over several measurement sets with names from the input: the set list
+/// checks, the names' resolution against each instrument, the joint fit (at most
+/// [`CALIBRATE_MAX_GROUPS`] groups per set, two `--shared` names and one `--each`, no
+/// scan, one iteration), the predictions and the leave-one-out folds (two sets, one
+/// shared name). A refusal is one line without control characters; a calibration holds
+/// finite numbers only.
+pub fn calibrate(data: &[u8]) {
+    calibrated(data);
+}
+
+/// [`calibrate`], telling whether a calibration came out (true) or was refused.
+pub fn calibrated(data: &[u8]) -> bool {
+    use sidenotch_measure::calibrate::{CalibrateSettings, Set, calibrate};
+    let (flags, shared, each, texts) = calibrate_input(data);
+    let n_sets = 1 + (flags & 3) as usize % 3;
+    let mut sets = Vec::new();
+    for (k, text) in texts.iter().take(n_sets + 1).enumerate() {
+        let mut m = match sidenotch_measure::Measurements::parse(&format!("set{k}.csv"), text) {
+            Ok(m) => m,
+            Err(e) => {
+                one_line(&e);
+                return false;
+            }
+        };
+        m.groups.truncate(CALIBRATE_MAX_GROUPS);
+        // Bit 2 + k picks sample-2 instead of sample-1 (two sets of one sample are two
+        // instruments of one name: refused).
+        let sample = if flags >> (2 + k) & 1 == 1 {
+            "sample-2"
+        } else {
+            "sample-1"
+        };
+        let mut instrument = sidenotch_model::samples::instrument(sample).expect("a sample");
+        if flags & 0x40 != 0 {
+            instrument.name = format!("{sample}-{k}");
+        }
+        sets.push(Set {
+            instrument,
+            data: m,
+        });
+    }
+    if sets.is_empty() {
+        return false;
+    }
+    let predict: Vec<Set> = if sets.len() > n_sets {
+        sets.split_off(n_sets)
+    } else {
+        Vec::new()
+    };
+    let names = |t: &str, n: usize| -> Vec<String> {
+        t.split(',')
+            .map(|s| s.trim().to_string())
+            .filter(|s| !s.is_empty())
+            .take(n)
+            .collect()
+    };
+    let settings = CalibrateSettings {
+        shared: names(&shared, 2),
+        each: names(&each, 1),
+        fit: sidenotch_measure::FitSettings {
+            scan_points: 0,
+            max_iter: 1,
+            pin_rest_angles: flags & 0x20 != 0,
+        },
+    };
+    let leave_one_out = flags & 0x80 != 0 && sets.len() == 2 && settings.shared.len() == 1;
+    match calibrate(&sets, &predict, leave_one_out, &settings, None) {
+        Err(e) => {
+            one_line(&e);
+            false
+        }
+        Ok(c) => {
+            finite("chi2", c.chi2);
+            finite("chi2 at the start", c.chi2_start);
+            for (name, v) in &c.shared {
+                finite(name, v.value);
+                v.uncertainty.iter().for_each(|u| finite("uncertainty", *u));
+                v.range.iter().for_each(|r| finite("range", *r));
+            }
+            let mut all: Vec<&sidenotch_measure::calibrate::InstrumentResult> =
+                c.instruments.iter().chain(&c.predictions).collect();
+            if let Some(l) = &c.leave_one_out {
+                all.extend(&l.instruments);
+                l.mean_angle_rmse_pct
+                    .iter()
+                    .for_each(|x| finite("mean pct", *x));
+                l.shared
+                    .iter()
+                    .flat_map(|m| m.values())
+                    .for_each(|x| finite("fold value", *x));
+            }
+            for r in all {
+                [
+                    r.angle_rmse_deg,
+                    r.angle_rmse_pct,
+                    r.position_rmse_mm,
+                    r.notch_angle_rmse_deg,
+                    r.prediction_floor_deg,
+                    Some(r.noise_floor_deg),
+                ]
+                .iter()
+                .flatten()
+                .for_each(|x| finite("instrument metric", *x));
+                r.each.values().for_each(|x| finite("own parameter", *x));
+            }
+            true
         }
     }
 }

@@ -138,7 +138,7 @@ pub struct Calibration {
 /// `what name` refused with `message`.
 fn refuse(what: &str, name: &str, message: impl Into<String>) -> MeasureError {
     MeasureError::Request {
-        what: format!("{what} {name}"),
+        what: format!("{what} {}", crate::quote::escape_bounded(name, 80)),
         message: message.into(),
     }
 }
@@ -537,6 +537,8 @@ fn calibrate_only(sets: &[Set], settings: &CalibrateSettings) -> Result<Stock> {
             m
         }
     };
+    let files: Vec<&str> = sets.iter().map(|s| s.data.file.as_str()).collect();
+    crate::metrics::check_chi2(&files.join(", "), &[m.chi2, m.chi2_start])?;
     let mut shared = BTreeMap::new();
     for (k, r) in prepared[0].shared.iter().enumerate() {
         shared.insert(
@@ -582,8 +584,8 @@ fn check_sets(sets: &[Set], flag: &str) -> Result<()> {
         return Err(MeasureError::request(
             flag,
             format!(
-                "two instruments are named `{}`: give each config its own name",
-                w[0]
+                "two instruments are named {}: give each config its own name",
+                crate::quote::quote_input(w[0])
             ),
         ));
     }

@@ -1,12 +1,13 @@
 //! Measurements (interfaces.md §2): one CSV row per measured quantity,
 //! `phase,trial,force_N,quantity,notch,value`, grouped by (phase, force) with every trial.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
 use sidenotch_model::Phase;
 
 use crate::error::{MeasureError, Result};
+use crate::quote::{csv_cause, quote_input, short_number};
 
 /// A measured quantity (units in the CSV names: deg and mm, base frame).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -142,6 +143,15 @@ pub struct Ignored {
     pub first_line: u64,
 }
 
+/// Unknown quantities beyond the [`MAX_IGNORED_LISTED`] listed one by one: counted.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct IgnoredRest {
+    /// Distinct unknown quantities not listed.
+    pub quantities: usize,
+    /// Their rows.
+    pub rows: usize,
+}
+
 /// A measurement file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Measurements {
@@ -149,8 +159,12 @@ pub struct Measurements {
     pub file: String,
     /// Groups, loading by increasing force then unloading by decreasing force.
     pub groups: Vec<Group>,
-    /// Unknown quantities, kept and reported (never silently dropped).
+    /// Unknown quantities, kept and reported (never silently dropped): the first
+    /// [`MAX_IGNORED_LISTED`] in the order they appear; the others are counted in
+    /// `ignored_rest`.
     pub ignored: Vec<Ignored>,
+    /// The unknown quantities beyond those of `ignored`.
+    pub ignored_rest: IgnoredRest,
     /// Columns beyond the six of the format, reported and not used.
     pub ignored_columns: Vec<String>,
 }
@@ -164,31 +178,30 @@ pub const MAX_ROWS: usize = 200_000;
 /// Largest measurement file read \[bytes\] (checked before reading).
 pub const MAX_FILE_BYTES: u64 = 32 << 20;
 
+/// Largest magnitude of a reading (deg or mm): a million degrees or a kilometre is no
+/// bench reading, and beyond about 10¹⁵⁴ the squares of the metrics would overflow to
+/// infinity.
+pub const MAX_ABS_READING: f64 = 1e6;
+
+/// Unknown quantities listed one by one in [`Measurements::ignored`] (the others are
+/// counted); also the most items a note lists.
+pub const MAX_IGNORED_LISTED: usize = 20;
+
+/// The six columns, for messages.
+const HEADER: &str = "phase,trial,force_N,quantity,notch,value";
+
 impl Measurements {
     /// Read a measurement CSV file.
     pub fn load(path: &Path) -> Result<Measurements> {
-        let io = |cause| MeasureError::Io {
-            path: path.display().to_string(),
-            cause,
-        };
-        let size = std::fs::metadata(path).map_err(io)?.len();
-        if size > MAX_FILE_BYTES {
-            return Err(MeasureError::Data {
-                file: path.display().to_string(),
-                line: 0,
-                column: None,
-                message: format!(
-                    "{} MB: a measurement file may be at most {} MB (about {MAX_ROWS} rows)",
-                    size >> 20,
-                    MAX_FILE_BYTES >> 20
-                ),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(io)?;
-        Measurements::parse(&path.display().to_string(), &text)
+        let text = sidenotch_files::read_text(path, MAX_FILE_BYTES, "a measurement file")?;
+        Measurements::parse(&sidenotch_files::shown(path), &text)
     }
 
     /// Parse measurement CSV text; `file` names it in errors.
+    ///
+    /// Errors name the file, the line and the column and state the rule broken; they
+    /// never repeat the text of a cell or of the header (the file may be anything).
+    /// Numbers the reader parsed may appear, in their shortest form.
     pub fn parse(file: &str, text: &str) -> Result<Measurements> {
         let err = |line: u64, column: Option<&str>, message: String| MeasureError::Data {
             file: file.to_string(),
@@ -203,28 +216,36 @@ impl Measurements {
             .from_reader(text.as_bytes());
         let headers = rdr
             .headers()
-            .map_err(|e| err(1, None, format!("cannot read the header: {e}")))?
+            .map_err(|e| {
+                err(
+                    1,
+                    None,
+                    format!("cannot read the header: {}", csv_cause(&e, 0)),
+                )
+            })?
             .clone();
         if headers.is_empty() || headers.iter().all(|h| h.is_empty()) {
             return Err(err(
                 0,
                 None,
-                "empty file: expected the header phase,trial,force_N,quantity,notch,value".into(),
+                format!("empty file: expected the header {HEADER}"),
             ));
         }
         let mut col = [0usize; 6];
         for (k, name) in COLUMNS.iter().enumerate() {
             col[k] = headers.iter().position(|h| h == *name).ok_or_else(|| {
                 let hint = match *name {
-                    "force_N" if headers.iter().any(|h| h.starts_with("force")) => " (forces are in N, column force_N)",
+                    "force_N" if headers.iter().any(|h| h.starts_with("force")) => {
+                        " (forces are in N, column force_N)"
+                    }
                     _ => "",
                 };
                 err(
                     1,
                     Some(name),
                     format!(
-                        "missing column `{name}`{hint}; the header must hold phase,trial,force_N,quantity,notch,value (has `{}`)",
-                        headers.iter().collect::<Vec<_>>().join(",")
+                        "missing column `{name}`{hint}; the header must hold {HEADER} (it has {} column(s))",
+                        headers.len()
                     ),
                 )
             })?;
@@ -239,25 +260,21 @@ impl Measurements {
         let mut groups: Vec<Group> = Vec::new();
         let mut index: BTreeMap<(u8, u64), usize> = BTreeMap::new();
         let mut seen: BTreeMap<(u8, u64, u32, Quantity), u64> = BTreeMap::new();
+        // Unknown quantities: the first MAX_IGNORED_LISTED listed, every one counted
+        // (a set, so that a file of distinct unknown names stays linear).
         let mut ignored: Vec<Ignored> = Vec::new();
+        let mut ignored_at: HashMap<String, usize> = HashMap::new();
+        let mut unlisted: std::collections::HashSet<String> = std::collections::HashSet::new();
+        let mut rest = IgnoredRest::default();
+        let mut ignored_rows = 0usize;
         let mut rows = 0usize;
         for record in rdr.records() {
             let record = record.map_err(|e| {
                 let line = e.position().map(|p| p.line()).unwrap_or(0);
-                match e.kind() {
-                    csv::ErrorKind::UnequalLengths { len, .. } => err(
-                        line,
-                        None,
-                        format!(
-                            "malformed row: {len} fields, the header has {}",
-                            headers.len()
-                        ),
-                    ),
-                    _ => err(line, None, format!("malformed row: {e}")),
-                }
+                err(line, None, csv_cause(&e, headers.len()))
             })?;
             let line = record.position().map(|p| p.line()).unwrap_or(0);
-            if rows + ignored.iter().map(|i| i.rows).sum::<usize>() >= MAX_ROWS {
+            if rows + ignored_rows >= MAX_ROWS {
                 return Err(err(
                     line,
                     None,
@@ -270,11 +287,11 @@ impl Measurements {
             let phase = match cell(0) {
                 "load" => Phase::Load,
                 "unload" => Phase::Unload,
-                other => {
+                _ => {
                     return Err(err(
                         line,
                         Some("phase"),
-                        format!("`{other}` is not a phase (load or unload)"),
+                        "not a phase: the phase must be load or unload".into(),
                     ));
                 }
             };
@@ -282,37 +299,46 @@ impl Measurements {
                 err(
                     line,
                     Some("trial"),
-                    format!("`{}` is not a trial number (an integer ≥ 0)", cell(1)),
+                    "not a trial number (an integer from 0 to 4294967295)".into(),
                 )
             })?;
             let force: f64 = cell(2).parse().map_err(|_| {
                 err(
                     line,
                     Some("force_N"),
-                    format!("`{}` is not a number of N", cell(2)),
+                    "not a number: the tension in N, without a unit".into(),
                 )
             })?;
             if !force.is_finite() || force < 0.0 {
                 return Err(err(
                     line,
                     Some("force_N"),
-                    format!("{force} N: a wire tension must be finite and ≥ 0"),
+                    format!(
+                        "{} N: a wire tension must be finite and ≥ 0",
+                        short_number(force)
+                    ),
                 ));
             }
             let qname = cell(3);
             let notch_cell = cell(4);
-            let value: f64 = cell(5).parse().map_err(|_| {
-                err(
-                    line,
-                    Some("value"),
-                    format!("`{}` is not a number", cell(5)),
-                )
-            })?;
+            let value: f64 = cell(5)
+                .parse()
+                .map_err(|_| err(line, Some("value"), "not a number".into()))?;
             if !value.is_finite() {
                 return Err(err(
                     line,
                     Some("value"),
-                    format!("`{}` is not a finite number", cell(5)),
+                    "not a finite number (NaN and infinities are refused)".into(),
+                ));
+            }
+            if value.abs() > MAX_ABS_READING {
+                return Err(err(
+                    line,
+                    Some("value"),
+                    format!(
+                        "{}: a reading must be within ±{MAX_ABS_READING:e} (deg or mm)",
+                        short_number(value)
+                    ),
                 ));
             }
             let notch = if notch_cell.is_empty() {
@@ -322,7 +348,7 @@ impl Measurements {
                     err(
                         line,
                         Some("notch"),
-                        format!("`{notch_cell}` is not a notch number (1 = the most distal)"),
+                        "not a notch number (1 = the most distal)".into(),
                     )
                 })?;
                 if j == 0 {
@@ -352,13 +378,22 @@ impl Measurements {
                 ("x_O3_mm", Some(j)) => Quantity::XO3(j),
                 ("y_O3_mm", Some(j)) => Quantity::YO3(j),
                 (other, _) => {
-                    match ignored.iter_mut().find(|i| i.quantity == other) {
-                        Some(i) => i.rows += 1,
-                        None => ignored.push(Ignored {
+                    ignored_rows += 1;
+                    if let Some(&i) = ignored_at.get(other) {
+                        ignored[i].rows += 1;
+                    } else if ignored.len() < MAX_IGNORED_LISTED {
+                        ignored_at.insert(other.to_string(), ignored.len());
+                        ignored.push(Ignored {
                             quantity: other.to_string(),
                             rows: 1,
                             first_line: line,
-                        }),
+                        });
+                    } else {
+                        rest.rows += 1;
+                        if !unlisted.contains(other) {
+                            unlisted.insert(other.to_string());
+                            rest.quantities += 1;
+                        }
                     }
                     continue;
                 }
@@ -376,8 +411,9 @@ impl Measurements {
                     line,
                     Some("quantity"),
                     format!(
-                        "duplicate row: {what} of trial {trial} at {} {force} N is already on line {first}",
-                        phase.as_str()
+                        "duplicate row: {what} of trial {trial} at {} {} N is already on line {first}",
+                        phase.as_str(),
+                        short_number(force)
                     ),
                 ));
             }
@@ -393,21 +429,18 @@ impl Measurements {
             rows += 1;
         }
         if rows == 0 {
+            let distinct = ignored.len() + rest.quantities;
             return Err(err(
                 0,
                 None,
-                if ignored.is_empty() {
-                    "no measurements: the file has a header but no rows".into()
-                } else {
-                    format!(
-                        "no known quantity; found only {} (known: {})",
-                        ignored
-                            .iter()
-                            .map(|i| i.quantity.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", "),
+                match ignored.first() {
+                    None => "no measurements: the file has a header but no rows".into(),
+                    Some(first) => format!(
+                        "no known quantity: its {ignored_rows} row(s) hold {distinct} unknown quantit{} (the first on line {}); the known ones are {}",
+                        if distinct == 1 { "y" } else { "ies" },
+                        first.first_line,
                         QUANTITIES.join(", ")
-                    )
+                    ),
                 },
             ));
         }
@@ -426,8 +459,53 @@ impl Measurements {
             file: file.to_string(),
             groups,
             ignored,
+            ignored_rest: rest,
             ignored_columns,
         })
+    }
+
+    /// What the reader set aside, one note a line, as a command reports it: each listed
+    /// unknown quantity (quoted: at most 80 characters, control characters escaped), the
+    /// count of the others, the extra columns (at most [`MAX_IGNORED_LISTED`] named).
+    pub fn ignored_notes(&self) -> Vec<String> {
+        let file = crate::quote::file_name(&self.file);
+        let mut v: Vec<String> = self
+            .ignored
+            .iter()
+            .map(|i| {
+                format!(
+                    "{file}: ignored {} row(s) of unknown quantity {} (first on line {})",
+                    i.rows,
+                    quote_input(&i.quantity),
+                    i.first_line
+                )
+            })
+            .collect();
+        if self.ignored_rest.quantities > 0 {
+            v.push(format!(
+                "{file}: ignored {} more unknown quantities ({} rows)",
+                self.ignored_rest.quantities, self.ignored_rest.rows
+            ));
+        }
+        if !self.ignored_columns.is_empty() {
+            let named: Vec<String> = self
+                .ignored_columns
+                .iter()
+                .take(MAX_IGNORED_LISTED)
+                .map(|c| quote_input(c))
+                .collect();
+            let more = self.ignored_columns.len() - named.len();
+            v.push(format!(
+                "{file}: ignored column(s) {}{}",
+                named.join(", "),
+                if more > 0 {
+                    format!(" and {more} more")
+                } else {
+                    String::new()
+                }
+            ));
+        }
+        v
     }
 
     /// Highest notch number a quantity refers to.
@@ -570,11 +648,11 @@ load,2,0.5,stiffness_guess,,7
         let cases = [
             (
                 "phase,trial,force_N,quantity,notch,value\nlod,1,0.5,theta_deg,,1\n",
-                "line 2, column phase: `lod` is not a phase",
+                "line 2, column phase: not a phase: the phase must be load or unload",
             ),
             (
                 "phase,trial,force_N,quantity,notch,value\nload,x,0.5,theta_deg,,1\n",
-                "line 2, column trial",
+                "line 2, column trial: not a trial number",
             ),
             (
                 "phase,trial,force_N,quantity,notch,value\nload,1,-1,theta_deg,,1\n",
@@ -582,11 +660,11 @@ load,2,0.5,stiffness_guess,,7
             ),
             (
                 "phase,trial,force_N,quantity,notch,value\nload,1,0.5,theta_deg,,abc\n",
-                "line 2, column value: `abc` is not a number",
+                "line 2, column value: not a number",
             ),
             (
                 "phase,trial,force_N,quantity,notch,value\nload,1,0.5,theta_deg,,NaN\n",
-                "not a finite number",
+                "line 2, column value: not a finite number",
             ),
             (
                 "phase,trial,force_N,quantity,notch,value\nload,1,0.5,x_O2_mm,,1\n",
@@ -602,7 +680,7 @@ load,2,0.5,stiffness_guess,,7
             ),
             (
                 "phase,trial,force_mN,quantity,notch,value\n",
-                "line 1, column force_N: missing column `force_N` (forces are in N",
+                "line 1, column force_N: missing column `force_N` (forces are in N, column force_N); the header must hold phase,trial,force_N,quantity,notch,value (it has 6 column(s))",
             ),
             (
                 "phase,trial,force_N,quantity,value\n",
@@ -623,14 +701,132 @@ load,2,0.5,stiffness_guess,,7
             ),
             (
                 "phase,trial,force_N,quantity,notch,value\nload,1,0.5,angle,,1\n",
-                "no known quantity; found only angle",
+                "line 0: no known quantity: its 1 row(s) hold 1 unknown quantity (the first on line 2)",
             ),
         ];
         for (text, needle) in cases {
             let e = parse(text).unwrap_err().to_string();
             assert!(e.starts_with("d.csv: "), "{e}");
             assert!(e.contains(needle), "`{needle}` not in `{e}`");
+            assert!(!e.contains('\n'), "{e}");
         }
+    }
+
+    /// Messages never repeat a cell or the header: a file of secrets is refused without
+    /// a word of it, whatever rule it breaks.
+    #[test]
+    fn errors_never_echo_the_file() {
+        let secret = "s3cr3t-Pa55";
+        let h = "phase,trial,force_N,quantity,notch,value";
+        let cases = [
+            format!("root:{secret}:19000:0:99999:7:::\nbin:*:19000\n"),
+            format!("{secret},{h}\n"),
+            format!("{h},{secret}\nload,1,0.5,theta_deg,,1\n"),
+            format!("{h}\n{secret},1,0.5,theta_deg,,1\n"),
+            format!("{h}\nload,{secret},0.5,theta_deg,,1\n"),
+            format!("{h}\nload,1,{secret},theta_deg,,1\n"),
+            format!("{h}\nload,1,0.5,theta_deg,{secret},1\n"),
+            format!("{h}\nload,1,0.5,theta_deg,,{secret}\n"),
+            format!("{h}\nload,1,0.5,{secret},,1\n"),
+            format!("{h}\nload,1,0.5,theta_deg,,1,{secret}\n"),
+            format!("{h}\nload,1,0.5,theta_deg,,\"{secret}\n"),
+        ];
+        for text in &cases {
+            let e = parse(text).unwrap_err().to_string();
+            assert!(!e.contains(secret) && !e.contains("s3cr"), "{e}");
+            assert!(!e.contains('\n') && e.starts_with("d.csv: line"), "{e}");
+        }
+        // A file name with a line break stays on one line.
+        let e = Measurements::parse("a\nb.csv", "").unwrap_err().to_string();
+        assert!(e.starts_with("a\\nb.csv: line 0"), "{e}");
+    }
+
+    #[test]
+    fn readings_beyond_a_million_are_refused() {
+        let h = "phase,trial,force_N,quantity,notch,value";
+        let e = parse(&format!("{h}\nload,1,0.5,theta_deg,,1e200\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("line 2, column value: 1e200: a reading must be within ±1e6"),
+            "{e}"
+        );
+        assert!(parse(&format!("{h}\nload,1,0.5,theta_deg,,-1e6\n")).is_ok());
+        // Huge tensions are a number, shortly written.
+        let e = parse(&format!("{h}\nload,1,-1e300,theta_deg,,1\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("-1e300 N: a wire tension"), "{e}");
+    }
+
+    /// 200 000 rows of distinct unknown quantities are read in linear time: the first
+    /// MAX_IGNORED_LISTED are listed, the others counted; without a known quantity the
+    /// refusal counts them and names none.
+    #[test]
+    fn many_distinct_unknown_quantities_are_counted_not_listed() {
+        let mut text = String::from("phase,trial,force_N,quantity,notch,value\n");
+        for i in 0..MAX_ROWS {
+            text += &format!("load,1,0.5,q{i},,1\n");
+        }
+        let e = parse(&text).unwrap_err().to_string();
+        assert!(
+            e.contains("no known quantity: its 200000 row(s) hold 200000 unknown quantities (the first on line 2)"),
+            "{e}"
+        );
+        assert!(!e.contains("q0") && e.len() < 300, "{e}");
+        // One known row among them: accepted, 20 listed, the rest counted.
+        let text = text.replacen("q0,,1", "theta_deg,,1", 1);
+        let m = parse(&text).unwrap();
+        assert_eq!(m.ignored.len(), MAX_IGNORED_LISTED);
+        assert_eq!(m.ignored[0].quantity, "q1");
+        assert_eq!(m.ignored[0].first_line, 3);
+        assert_eq!(
+            m.ignored_rest,
+            IgnoredRest {
+                quantities: MAX_ROWS - 1 - MAX_IGNORED_LISTED,
+                rows: MAX_ROWS - 1 - MAX_IGNORED_LISTED
+            }
+        );
+        let notes = m.ignored_notes();
+        assert_eq!(notes.len(), MAX_IGNORED_LISTED + 1);
+        assert_eq!(
+            notes[MAX_IGNORED_LISTED],
+            "d.csv: ignored 199979 more unknown quantities (199979 rows)"
+        );
+        // Repeated unknown names are counted once each, listed or not.
+        let mut text =
+            String::from("phase,trial,force_N,quantity,notch,value\nload,1,0,theta_deg,,1\n");
+        for i in 0..100 {
+            text += &format!("load,1,0.5,q{},,1\n", i % 30);
+        }
+        let m = parse(&text).unwrap();
+        assert_eq!(m.ignored.len(), MAX_IGNORED_LISTED);
+        assert_eq!(m.ignored[0].rows, 4);
+        assert_eq!(
+            m.ignored_rest,
+            IgnoredRest {
+                quantities: 10,
+                rows: 30
+            }
+        );
+    }
+
+    #[test]
+    fn notes_quote_what_was_ignored_safely() {
+        let long = "x".repeat(300);
+        let text = format!(
+            "phase,trial,force_N,quantity,notch,value,{long}\nload,1,0,theta_deg,,1,a\nload,1,0,\"bad\nname\",,1,b\n"
+        );
+        let m = parse(&text).unwrap();
+        let notes = m.ignored_notes();
+        assert_eq!(notes.len(), 2, "{notes:?}");
+        assert!(
+            notes[0].contains("unknown quantity `bad\\nname` (first on line 3)"),
+            "{}",
+            notes[0]
+        );
+        assert!(notes[1].chars().count() < 140, "{}", notes[1]);
+        assert!(notes.iter().all(|n| !n.contains('\n')));
     }
 
     #[test]

@@ -4,7 +4,7 @@
 #[derive(Debug, thiserror::Error)]
 pub enum MeasureError {
     /// A measurement file is malformed (file, line, column).
-    #[error("{file}: line {line}{}: {message}", column.as_ref().map(|c| format!(", column {c}")).unwrap_or_default())]
+    #[error("{}: line {line}{}: {message}", crate::quote::file_name(file), column.as_ref().map(|c| format!(", column {c}")).unwrap_or_default())]
     Data {
         /// The file.
         file: String,
@@ -16,7 +16,7 @@ pub enum MeasureError {
         message: String,
     },
     /// A file could not be read or written.
-    #[error("{path}: {cause}")]
+    #[error("{}: {cause}", crate::quote::file_name(path))]
     Io {
         /// The file.
         path: String,
@@ -24,13 +24,16 @@ pub enum MeasureError {
         cause: std::io::Error,
     },
     /// A request that cannot be carried out as asked (unknown parameter, empty data, …).
-    #[error("{what}: {message}")]
+    #[error("{}: {message}", crate::quote::file_name(what))]
     Request {
         /// What was asked.
         what: String,
         /// Why it cannot be done.
         message: String,
     },
+    /// An input file is not a regular file, too large, or not text.
+    #[error(transparent)]
+    File(#[from] sidenotch_files::FileError),
     /// The model refused or failed.
     #[error(transparent)]
     Model(#[from] sidenotch_model::ModelError),
@@ -47,6 +50,7 @@ impl MeasureError {
                 true
             }
             MeasureError::Model(m) => m.is_input_error(),
+            MeasureError::File(f) => f.is_input_error(),
             MeasureError::Fit(_) => false,
         }
     }

@@ -173,6 +173,7 @@ pub fn fit(
     let before = Objective::new(base, data, noise, &[]);
     r.chi2_start = before.chi2(&[]);
     r.evaluations += 1;
+    crate::metrics::check_chi2(&data.file, &[r.chi2, r.chi2_start])?;
     r.params.extend(pinned.into_iter().map(|p| {
         FittedParam {
             start: params

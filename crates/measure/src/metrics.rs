@@ -151,28 +151,54 @@ pub fn residuals(data: &Measurements, states: &[Option<State>]) -> Residuals {
     r
 }
 
-fn rms(v: &[f64]) -> Option<f64> {
+/// Root mean square; None for no values, or when it is not finite (a metric is a
+/// number or absent, never an infinity: with readings bounded by
+/// [`crate::data::MAX_ABS_READING`] it always is one).
+pub(crate) fn rms(v: &[f64]) -> Option<f64> {
     if v.is_empty() {
         None
     } else {
         Some((v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt())
+            .filter(|x| x.is_finite())
     }
+}
+
+/// Refuse χ² values that are not finite numbers (readings near the largest f64 that the
+/// reader would refuse, in data built in code): no infinity reaches a result.
+pub(crate) fn check_chi2(file: &str, values: &[f64]) -> crate::error::Result<()> {
+    if values.iter().all(|x| x.is_finite()) {
+        return Ok(());
+    }
+    Err(crate::error::MeasureError::request(
+        crate::quote::file_name(file),
+        format!(
+            "the residuals overflow (χ² is not a finite number): readings must be within ±{:e} (deg or mm)",
+            crate::data::MAX_ABS_READING
+        ),
+    ))
 }
 
 /// Mean point distance at every tension of `phase` (None = both): `(phase, force, mean)`.
 pub fn position_error_per_force(r: &Residuals, phase: Option<Phase>) -> Vec<(Phase, f64, f64)> {
+    // In the order the tensions first appear; an index per (phase, tension) keeps it
+    // linear in the points.
     let mut out: Vec<(Phase, f64, f64, usize)> = Vec::new();
+    let mut at: std::collections::HashMap<(bool, u64), usize> = std::collections::HashMap::new();
     for p in r
         .points
         .iter()
         .filter(|p| phase.is_none_or(|ph| p.phase == ph))
     {
-        match out.iter_mut().find(|o| o.0 == p.phase && o.1 == p.force_n) {
-            Some(o) => {
-                o.2 += p.distance_mm;
-                o.3 += 1;
+        let key = (p.phase == Phase::Unload, (p.force_n + 0.0).to_bits());
+        match at.get(&key) {
+            Some(&i) => {
+                out[i].2 += p.distance_mm;
+                out[i].3 += 1;
             }
-            None => out.push((p.phase, p.force_n, p.distance_mm, 1)),
+            None => {
+                at.insert(key, out.len());
+                out.push((p.phase, p.force_n, p.distance_mm, 1));
+            }
         }
     }
     out.into_iter()
@@ -214,9 +240,14 @@ fn phase_metrics(r: &Residuals, phase: Option<Phase>, height_mm: f64) -> PhaseMe
     PhaseMetrics {
         notch_angle_rmse_deg: rms(&notch),
         angle_rmse_deg,
-        angle_rmse_pct: angle_rmse_deg.and_then(|a| (range > 0.0).then(|| 100.0 * a / range)),
+        // A range of a few ulp would make the percentage overflow: absent then.
+        angle_rmse_pct: angle_rmse_deg
+            .and_then(|a| (range > 0.0).then(|| 100.0 * a / range))
+            .filter(|x| x.is_finite()),
         position_rmse_mm,
-        position_rmse_pct: position_rmse_mm.map(|p| 100.0 * p / height_mm),
+        position_rmse_pct: position_rmse_mm
+            .map(|p| 100.0 * p / height_mm)
+            .filter(|x| x.is_finite()),
         forces: forces.len(),
     }
 }

@@ -85,7 +85,10 @@ fn choose(data: &Measurements, smooth: [(f64, usize); 3]) -> Noise {
         method: [NoiseMethod::Assumed; 3],
     };
     for k in 0..3 {
-        let (t, s) = (trials[k], smooth[k]);
+        // An estimate that is not a finite number (sums of squares of readings near the
+        // largest f64) counts as none: the noise is then assumed, never infinite.
+        let usable = |e: (f64, usize)| if e.0.is_finite() { e } else { (f64::NAN, 0) };
+        let (t, s) = (usable(trials[k]), usable(smooth[k]));
         let pick = if t.1 > 0 && t.1 >= s.1 {
             Some((t, NoiseMethod::Trials))
         } else if s.1 > 0 {

@@ -53,7 +53,7 @@ impl ParamRef {
         let mut all = ParamRef::parse_list(inst, name)?;
         if all.len() != 1 {
             return Err(MeasureError::request(
-                format!("--params {name}"),
+                format!("--params {}", crate::quote::escape_bounded(name, 80)),
                 format!(
                     "names {} parameters; give one, e.g. {}",
                     all.len(),
@@ -67,7 +67,12 @@ impl ParamRef {
     /// Resolve a dotted name against an instrument: one parameter, or every entry of a
     /// list parameter named without its index (`notch_set.theta0_deg`).
     pub fn parse_list(inst: &Instrument, name: &str) -> Result<Vec<ParamRef>> {
-        let bad = |m: String| MeasureError::request(format!("--params {name}"), m);
+        let bad = |m: String| {
+            MeasureError::request(
+                format!("--params {}", crate::quote::escape_bounded(name, 80)),
+                m,
+            )
+        };
         let (head, tail) = name.split_once('.').ok_or_else(|| {
             bad(
                 "a parameter is named <effect>.<param> or material.<param>, e.g. friction.mu"
@@ -79,7 +84,8 @@ impl ParamRef {
         }
         let entry = effects::lookup(head).ok_or_else(|| {
             bad(format!(
-                "unknown effect `{head}`; the library has {}",
+                "unknown effect {}; the library has {}",
+                crate::quote::quote_input(head),
                 effects::names().join(", ")
             ))
         })?;

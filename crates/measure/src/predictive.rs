@@ -110,6 +110,7 @@ fn subset(data: &Measurements, keep: impl Fn(&Group, u32) -> bool) -> Measuremen
         file: data.file.clone(),
         groups,
         ignored: Vec::new(),
+        ignored_rest: Default::default(),
         ignored_columns: Vec::new(),
     }
 }
@@ -149,7 +150,12 @@ fn score(
                         } else {
                             s.notches[j - 1].o3
                         };
-                        if let Some(y) = g.values.get(&qy).and_then(|v| v.iter().find(|y| y.0 == t))
+                        // Values are in trial order (Group::values): a binary search
+                        // keeps a group of many trials linear-logarithmic.
+                        if let Some(y) = g
+                            .values
+                            .get(&qy)
+                            .and_then(|v| v.binary_search_by_key(&t, |y| y.0).ok().map(|i| &v[i]))
                         {
                             pos.push(((m[0] - x).powi(2) + (m[1] - y.1).powi(2)).sqrt());
                         }
@@ -159,9 +165,7 @@ fn score(
             }
         }
     }
-    let rms = |v: &[f64]| {
-        (!v.is_empty()).then(|| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt())
-    };
+    let rms = crate::metrics::rms;
     Some(Fold {
         score: rms(&w)?,
         angle_rmse_deg: rms(&ang),

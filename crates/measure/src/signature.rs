@@ -8,7 +8,7 @@
 use serde::Serialize;
 use sidenotch_model::Phase;
 
-use crate::metrics::Residuals;
+use crate::metrics::{AngleResidual, Residuals};
 
 /// Features of the Θ residuals (model − measured).
 #[derive(Debug, Clone, PartialEq, Serialize, Default)]
@@ -127,9 +127,15 @@ pub fn features(r: &Residuals, floor_deg: f64) -> Features {
         .iter()
         .min_by(|a, b| a.force_n.total_cmp(&b.force_n))
         .filter(|a| a.force_n <= 0.02 * fmax);
+    // The first loading residual at each tension, found by a map (linear in the tensions).
+    let mut load_at: std::collections::HashMap<u64, &AngleResidual> =
+        std::collections::HashMap::new();
+    for l in &load {
+        load_at.entry((l.force_n + 0.0).to_bits()).or_insert(*l);
+    }
     let mut gaps = Vec::new();
     for u in &unload {
-        if let Some(l) = load.iter().find(|l| l.force_n == u.force_n) {
+        if let Some(l) = load_at.get(&(u.force_n + 0.0).to_bits()) {
             gaps.push((u.measured_deg - l.measured_deg) - (u.model_deg - l.model_deg));
         }
     }

@@ -107,7 +107,9 @@ pub fn summarize(r: &Residuals) -> Summary {
         .filter(|e| e.1 >= HOT * top)
         .map(|e| e.0)
         .collect();
-    let in_hot = |f: f64| hot_forces.contains(&f);
+    let hot_set: std::collections::HashSet<u64> =
+        hot_forces.iter().map(|f| (f + 0.0).to_bits()).collect();
+    let in_hot = |f: f64| hot_set.contains(&(f + 0.0).to_bits());
     // Notches: mean distance per notch at the hot tensions.
     let n = r.points.iter().map(|p| p.notch).max().unwrap_or(0);
     let per_notch: Vec<Option<f64>> = (1..=n)

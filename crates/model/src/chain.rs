@@ -112,6 +112,19 @@ impl ChainEval {
         self.beam_moment[j] - self.moment(j)
     }
 
+    /// The moments present at the evaluated configuration, which the residual bounds
+    /// scale with: `max_j (|F_app1 m_j| + |M_beam,j| + |M_ext,j|)` \[N·mm\] (the wire's
+    /// moment, tension × lever arm, the beams' and the external loads').
+    pub fn moment_scale(&self) -> f64 {
+        (0..self.lever.len())
+            .map(|j| {
+                (self.f_app1 * self.lever[j]).abs()
+                    + self.beam_moment[j].abs()
+                    + self.external[j].abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// Wire tension at the actuator, Eq. (43): `F_t = F_app1 E_n` \[N\].
     #[inline]
     pub fn tension(&self) -> f64 {
@@ -444,6 +457,8 @@ impl<'m> Chain<'m> {
             s.o3 = pose.apply(p3);
             pose = pose.then(&next_frame(l, h, th));
         }
+        res.force_scale_n = ev.tension().abs();
+        res.moment_scale_nmm = ev.moment_scale();
         State {
             phase: self.phase,
             force_n: ev.tension(),

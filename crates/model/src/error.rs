@@ -4,9 +4,14 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong in the model crate.
 ///
-/// Input problems (`Config`, `Curve`, `Io`, `Request`) are the user's to fix and map to
-/// exit code 2 in the binaries; `NonConvergence` and `NoSolution` are outcomes of the
-/// numerics and carry the state that caused them.
+/// Input problems (`Config`, `Curve`, `Io`, `File`, `Request`, `Unsolvable`) are the
+/// user's to fix and map to exit code 2 in the binaries. `Unsolvable` is a valid config
+/// the model cannot solve at a state the user asked for (a tension beyond what the traced
+/// path answers, a corrector that does not converge there): the user changes the range,
+/// the step or the design. `NonConvergence` is the numerics' own outcome inside the
+/// solver (the tracer stops on it and keeps the path); the public solve methods of
+/// [`crate::Solver`] turn it into `Unsolvable` naming the state asked for, so that only a
+/// bug leaves the crate as a non-input error (exit code 1).
 #[derive(Debug, thiserror::Error)]
 pub enum ModelError {
     /// A field of an instrument config is missing, malformed or out of range.
@@ -39,6 +44,9 @@ pub enum ModelError {
         /// The OS error.
         cause: std::io::Error,
     },
+    /// An input file is not a regular file, too large, or not text.
+    #[error(transparent)]
+    File(#[from] sidenotch_files::FileError),
     /// A request to the solver is out of its domain (e.g. a negative force).
     #[error("{what}: {message}")]
     Request {
@@ -53,6 +61,27 @@ pub enum ModelError {
         /// Where and with which state.
         context: String,
     },
+    /// A valid config the model cannot solve at a state the user asked for: the numerics
+    /// failed there, or the traced path does not reach it. An input error: the user asks
+    /// for another range or step, or changes the design (`hint` says what).
+    #[error("{file}: {at}: {reason}; {hint}")]
+    Unsolvable {
+        /// The config file (or `<memory>`), at most 80 characters of it (see [`echo`]).
+        file: String,
+        /// The state asked for, e.g. `F_t = 12 N (load phase)`.
+        at: String,
+        /// What failed, with the state where it failed.
+        reason: String,
+        /// What to change: the option or the config key.
+        hint: String,
+    },
+}
+
+/// `text` (user input: a file name, a key, a name) for a message: at most
+/// [`sidenotch_files::MAX_ECHO_CHARS`] = 80 characters, both ends kept, control
+/// characters escaped (see [`sidenotch_files::quoted`]).
+pub fn echo(text: &str) -> String {
+    sidenotch_files::quoted(text)
 }
 
 impl ModelError {
@@ -61,10 +90,38 @@ impl ModelError {
         !matches!(self, ModelError::NonConvergence { .. })
     }
 
+    /// True for an outcome of the numerics: a raw non-convergence inside the solver, or
+    /// a valid config the model cannot solve at the state asked for ([`ModelError::Unsolvable`]).
+    pub fn is_unsolved(&self) -> bool {
+        matches!(
+            self,
+            ModelError::NonConvergence { .. } | ModelError::Unsolvable { .. }
+        )
+    }
+
+    /// A non-convergence at the state `at` the user asked for, as an input error of the
+    /// config `file` with `hint`; every other error unchanged.
+    pub(crate) fn unsolvable_at(
+        self,
+        file: &str,
+        at: impl FnOnce() -> String,
+        hint: impl FnOnce() -> String,
+    ) -> Self {
+        match self {
+            ModelError::NonConvergence { context } => ModelError::Unsolvable {
+                file: echo(file),
+                at: at(),
+                reason: format!("the solver did not converge: {context}"),
+                hint: hint(),
+            },
+            other => other,
+        }
+    }
+
     pub(crate) fn config(file: &str, field: impl Into<String>, message: impl Into<String>) -> Self {
         ModelError::Config {
-            file: file.to_string(),
-            field: field.into(),
+            file: echo(file),
+            field: echo(&field.into()),
             message: message.into(),
         }
     }
@@ -84,5 +141,73 @@ pub(crate) fn short(x: f64) -> String {
     if s == "-0" { "0".into() } else { s.into() }
 }
 
+/// A tension (or any number a user gave) for messages, compact at any size: the shortest
+/// form that reads back to the same number, in exponent form outside 1e-4 … 1e7
+/// (`2.5`, `0.1`, `1e15`, `1.25e-9`), so that a message never spells out 300 digits.
+pub fn number(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// `x` rounded down to 6 significant digits, for a bound a message tells the user to stay
+/// within (`27.325988403…` → `27.3259`): the number printed never exceeds `x`.
+pub fn number_below(x: f64) -> String {
+    if !(x.is_finite() && x > 0.0) {
+        return number(x);
+    }
+    let e = x.log10().floor() as i32;
+    let p = 10f64.powi(e - 5);
+    let trim = |m: &str| {
+        if m.contains('.') {
+            m.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            m.to_string()
+        }
+    };
+    let show = |k: f64| {
+        let v = k * p;
+        if (1e-4..1e7).contains(&v) {
+            let decimals = (5 - e).max(0) as usize;
+            trim(&format!("{v:.decimals$}"))
+        } else {
+            let s = format!("{v:.5e}");
+            let (mantissa, exponent) = s.split_once('e').unwrap_or((&s, "0"));
+            format!("{}e{exponent}", trim(mantissa))
+        }
+    };
+    // The quotient x/p is rounded: of k+1, k, k−1 the largest whose text is ≤ x.
+    let k = (x / p).floor();
+    [k + 1.0, k, k - 1.0]
+        .into_iter()
+        .map(show)
+        .find(|s| s.parse::<f64>().is_ok_and(|v| v <= x))
+        .unwrap_or_else(|| number(x))
+}
+
 /// Result alias of the model crate.
 pub type Result<T> = std::result::Result<T, ModelError>;
+
+#[cfg(test)]
+mod tests {
+    use super::{number, number_below};
+
+    #[test]
+    fn numbers_in_messages_are_compact_and_bounds_never_round_up() {
+        assert_eq!(number(2.5), "2.5");
+        assert_eq!(number(1e15), "1e15");
+        assert_eq!(number(1.25e-9), "1.25e-9");
+        assert_eq!(number(0.0), "0");
+        assert!(number(1e308).len() < 12);
+        assert_eq!(number_below(27.325988403294588), "27.3259");
+        assert_eq!(number_below(12648.919718), "12648.9");
+        assert_eq!(number_below(2.0), "2");
+        assert_eq!(number_below(3.5e12), "3.5e12");
+        for x in [27.325988403294588, 0.000123456789, 987654321.0, 4.2e-7, 1e4] {
+            let v: f64 = number_below(x).parse().unwrap();
+            assert!(v <= x && v > x * (1.0 - 1e-5), "{x} → {v}");
+        }
+    }
+}

@@ -302,6 +302,10 @@ pub struct Model {
     pub force_scale_n: f64,
 }
 
+/// Smallest force scale F_ref \[N\]: the unknown of the continuation is `F_app1 / F_ref`,
+/// so F_ref must not vanish for a tube that closes at (almost) no tension.
+const MIN_FORCE_SCALE_N: f64 = 1e-6;
+
 /// Most notches a model may have.
 pub const MAX_NOTCHES: usize = 64;
 
@@ -398,7 +402,7 @@ impl Model {
                     }
                     MaterialKind::Superelastic => format!(
                         "the material {} has no unloading branch (add unloading rows to its curve)",
-                        spec.material.source()
+                        crate::error::echo(spec.material.source())
                     ),
                 },
             ));
@@ -431,7 +435,13 @@ impl Model {
             .collect();
         let fiber = match spec.options.section_law {
             SectionLaw::Paper => vec![None; n],
-            SectionLaw::Fiber => fiber_tables(&spec, &sections)?,
+            SectionLaw::Fiber => fiber_tables(&spec, &sections).map_err(|e| {
+                e.unsolvable_at(
+                    &file,
+                    || "the fiber law's moment–curvature table".into(),
+                    || "use the paper's law ([model] section_law = \"paper\", the default) or change [material]".into(),
+                )
+            })?,
         };
         let mut notches = Vec::with_capacity(n);
         for j in 0..n {
@@ -507,14 +517,12 @@ impl Model {
         let force_scale_n = notches
             .iter()
             .map(|nm| nm.loading_moment(&spec.material, nm.theta_max).0 / nm.lever_mm)
-            .fold(1e-6, f64::max);
+            .fold(MIN_FORCE_SCALE_N, f64::max);
         if !force_scale_n.is_finite() {
-            return Err(ModelError::NonConvergence {
-                context: format!(
-                    "{}: the moment of a closed notch is not finite",
-                    spec.source
-                ),
-            });
+            return Err(bad(
+                "material".into(),
+                "the moment that closes a notch is not a finite number of N·mm: the material is too stiff for double precision (give a realistic modulus or curve)".into(),
+            ));
         }
         Ok(Model {
             spec,

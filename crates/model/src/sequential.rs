@@ -164,13 +164,18 @@ pub fn solve(chain: &Chain<'_>, target: f64, contact: ContactMoment) -> Result<S
         doublings += 1;
         if doublings > 60 {
             return Err(ModelError::NonConvergence {
-                context: format!("sequential algorithm: no F_app1 gives F_t ≥ {target} N"),
+                context: format!(
+                    "sequential algorithm: no F_app1 gives F_t ≥ {} N",
+                    crate::error::number(target)
+                ),
             });
         }
     }
     let f = brent(phi, Bracket::new(0.0, -target, hi, phi_hi), 1e-15 * hi, 400)?;
     let ch = chain_at(chain, f, contact)?;
-    if (ch.f_t - target).abs() <= 1e-9 {
+    // A root meets the force bound of spec §5 (scaled with the tension); a bracket that
+    // closes on a jump of F_t(F_app1) does not.
+    if (ch.f_t - target).abs() <= crate::state::Residuals::force_bound(target) {
         return Ok(SequentialOutcome::Solved {
             f_app1_n: f,
             chain: ch,

@@ -5,7 +5,7 @@
 use serde::Serialize;
 
 use crate::chain::{Chain, ChainEval, Law};
-use crate::error::{ModelError, Result};
+use crate::error::{ModelError, Result, echo, number, number_below};
 use crate::friction::Phase;
 use crate::model::{Model, SolverKind};
 mod probe;
@@ -62,7 +62,10 @@ fn check_force(f: f64) -> Result<()> {
     if !f.is_finite() || f < 0.0 {
         return Err(ModelError::request(
             "force",
-            format!("{f} N: a wire tension must be a finite number ≥ 0"),
+            format!(
+                "{} N: a wire tension must be a finite number ≥ 0",
+                number(f)
+            ),
         ));
     }
     Ok(())
@@ -94,12 +97,11 @@ impl<'m> Solver<'m> {
     }
 
     /// The loading path, traced on first use.
+    ///
+    /// A failure before the first step (at rest) is [`ModelError::Unsolvable`]; a failure
+    /// further on keeps the path up to there ([`Path::stopped`]).
     pub fn loading_path(&mut self) -> Result<&Path> {
-        if self.load.path.is_none() {
-            let p = Continuation::new(&self.load.chain, self.settings).trace()?;
-            self.load.path = Some(p);
-        }
-        Ok(self.load.path.as_ref().expect("traced above"))
+        self.traced_loading_path()
     }
 
     fn unload_curve(&mut self, law: Law) -> Result<usize> {
@@ -145,7 +147,7 @@ impl<'m> Solver<'m> {
         }) {
             return Err(ModelError::NonConvergence {
                 context: format!(
-                    "state at F_t = {target} N ({} phase) has notch {} open beyond its closure angle ({:.4}° > {:.4}°)",
+                    "the state found ({} phase) has notch {} open beyond its closure angle ({:.4}° > {:.4}°)",
                     chain.phase.as_str(),
                     j + 1,
                     ps.theta[j].to_degrees(),
@@ -155,37 +157,76 @@ impl<'m> Solver<'m> {
         }
         let mut s = chain.state(ps.f_app1_n, &ps.theta, ps.closed, ev);
         s.residuals.force_n = (s.force_n - target).abs();
+        s.residuals.force_scale_n = target;
         s.force_n = target;
-        if !s.residuals.ok() {
+        if let Some(what) = non_finite(&s) {
             return Err(ModelError::NonConvergence {
                 context: format!(
-                    "state at F_t = {target} N ({} phase) misses the residual bounds: |ΔF_t| = {:.2e} N, |ΔM| = {:.2e} N·mm, contact = {:.2e} N·mm",
+                    "the {what} of the state found is not a finite number (the tension is too large for double precision)"
+                ),
+            });
+        }
+        if !s.residuals.ok() {
+            let r = &s.residuals;
+            return Err(ModelError::NonConvergence {
+                context: format!(
+                    "the state found ({} phase) misses the residual bounds: |ΔF_t| = {:.2e} N (bound {:.2e}), |ΔM| = {:.2e} N·mm (bound {:.2e}), contact = {:.2e} N·mm (bound {:.2e})",
                     chain.phase.as_str(),
-                    s.residuals.force_n,
-                    s.residuals.moment_nmm,
-                    s.residuals.contact_nmm
+                    r.force_n,
+                    r.force_bound_n(),
+                    r.moment_nmm,
+                    r.moment_bound_nmm(),
+                    r.contact_nmm,
+                    r.contact_bound_nmm()
                 ),
             });
         }
         Ok(s)
     }
 
+    /// The loading path, traced on first use; a failure before the first step is an
+    /// input error ([`ModelError::Unsolvable`]) naming the config.
+    fn traced_loading_path(&mut self) -> Result<&Path> {
+        let model = self.model;
+        if self.load.path.is_none() {
+            let p = Continuation::new(&self.load.chain, self.settings)
+                .trace()
+                .map_err(|e| {
+                    e.unsolvable_at(
+                        &model.spec.source,
+                        || "the loading path from rest".into(),
+                        || HINT_REST.to_string(),
+                    )
+                })?;
+            self.load.path = Some(p);
+        }
+        Ok(self.load.path.as_ref().expect("traced above"))
+    }
+
     /// Loading state at tension `force` (first up-crossing of the path from rest).
+    ///
+    /// A valid config the solver cannot solve at `force` (a tension beyond the traced
+    /// path, a corrector that does not converge there) is [`ModelError::Unsolvable`], an
+    /// input error naming the config, the tension and what to change.
     pub fn loading(&mut self, force: f64) -> Result<State> {
+        let model = self.model;
+        self.loading_unwrapped(force)
+            .map_err(unsolved(model, || at_force(force, Phase::Load)))
+    }
+
+    fn loading_unwrapped(&mut self, force: f64) -> Result<State> {
         check_force(force)?;
         if self.model.spec.options.solver == SolverKind::Sequential {
             return match self.sequential(Phase::Load, Law::Loading, force)? {
                 Some(s) => Ok(s),
-                None => Err(ModelError::NonConvergence {
-                    context: format!("the sequential algorithm has no solution at F_t = {force} N"),
-                }),
+                None => Err(no_sequential_solution(self.model, force, Phase::Load)),
             };
         }
-        self.loading_path()?;
+        self.traced_loading_path()?;
         let path = self.load.path.as_ref().expect("traced");
         let c = path
             .first_crossing(force)
-            .ok_or_else(|| too_high(path, force))?;
+            .ok_or_else(|| too_high(self.model, path, force))?;
         let mut s = Self::finish(&self.load.chain, self.settings, path, c, force)?;
         s.multiple_equilibria = path.crosses_again_after(c, force);
         Ok(s)
@@ -200,7 +241,8 @@ impl<'m> Solver<'m> {
         for &f in forces {
             check_force(f)?;
         }
-        self.loading_path()?;
+        let model = self.model;
+        self.traced_loading_path()?;
         let path = self.load.path.as_ref().expect("traced");
         let chain = &self.load.chain;
         let mut cont = Continuation::new(chain, self.settings);
@@ -208,8 +250,11 @@ impl<'m> Solver<'m> {
         forces
             .iter()
             .map(|&f| {
-                let c = path.first_crossing(f).ok_or_else(|| too_high(path, f))?;
-                let mut s = Self::finish_with(chain, &mut cont, &mut ev, path, c, f)?;
+                let c = path
+                    .first_crossing(f)
+                    .ok_or_else(|| too_high(model, path, f))?;
+                let mut s = Self::finish_with(chain, &mut cont, &mut ev, path, c, f)
+                    .map_err(unsolved(model, || at_force(f, Phase::Load)))?;
                 s.multiple_equilibria = path.crosses_again_after(c, f);
                 Ok(s)
             })
@@ -218,8 +263,12 @@ impl<'m> Solver<'m> {
 
     /// The limit points of the loading path that force control jumps over: local maxima
     /// of the tension that exceed every tension before them.
+    ///
+    /// A fold whose tension dips by no more than the force bound of spec §5 before it
+    /// rises again is no snap-through (force control does not jump there).
     pub fn snap_throughs(&mut self) -> Result<Vec<SnapThrough>> {
-        let folds: Vec<Fold> = self.loading_path()?.folds();
+        let model = self.model;
+        let folds: Vec<Fold> = self.traced_loading_path()?.folds();
         let path = self.load.path.as_ref().expect("traced");
         let mut out = Vec::new();
         for fold in folds.iter().filter(|f| f.maximum) {
@@ -231,13 +280,25 @@ impl<'m> Solver<'m> {
             let Some(i) = (k + 1..path.len()).find(|&i| path.tension(i) >= fold.force_n) else {
                 continue;
             };
+            let dip = (k + 1..i)
+                .map(|m| path.tension(m))
+                .fold(fold.force_n, f64::min);
+            if fold.force_n - dip <= crate::state::Residuals::force_bound(fold.force_n) {
+                continue;
+            }
             let after = Self::finish(
                 &self.load.chain,
                 self.settings,
                 path,
                 Crossing::Segment(i - 1),
                 fold.force_n,
-            )?;
+            )
+            .map_err(unsolved(model, || {
+                format!(
+                    "the snap-through at F_t = {} N (load phase)",
+                    number(fold.force_n)
+                )
+            }))?;
             out.push(SnapThrough {
                 force_n: fold.force_n,
                 theta_before_rad: fold.theta_rad,
@@ -264,8 +325,10 @@ impl<'m> Solver<'m> {
 
     fn strains_uncached(&mut self, peak: f64) -> Result<Vec<f64>> {
         let peak_state = self.loading(peak)?;
-        let path = self.load.path.as_ref().expect("traced by loading()");
+        // The sequential solver does not trace the path: the strains on the way up are
+        // those of the quasi-static path all the same.
         let model = self.model;
+        let path = self.traced_loading_path()?;
         let mut eps: Vec<f64> = peak_state.notches.iter().map(|n| n.strain).collect();
         let last = match path.first_crossing(peak) {
             Some(Crossing::Point(k)) | Some(Crossing::Segment(k)) => k,
@@ -294,12 +357,28 @@ impl<'m> Solver<'m> {
 
     /// Unloading state at `force` after the wire was pulled to `peak` from rest.
     pub fn unloading(&mut self, peak: f64, force: f64) -> Result<State> {
+        let model = self.model;
+        self.unloading_unwrapped(peak, force)
+            .map_err(unsolved(model, || {
+                format!(
+                    "{} after a peak of {} N",
+                    at_force(force, Phase::Unload),
+                    number(peak)
+                )
+            }))
+    }
+
+    fn unloading_unwrapped(&mut self, peak: f64, force: f64) -> Result<State> {
         check_force(peak)?;
         check_force(force)?;
         if force > peak {
             return Err(ModelError::request(
                 "force",
-                format!("{force} N is above the peak {peak} N it unloads from"),
+                format!(
+                    "{} N is above the peak {} N it unloads from",
+                    number(force),
+                    number(peak)
+                ),
             ));
         }
         let peak_state = self.loading(peak)?;
@@ -309,11 +388,7 @@ impl<'m> Solver<'m> {
             Vec::new()
         };
         self.unload_from(peak, &peak_state, force, eps)?
-            .ok_or_else(|| ModelError::NonConvergence {
-                context: format!(
-                    "the sequential algorithm has no unloading solution at F_t = {force} N"
-                ),
-            })
+            .ok_or_else(|| no_sequential_solution(self.model, force, Phase::Unload))
     }
 
     /// Unloading on the s = −1 curve of law(eps_bu) from `peak` (state `peak_state`).
@@ -336,11 +411,13 @@ impl<'m> Solver<'m> {
             let path = curve.path.as_ref().expect("traced");
             let c_pk = path
                 .first_crossing(peak)
-                .ok_or_else(|| too_high(path, peak))?;
+                .ok_or_else(|| too_high(self.model, path, peak))?;
             let c = path.last_crossing_before(c_pk, force).ok_or_else(|| {
                 ModelError::NonConvergence {
                     context: format!(
-                        "unloading path has no tension ≤ {force} N before the peak {peak} N"
+                        "unloading path has no tension ≤ {} N before the peak {} N",
+                        number(force),
+                        number(peak)
                     ),
                 }
             })?;
@@ -365,6 +442,7 @@ impl<'m> Solver<'m> {
                 let mut ev = ChainEval::new(chain.len());
                 let mut s = chain.state(f_app1_n, &ch.theta, ch.closed, &mut ev);
                 s.residuals.force_n = (s.force_n - force).abs();
+                s.residuals.force_scale_n = force;
                 s.force_n = force;
                 Ok(Some(s))
             }
@@ -397,7 +475,23 @@ impl<'m> Solver<'m> {
     /// after an unloading sticks at the reversal state until the loading state bends more.
     /// Unloading states lie on the s = −1 curve with the strains reached so far, going back
     /// from the last peak, and stick at the peak while the released state would bend more.
+    ///
+    /// A state the solver cannot solve is [`ModelError::Unsolvable`] naming it.
     pub fn history_phased(&mut self, points: &[(Phase, f64)]) -> Result<Vec<LoadPoint>> {
+        let model = self.model;
+        let mut at: Option<(Phase, f64)> = None;
+        self.history_unwrapped(points, &mut at)
+            .map_err(unsolved(model, || match at {
+                Some((phase, f)) => at_force(f, phase),
+                None => "the load history".into(),
+            }))
+    }
+
+    fn history_unwrapped(
+        &mut self,
+        points: &[(Phase, f64)],
+        at: &mut Option<(Phase, f64)>,
+    ) -> Result<Vec<LoadPoint>> {
         let mut out: Vec<LoadPoint> = Vec::with_capacity(points.len());
         let mut prev: Option<(Phase, f64)> = None;
         let mut f_max = 0.0f64;
@@ -407,6 +501,7 @@ impl<'m> Solver<'m> {
         let mut seq_eps: Vec<f64> = vec![f64::NEG_INFINITY; self.model.len()];
         let sequential = self.model.spec.options.solver == SolverKind::Sequential;
         for &(phase, f) in points {
+            *at = Some((phase, f));
             check_force(f)?;
             if let Some((pp, pf)) = prev {
                 let wrong = match phase {
@@ -417,8 +512,10 @@ impl<'m> Solver<'m> {
                     return Err(ModelError::request(
                         "force",
                         format!(
-                            "{} at {f} N after {pf} N: a {} series must not {}",
+                            "{} at {} N after {} N: a {} series must not {}",
                             phase.as_str(),
+                            number(f),
+                            number(pf),
                             phase.as_str(),
                             if phase == Phase::Load { "fall" } else { "rise" }
                         ),
@@ -486,6 +583,34 @@ impl<'m> Solver<'m> {
     }
 }
 
+/// The first quantity of a state that is not finite (a tension so large that the moments
+/// overflow), if any.
+fn non_finite(s: &State) -> Option<&'static str> {
+    let top = [
+        ("tension at the tip", s.f_app1_n),
+        ("total angle", s.theta_rad),
+    ];
+    if let Some((what, _)) = top.iter().find(|(_, v)| !v.is_finite()) {
+        return Some(what);
+    }
+    s.notches.iter().find_map(|n| {
+        [
+            ("moment", n.moment_nmm),
+            ("beam moment", n.beam_moment_nmm),
+            ("contact moment", n.contact_moment_nmm),
+            ("wire tension", n.tension_n),
+            ("normal force", n.normal_force_n),
+            ("friction force", n.friction_force_n),
+            ("strain", n.strain),
+            ("equivalent modulus", n.e_eq_mpa),
+            ("tooth position", n.o3[0] + n.o3[1] + n.o2[0] + n.o2[1]),
+        ]
+        .into_iter()
+        .find(|(_, v)| !v.is_finite())
+        .map(|(what, _)| what)
+    })
+}
+
 /// The state `s` held by static friction at tension `f` in `phase`.
 fn stuck_at(s: &State, phase: Phase, f: f64) -> State {
     let mut s = s.clone();
@@ -494,28 +619,217 @@ fn stuck_at(s: &State, phase: Phase, f: f64) -> State {
     s.stuck = true;
     s.multiple_equilibria = false;
     s.residuals.force_n = 0.0;
+    s.residuals.force_scale_n = f;
     s
 }
 
 fn no_solution_note(f: f64) -> String {
-    format!("sequential algorithm: F_t(F_app1) jumps over {f} N (no solution)")
+    format!(
+        "sequential algorithm: F_t(F_app1) jumps over {} N (no solution)",
+        number(f)
+    )
 }
 
-fn too_high(path: &Path, force: f64) -> ModelError {
-    if let Some(why) = path.stopped() {
-        return ModelError::NonConvergence {
-            context: format!(
-                "{force} N is beyond the traced equilibrium path, which stops at {:.6} N: {}",
-                path.max_tension(),
-                why.trim_start_matches("solver did not converge: ")
-            ),
-        };
+/// What to change when a tension asked for cannot be solved.
+const HINT_FORCES: &str = "ask for other tensions (a smaller range or another step: --forces), or change the design ([material], [[notches]] or [effects] of the config)";
+
+/// What to change when the path cannot even start from rest.
+const HINT_REST: &str = "the solver finds no equilibrium path from zero tension: change the design ([material], [[notches]] or [effects] of the config)";
+
+/// A non-convergence at the state `at` the user asked for, as the input error
+/// [`ModelError::Unsolvable`] of the model's config (other errors unchanged).
+pub(crate) fn unsolved<'a>(
+    model: &'a Model,
+    at: impl FnOnce() -> String + 'a,
+) -> impl FnOnce(ModelError) -> ModelError + 'a {
+    move |e| e.unsolvable_at(&model.spec.source, at, || HINT_FORCES.to_string())
+}
+
+/// `F_t = 2.5 N (load phase)`: a state asked for, in messages.
+pub(crate) fn at_force(force: f64, phase: Phase) -> String {
+    format!("F_t = {} N ({} phase)", number(force), phase.as_str())
+}
+
+/// The sequential algorithm has no solution at `force` (F_t(F_app1) jumps over it).
+fn no_sequential_solution(model: &Model, force: f64, phase: Phase) -> ModelError {
+    ModelError::Unsolvable {
+        file: echo(&model.spec.source),
+        at: at_force(force, phase),
+        reason: "the sequential algorithm has no solution (F_t(F_app1) jumps over this tension)".into(),
+        hint: "use the quasi-static path, which has a solution at every tension ([model] solver = \"path\", the default), or ask for other tensions (--forces)".into(),
     }
-    ModelError::request(
-        "force",
-        format!(
-            "{force} N is beyond the traced equilibrium path (it stops at {:.6} N before every notch is closed)",
-            path.max_tension()
+}
+
+/// A tension beyond the traced part of the path: the path stopped (tracer failure, the
+/// tension ceiling, the tip tension turning negative) before `force` was reached.
+pub(crate) fn too_high(model: &Model, path: &Path, force: f64) -> ModelError {
+    let top = number_below(path.max_tension());
+    let why = match (path.stopped(), path.ended()) {
+        (Some(why), _) => format!(
+            "beyond the traced equilibrium path, which stops at {top} N: {}",
+            why.trim_start_matches("solver did not converge: ")
         ),
-    )
+        (None, Some(end)) => format!(
+            "beyond the traced equilibrium path, which stops at {top} N before every notch is closed: {end}"
+        ),
+        (None, None) => format!(
+            "beyond the traced equilibrium path, which stops at {top} N before every notch is closed"
+        ),
+    };
+    ModelError::Unsolvable {
+        file: echo(&model.spec.source),
+        at: format!("F_t = {} N", number(force)),
+        reason: why,
+        hint: format!(
+            "ask for tensions up to {top} N (--forces), or change the design ([material], [[notches]] or [effects] of the config)"
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{Instrument, ModelError, Residuals, Solver};
+
+    fn model_of(text: &str) -> crate::Model {
+        Instrument::from_toml_str(text, "case.toml", std::path::Path::new("."), "case")
+            .unwrap()
+            .model()
+            .unwrap()
+    }
+
+    fn sample(name: &str) -> crate::Model {
+        crate::samples::instrument(name).unwrap().model().unwrap()
+    }
+
+    /// Sample 1's geometry with another `[material]`/`[effects]` tail.
+    fn sample_1_with(tail: &str) -> String {
+        let text = crate::samples::SAMPLE_1;
+        let head = &text[..text.find("[material]").unwrap()];
+        format!("{head}{tail}")
+    }
+
+    #[test]
+    fn tensions_far_beyond_full_closure_meet_the_scaled_bounds() {
+        let model = sample("sample-1");
+        let mut solver = Solver::new(&model);
+        for f in [1e4, 1e6, 1e15, 1e300] {
+            let s = solver.loading(f).unwrap();
+            assert!(s.residuals.ok(), "{f}: {:?}", s.residuals);
+            assert_eq!(s.closed_notches(), (1..=6).collect::<Vec<_>>());
+            assert!((s.theta_rad - model.theta_max_total()).abs() < 1e-12);
+            assert!(s.residuals.force_n <= Residuals::FORCE_TOL_REL * f);
+            for n in &s.notches {
+                assert!(n.contact_moment_nmm > 0.0 && n.contact_moment_nmm.is_finite());
+            }
+        }
+        // Loading and unloading from far above closure: the same all-closed shape.
+        let back = solver.unloading(1e15, 1e12).unwrap();
+        assert!(back.residuals.ok() && back.closed_notches().len() == 6);
+    }
+
+    #[test]
+    fn a_tension_whose_moments_overflow_is_an_input_error() {
+        let model = sample("sample-1");
+        let e = Solver::new(&model).loading(1e308).unwrap_err();
+        assert!(matches!(e, ModelError::Unsolvable { .. }), "{e}");
+        assert!(e.is_input_error());
+        let m = e.to_string();
+        assert!(
+            m.contains("F_t = 1e308 N") && m.contains("not a finite number"),
+            "{m}"
+        );
+    }
+
+    /// A linear tube 10⁵ times stiffer than NiTi at rest closes near 1e5 N: past the old
+    /// fixed ceiling of 1e4 N, with moments whose rounding the old absolute corrector
+    /// tolerance (1e-11 N·mm) could not meet. The ceiling now scales with the force scale.
+    #[test]
+    fn a_stiff_tube_is_traced_to_full_closure() {
+        let model = model_of(&sample_1_with(
+            "[material]\nkind = \"linear\"\nyoungs_modulus_mpa = 1e9\n[effects]\nfriction = { mu = 0.31 }\n",
+        ));
+        assert!(model.force_scale_n > 1e5);
+        let mut solver = Solver::new(&model);
+        let path = solver.loading_path().unwrap();
+        assert!(
+            path.is_complete(),
+            "{:?} {:?}",
+            path.stopped(),
+            path.ended()
+        );
+        let top = path.max_tension();
+        assert!(top > 1e4, "{top}");
+        let forces: Vec<f64> = (0..=20).map(|k| 1.1 * top * k as f64 / 20.0).collect();
+        let states = solver.loading_curve(&forces).unwrap();
+        assert!(states.iter().all(|s| s.residuals.ok()));
+        assert_eq!(states.last().unwrap().closed_notches().len(), 6);
+    }
+
+    /// The tip-first example under a small tip load has a fold pair of zero length on its
+    /// loading path (the tension touches a level and rises again): no snap-through, and no
+    /// NaN from a segment without length.
+    #[test]
+    fn a_fold_pair_of_no_length_is_no_snap_through() {
+        let text = include_str!("../../../configs/examples/tip-first.toml")
+            .replace("[effects]\n", "[effects]\ntip_load = { force_n = 0.05 }\n");
+        let model = model_of(&text);
+        let mut solver = Solver::new(&model);
+        let path = solver.loading_path().unwrap().clone();
+        let pair = (1..path.len() - 1).any(|k| {
+            let same_angles = path
+                .theta(k)
+                .iter()
+                .zip(path.theta(k + 1))
+                .all(|(a, b)| (a - b).abs() <= 1e-9);
+            same_angles && (path.tension(k) - path.tension(k + 1)).abs() <= 1e-12
+        });
+        assert!(pair, "the case no longer has a fold pair of no length");
+        let snaps = solver.snap_throughs().unwrap();
+        for s in &snaps {
+            assert!(s.theta_after_rad > s.theta_before_rad, "{s:?}");
+        }
+        for k in 0..path.len() - 1 {
+            let f = 0.5 * (path.tension(k) + path.tension(k + 1));
+            let s = solver.loading(f).unwrap();
+            assert!(s.theta_rad.is_finite() && s.residuals.ok());
+        }
+    }
+
+    /// `unloading` of the sequential solver with hysteresis takes the strains on the way
+    /// up from the path, which it traces first (it used to expect it traced, a panic).
+    #[test]
+    fn sequential_unloading_with_hysteresis_traces_the_path_it_needs() {
+        let text = format!(
+            "{}\n[model]\nsolver = \"sequential\"\n",
+            crate::samples::SAMPLE_1
+        );
+        let model = model_of(&text);
+        assert!(model.spec.hysteresis);
+        let s = Solver::new(&model).unloading(0.3, 0.1).unwrap();
+        assert!(s.residuals.ok() && s.theta_rad > 0.0);
+    }
+
+    #[test]
+    fn a_tension_beyond_a_path_that_stops_early_names_the_config_and_the_top() {
+        let text = std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/regressions/tracer-stops-early.toml"
+        ))
+        .unwrap();
+        let model = model_of(&text);
+        let mut solver = Solver::new(&model);
+        let top = solver.loading_path().unwrap().max_tension();
+        let e = solver.loading(2.0 * top).unwrap_err();
+        assert!(e.is_input_error(), "{e}");
+        let m = e.to_string();
+        assert!(m.starts_with("case.toml: F_t = "), "{m}");
+        let bound: f64 = m
+            .split("ask for tensions up to ")
+            .nth(1)
+            .and_then(|r| r.split(' ').next())
+            .and_then(|x| x.parse().ok())
+            .unwrap_or_else(|| panic!("{m}"));
+        assert!(bound <= top && bound > 0.9999 * top, "{bound} vs {top}");
+        assert!(solver.loading(bound).unwrap().residuals.ok());
+    }
 }

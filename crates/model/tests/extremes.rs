@@ -4,7 +4,7 @@
 //! or an honest error naming the state (never a panic, a NaN or an endless loop: the
 //! tracer's iterations are bounded).
 
-use sidenotch_model::{Instrument, Model, ModelError, Phase, Solver, State};
+use sidenotch_model::{Instrument, Model, Phase, Solver, State};
 
 fn model(text: &str) -> Model {
     let inst =
@@ -97,7 +97,7 @@ fn friction_up_to_one_gives_states_or_reports_non_convergence() {
                 // Strong friction keeps tension from the tip: less bending than μ = 0 would give.
                 assert!(states[50].f_app1_n < states[50].force_n);
             }
-            Err(e @ ModelError::NonConvergence { .. }) => {
+            Err(e) if e.is_unsolved() => {
                 assert!(e.to_string().contains("θ ="), "{e}")
             }
             Err(e) => panic!("μ = {mu}: {e}"),

@@ -677,10 +677,13 @@ fn regression_a_tracer_failure_far_above_the_asked_tensions_keeps_the_path_below
         assert!(st.residuals.ok());
     }
     let e = s.loading(2.0 * stop).unwrap_err();
-    assert!(matches!(
-        e,
-        sidenotch_model::ModelError::NonConvergence { .. }
-    ));
+    // A valid config the path does not answer at this tension: an input error that names
+    // the config and what to ask for instead.
+    assert!(matches!(e, sidenotch_model::ModelError::Unsolvable { .. }));
+    assert!(
+        e.is_input_error() && e.to_string().contains("ask for tensions up to"),
+        "{e}"
+    );
     assert!(
         e.to_string()
             .contains("beyond the traced equilibrium path, which stops at"),

@@ -16,7 +16,8 @@ macro_rules! solved {
     ($e:expr) => {
         match $e {
             Ok(v) => v,
-            Err(ModelError::NonConvergence { .. }) => {
+            // A valid config the solver cannot solve at the state asked for.
+            Err(e) if e.is_unsolved() => {
                 return Err(TestCaseError::reject("non-convergence reported"))
             }
             Err(e) => panic!("{e}"),
@@ -475,7 +476,7 @@ proptest! {
         let top = match force_range(&model) {
             Ok(t) => t,
             Err(e) if e.is_input_error() => return Err(TestCaseError::reject("refused at rest")),
-            Err(e @ ModelError::NonConvergence { .. }) => { let _ = e; return Err(TestCaseError::reject("non-convergence reported")) }
+            Err(e) if e.is_unsolved() => { let _ = e; return Err(TestCaseError::reject("non-convergence reported")) }
             Err(e) => panic!("{e}"),
         };
         let f_peak = peak * top;
@@ -496,7 +497,7 @@ proptest! {
         if u > 0.0 && !last.multiple_equilibria {
             let at = match solver.stroke_curve(&[u]) {
                 Ok(v) => v,
-                Err(ModelError::NonConvergence { .. }) => return Err(TestCaseError::reject("non-convergence reported")),
+                Err(e) if e.is_unsolved() => return Err(TestCaseError::reject("non-convergence reported")),
                 Err(e) => { eprintln!("CASE {e}\n{text}\nforce {} theta {:?}", last.force_n, theta); panic!("{e}") }
             };
             let th: Vec<f64> = at[0].state.notches.iter().map(|n| n.theta_rad).collect();

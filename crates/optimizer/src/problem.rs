@@ -181,6 +181,30 @@ pub struct DesignProblem {
 /// Most notches a design may have.
 pub const MAX_DESIGN_NOTCHES: usize = 40;
 
+/// Most Monte Carlo parts per finalist (`--yield-samples`).
+pub const MAX_YIELD_SAMPLES: usize = 100_000;
+
+/// Most designs refined by SQP (`--finalists`).
+pub const MAX_FINALISTS: usize = 64;
+
+/// Most notch evaluations a design run may plan ([`DesignProblem::work`]): about
+/// 15 minutes on two cores at the measured rate (results/bench.md, ~60 000 notch
+/// evaluations per second).
+pub const MAX_NOTCH_EVALUATIONS: u64 = 50_000_000;
+
+/// The work a design run plans, counted before it starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Work {
+    /// Load-curve evaluations of the exploration.
+    pub explore: u64,
+    /// At most this many of the SQP refinement (every finalist at its iteration limit).
+    pub refine: u64,
+    /// Monte Carlo parts (every finalist, three rounds of back-off).
+    pub parts: u64,
+    /// The sum over all of them of the notches evaluated: the cost measure.
+    pub notch_evaluations: u64,
+}
+
 fn positive(field: &str, v: f64, unit: &str) -> Result<()> {
     if !(v.is_finite() && v > 0.0) {
         return Err(DesignError::input(
@@ -321,10 +345,57 @@ impl DesignProblem {
                 format!("{} must lie in 1..=65536", s.samples_per_count),
             ));
         }
-        if s.finalists == 0 {
-            return Err(DesignError::input("--finalists", "must be ≥ 1"));
+        if s.finalists == 0 || s.finalists > MAX_FINALISTS {
+            return Err(DesignError::input(
+                "--finalists",
+                format!("{} must lie in 1..={MAX_FINALISTS}", s.finalists),
+            ));
+        }
+        if r.samples > MAX_YIELD_SAMPLES {
+            return Err(DesignError::input(
+                "--yield-samples",
+                format!("{} must be at most {MAX_YIELD_SAMPLES}", r.samples),
+            ));
+        }
+        let w = self.work();
+        if w.notch_evaluations > MAX_NOTCH_EVALUATIONS {
+            return Err(DesignError::input(
+                "--samples",
+                format!(
+                    "{} per notch count over --notches {lo}..{hi} (with {} finalists and {} parts each) plans {:.1e} notch evaluations, at most {:.0e} (about 15 minutes on two cores): lower --samples or --yield-samples, or narrow --notches",
+                    s.samples_per_count,
+                    s.finalists,
+                    r.samples,
+                    w.notch_evaluations as f64,
+                    MAX_NOTCH_EVALUATIONS as f64
+                ),
+            ));
         }
         Ok(())
+    }
+
+    /// The work this problem plans, from its counts alone (an upper bound for the
+    /// refinement: every finalist at its iteration limit with 3n + 2 evaluations each).
+    pub fn work(&self) -> Work {
+        let (lo, hi) = self.notch_count;
+        let (lo, hi) = (lo as u64, (hi as u64).max(lo as u64));
+        let s = &self.search;
+        let counts = hi - lo + 1;
+        let explore = s.samples_per_count as u64 * counts;
+        let notch_sum = (lo + hi) * counts / 2;
+        let finalists = (s.finalists as u64).min(counts);
+        let refine = finalists * (3 * hi + 2) * s.sqp_iterations as u64;
+        let parts = if self.robustness.tolerance_mm > 0.0 {
+            3 * finalists * self.robustness.samples as u64
+        } else {
+            0
+        };
+        Work {
+            explore,
+            refine,
+            parts,
+            notch_evaluations: s.samples_per_count as u64 * notch_sum + (refine + parts) * hi,
+        }
     }
 
     /// Friction coefficient of the base instrument (0 without friction).

@@ -285,6 +285,10 @@ fn solve_point(inst: &Instrument, target_rad: f64) -> std::result::Result<SweepP
 /// Most points a sweep may have.
 pub const MAX_POINTS: usize = 1_000_000;
 
+/// Most points × notches a sweep may solve (each point is a load curve whose cost grows
+/// with the notches; 6 000 000 is about two minutes on two cores).
+pub const MAX_NOTCH_POINTS: usize = 6_000_000;
+
 /// Every point of the grid of `axes` (the last axis varies fastest), solved in parallel.
 pub fn sweep(
     base: &Instrument,
@@ -308,6 +312,16 @@ pub fn sweep(
                 format!("the grid has more than {MAX_POINTS} points; use coarser steps"),
             )
         })?;
+    let notches = base.notches.len().max(1);
+    if total.saturating_mul(notches) > MAX_NOTCH_POINTS {
+        return Err(DesignError::input(
+            "--vary",
+            format!(
+                "{total} points × {notches} notches = {} load-curve notches, at most {MAX_NOTCH_POINTS}; use coarser steps",
+                total * notches
+            ),
+        ));
+    }
     if !(target_rad.is_finite() && target_rad > 0.0) {
         return Err(DesignError::input(
             "--target",

@@ -28,6 +28,21 @@ pub enum PlotError {
     },
 }
 
+impl PlotError {
+    /// True when the operating system refused a write (a full disk, permissions): the
+    /// user's to fix (exit code 2); any other drawing failure is a bug (exit code 1).
+    pub fn is_input_error(&self) -> bool {
+        let PlotError::Draw { message, .. } = self;
+        message.contains("os error") || message.starts_with("cannot write")
+    }
+
+    /// The cause without the file (the caller names the file the user knows).
+    pub fn cause(&self) -> &str {
+        let PlotError::Draw { message, .. } = self;
+        message
+    }
+}
+
 type Result<T> = std::result::Result<T, PlotError>;
 
 static FONT: Once = Once::new();
@@ -177,10 +192,15 @@ fn atomically(base: &Path, draw: impl FnOnce(&Path, &Path) -> Result<()>) -> Res
     Ok(vec![svg, png])
 }
 
-fn draw_err<E: std::fmt::Debug>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
+/// The backend's error in one line (its `Display`, not a `Debug` dump).
+fn draw_err<E: std::fmt::Display>(path: &Path) -> impl Fn(E) -> PlotError + '_ {
     move |e| PlotError::Draw {
         path: path.to_path_buf(),
-        message: format!("{e:?}"),
+        message: e
+            .to_string()
+            .split_whitespace()
+            .collect::<Vec<_>>()
+            .join(" "),
     }
 }
 

@@ -24,7 +24,7 @@ pub fn check_exclude(exclude: &[String]) -> Result<()> {
     for e in exclude {
         if !known.contains(&e.as_str()) {
             return Err(MeasureError::request(
-                format!("--exclude {e}"),
+                format!("--exclude {}", crate::quote::escape_bounded(e, 80)),
                 format!("not a candidate; the candidates are {}", known.join(", ")),
             ));
         }

@@ -530,7 +530,7 @@ pub fn diagnose(
         for p in ParamRef::parse_list(base, name).map_err(|e| match e {
             crate::error::MeasureError::Request { message, .. } => {
                 crate::error::MeasureError::Request {
-                    what: format!("--refit {name}"),
+                    what: format!("--refit {}", crate::quote::escape_bounded(name, 80)),
                     message,
                 }
             }

@@ -61,7 +61,7 @@ pub trait Unit: Copy + PartialEq + std::fmt::Debug + 'static {
     fn from_flag(text: &str) -> Result<Self> {
         Self::parse(text).ok_or_else(|| {
             MeasureError::request(
-                format!("{} {text}", Self::FLAG),
+                format!("{} {}", Self::FLAG, crate::quote::quote_input(text)),
                 format!(
                     "unknown unit; use {}",
                     Self::ALL

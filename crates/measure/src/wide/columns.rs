@@ -5,7 +5,13 @@
 //! keys (`notch`, `x_O2`, `y_O2`, `x_O3`, `y_O3`) take `A|B|C` or a range of adjacent
 //! columns `A..D`, in the order given by `--notch-order`.
 
+use std::collections::{BTreeMap, HashMap};
+
 use crate::error::{MeasureError, Result};
+use crate::quote::quote_input;
+
+/// Most column positions a message lists.
+const MAX_LISTED: usize = 10;
 
 /// Order of the notch columns of a wide table.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,7 +29,7 @@ impl NotchOrder {
             "base-first" => Ok(NotchOrder::BaseFirst),
             "distal-first" | "tip-first" => Ok(NotchOrder::DistalFirst),
             other => Err(MeasureError::request(
-                format!("--notch-order {other}"),
+                format!("--notch-order {}", quote_input(other)),
                 "use base-first (the first notch column is the notch nearest the base) or distal-first",
             )),
         }
@@ -80,19 +86,23 @@ impl ColumnSpec {
         for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
             let (key, value) = part.split_once('=').ok_or_else(|| {
                 bad(format!(
-                    "`{part}` is not key=COLUMN (keys: {}, {})",
+                    "{} is not key=COLUMN (keys: {}, {})",
+                    quote_input(part),
                     SINGLE.join(", "),
                     LISTS.join(", ")
                 ))
             })?;
             let (key, value) = (key.trim(), value.trim());
             if value.is_empty() {
-                return Err(bad(format!("`{key}=` names no column")));
+                return Err(bad(format!(
+                    "{} names no column",
+                    quote_input(&format!("{key}="))
+                )));
             }
             let taken =
                 spec.single.iter().any(|s| s.0 == key) || spec.lists.iter().any(|s| s.0 == key);
             if taken {
-                return Err(bad(format!("`{key}` is mapped twice")));
+                return Err(bad(format!("{} is mapped twice", quote_input(key))));
             }
             if let Some(k) = SINGLE.iter().find(|k| **k == key) {
                 spec.single.push((k, col(value)));
@@ -104,17 +114,19 @@ impl ColumnSpec {
                         Some((a, b)) if !a.trim().is_empty() && !b.trim().is_empty() => {
                             Ok(Item::Range(col(a.trim()), col(b.trim())))
                         }
-                        Some(_) => Err(bad(format!("`{v}`: a range is FIRST..LAST"))),
-                        None if v.is_empty() => {
-                            Err(bad(format!("`{key}={value}` has an empty item")))
-                        }
+                        Some(_) => Err(bad(format!("{}: a range is FIRST..LAST", quote_input(v)))),
+                        None if v.is_empty() => Err(bad(format!(
+                            "{} has an empty item",
+                            quote_input(&format!("{key}={value}"))
+                        ))),
                         None => Ok(Item::One(col(v))),
                     })
                     .collect::<Result<Vec<_>>>()?;
                 spec.lists.push((k, items));
             } else {
                 return Err(bad(format!(
-                    "unknown key `{key}` (keys: {}, {})",
+                    "unknown key {} (keys: {}, {})",
+                    quote_input(key),
                     SINGLE.join(", "),
                     LISTS.join(", ")
                 )));
@@ -132,7 +144,9 @@ impl ColumnSpec {
         Ok(spec)
     }
 
-    /// The column indices of the mapping in a table with `headers`.
+    /// The column indices of the mapping in a table with `headers`. Messages name the
+    /// columns as the mapping does (its names quoted, or `#k`), never by the header's own
+    /// text: the table may be anything.
     pub(super) fn resolve(&self, file: &str, headers: &[String]) -> Result<Resolved> {
         let err = |m: String| MeasureError::Data {
             file: file.to_string(),
@@ -140,38 +154,52 @@ impl ColumnSpec {
             column: None,
             message: m,
         };
+        // Every header's positions, once (a mapping of many names stays linear).
+        let mut by_name: HashMap<&str, Vec<usize>> = HashMap::new();
+        for (i, h) in headers.iter().enumerate() {
+            by_name.entry(h.as_str()).or_default().push(i);
+        }
+        let labels = std::cell::RefCell::new(BTreeMap::new());
         let find = |c: &Col| -> Result<usize> {
-            match c {
-                Col::Index(k) if *k >= 1 && *k <= headers.len() => Ok(k - 1),
-                Col::Index(k) => Err(err(format!(
-                    "--columns: column #{k} does not exist: the table has {} columns",
-                    headers.len()
-                ))),
-                Col::Name(name) => {
-                    let hits: Vec<usize> = (0..headers.len())
-                        .filter(|&i| headers[i] == *name)
-                        .collect();
-                    match hits.as_slice() {
-                        [one] => Ok(*one),
-                        [] => Err(err(format!(
-                            "--columns: no column `{name}`; the header has {}",
-                            headers
-                                .iter()
-                                .map(|h| format!("`{h}`"))
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ))),
-                        many => Err(err(format!(
-                            "column `{name}` appears {} times in the header (columns {}): ambiguous; name it by position, #k",
-                            many.len(),
-                            many.iter()
-                                .map(|i| (i + 1).to_string())
-                                .collect::<Vec<_>>()
-                                .join(", ")
-                        ))),
-                    }
+            let i = match c {
+                Col::Index(k) if *k >= 1 && *k <= headers.len() => k - 1,
+                Col::Index(k) => {
+                    return Err(err(format!(
+                        "--columns: column #{k} does not exist: the table has {} columns",
+                        headers.len()
+                    )));
                 }
-            }
+                Col::Name(name) => match by_name.get(name.as_str()).map(Vec::as_slice) {
+                    Some([one]) => *one,
+                    None | Some([]) => {
+                        return Err(err(format!(
+                            "--columns: no column {} in the header ({} columns): name a column exactly as its header cell, or by position #k",
+                            quote_input(name),
+                            headers.len()
+                        )));
+                    }
+                    Some(many) => {
+                        let listed: Vec<String> = many
+                            .iter()
+                            .take(MAX_LISTED)
+                            .map(|i| (i + 1).to_string())
+                            .collect();
+                        return Err(err(format!(
+                            "column {} appears {} times in the header (columns {}{}): ambiguous; name it by position, #k",
+                            quote_input(name),
+                            many.len(),
+                            listed.join(", "),
+                            if many.len() > MAX_LISTED { ", …" } else { "" }
+                        )));
+                    }
+                },
+            };
+            let label = match c {
+                Col::Name(name) => quote_input(name),
+                Col::Index(k) => format!("#{k}"),
+            };
+            labels.borrow_mut().insert(i, label);
+            Ok(i)
         };
         let single = |key: &str| -> Result<Option<usize>> {
             self.single
@@ -203,13 +231,15 @@ impl ColumnSpec {
             }
             Ok(out)
         };
-        let r = Resolved {
+        let mut r = Resolved {
             trial: single("trial")?,
             phase: single("phase")?,
             force: single("force")?.ok_or_else(|| err("--columns: no force column".into()))?,
             theta: single("theta")?,
             lists: LISTS.iter().map(|k| list(k)).collect::<Result<Vec<_>>>()?,
+            labels: BTreeMap::new(),
         };
+        r.labels = labels.into_inner();
         // One column, one meaning.
         let mut used: Vec<(usize, &str)> = Vec::new();
         let named = [
@@ -230,8 +260,10 @@ impl ColumnSpec {
         for w in used.windows(2) {
             if w[0].0 == w[1].0 {
                 return Err(err(format!(
-                    "--columns: column `{}` is mapped twice ({} and {})",
-                    headers[w[0].0], w[0].1, w[1].1
+                    "--columns: column {} is mapped twice ({} and {})",
+                    r.label(w[0].0),
+                    w[0].1,
+                    w[1].1
                 )));
             }
         }
@@ -292,9 +324,20 @@ pub(super) struct Resolved {
     pub(super) theta: Option<usize>,
     /// Columns of each list key, in LISTS order.
     lists: Vec<Vec<usize>>,
+    /// How the mapping names each column it named (quoted, or `#k`).
+    labels: BTreeMap<usize, String>,
 }
 
 impl Resolved {
+    /// Column `c` (0-based) for a message: as the mapping named it (its name quoted, at
+    /// most 80 characters), else by its position `#k`.
+    pub(super) fn label(&self, c: usize) -> String {
+        self.labels
+            .get(&c)
+            .cloned()
+            .unwrap_or_else(|| format!("#{}", c + 1))
+    }
+
     /// Notches the per-notch columns cover.
     pub(super) fn notches(&self) -> usize {
         self.lists.iter().map(Vec::len).max().unwrap_or(0)

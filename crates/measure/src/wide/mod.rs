@@ -20,8 +20,9 @@ pub use cells::{AngleUnit, Dialect, ForceUnit, LengthUnit, Unit};
 pub use columns::{ColumnSpec, NotchOrder};
 pub use write::to_wide;
 
-use crate::data::{MAX_FILE_BYTES, MAX_ROWS, Measurements, num};
+use crate::data::{MAX_ABS_READING, MAX_FILE_BYTES, MAX_ROWS, Measurements, num};
 use crate::error::{MeasureError, Result};
+use crate::quote::{csv_cause, short_number};
 use cells::{detect_delimiter, header_unit, number};
 
 /// How the loading and unloading rows are told apart.
@@ -205,30 +206,32 @@ fn data_err(
 }
 
 /// Choose a unit: the flag, else the headers' (which must agree), else the default.
+/// `columns` are `(label, header)`: the label names the column in a message (the header
+/// text itself is never repeated).
 fn choose_unit<U: Unit>(
     file: &str,
     flag: Option<U>,
-    headers: &[&str],
+    columns: &[(String, &str)],
     default: U,
 ) -> Result<(U, &'static str)> {
     let mut found: Option<(U, &str)> = None;
-    for h in headers {
+    for (label, h) in columns {
         if let Some(u) = header_unit::<U>(h) {
             match found {
                 Some((v, other)) if v != u => {
                     return Err(data_err(
                         file,
                         1,
-                        Some(h),
+                        Some(label),
                         format!(
-                            "the header says {} but column `{other}` says {}: give {} to decide",
+                            "the header says {} but column {other} says {}: give {} to decide",
                             u.name(),
                             v.name(),
                             U::FLAG
                         ),
                     ));
                 }
-                _ => found = Some((u, h)),
+                _ => found = Some((u, label)),
             }
         }
     }
@@ -307,7 +310,14 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
         .from_reader(text.as_bytes());
     let headers: Vec<String> = rdr
         .headers()
-        .map_err(|e| data_err(file, 1, None, format!("cannot read the header: {e}")))?
+        .map_err(|e| {
+            data_err(
+                file,
+                1,
+                None,
+                format!("cannot read the header: {}", csv_cause(&e, 0)),
+            )
+        })?
         .iter()
         .map(str::to_string)
         .collect();
@@ -317,7 +327,8 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
         return Err(MeasureError::request(
             "--notch-order",
             format!(
-                "{file}: {n} notch columns are mapped; say which comes first: --notch-order base-first or distal-first"
+                "{}: {n} notch columns are mapped; say which comes first: --notch-order base-first or distal-first",
+                crate::quote::file_name(file)
             ),
         ));
     }
@@ -327,7 +338,10 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
     {
         return Err(MeasureError::request(
             "--columns",
-            format!("{file}: {n} notch columns are mapped, the config has {expected} notches"),
+            format!(
+                "{}: {n} notch columns are mapped, the config has {expected} notches",
+                crate::quote::file_name(file)
+            ),
         ));
     }
     let records: Vec<csv::StringRecord> = rdr
@@ -344,18 +358,7 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
             }
             r.map_err(|e| {
                 let line = e.position().map(|p| p.line()).unwrap_or(0);
-                match e.kind() {
-                    csv::ErrorKind::UnequalLengths { len, .. } => data_err(
-                        file,
-                        line,
-                        None,
-                        format!(
-                            "malformed row: {len} fields, the header has {}",
-                            headers.len()
-                        ),
-                    ),
-                    _ => data_err(file, line, None, format!("malformed row: {e}")),
-                }
+                data_err(file, line, None, csv_cause(&e, headers.len()))
             })
         })
         .collect::<Result<_>>()?;
@@ -369,7 +372,11 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
         delimiter,
         decimal_comma,
     };
-    let h = |idx: &[usize]| idx.iter().map(|&i| headers[i].as_str()).collect::<Vec<_>>();
+    let h = |idx: &[usize]| {
+        idx.iter()
+            .map(|&i| (cols.label(i), headers[i].as_str()))
+            .collect::<Vec<_>>()
+    };
     let (fu, fsrc) = choose_unit(file, s.force_unit, &h(&[cols.force]), ForceUnit::N)?;
     let (au, asrc) = choose_unit(
         file,
@@ -407,9 +414,9 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
                 data_err(
                     file,
                     line,
-                    Some(&headers[c]),
+                    Some(&cols.label(c)),
                     format!(
-                        "`{t}` is not a number ({what}{})",
+                        "not a finite number ({what}{})",
                         if t.contains('.') && t.contains(',') {
                             "; thousands separators are not read"
                         } else {
@@ -437,8 +444,8 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
                         data_err(
                             file,
                             line,
-                            Some(&headers[c]),
-                            format!("`{t}` is not a trial number (an integer ≥ 0)"),
+                            Some(&cols.label(c)),
+                            "not a trial number (an integer from 0 to 4294967295)",
                         )
                     })?
             }
@@ -449,11 +456,8 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
                 data_err(
                     file,
                     line,
-                    Some(&headers[c]),
-                    format!(
-                        "`{}` is not a phase (load/loading or unload/unloading)",
-                        cell(c)
-                    ),
+                    Some(&cols.label(c)),
+                    "not a phase: the phase must be load/loading or unload/unloading",
                 )
             })?,
         };
@@ -461,17 +465,21 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
             return Err(data_err(
                 file,
                 line,
-                Some(&headers[cols.force]),
+                Some(&cols.label(cols.force)),
                 "no tension in this row",
             ));
         };
         let force_n = fu.convert(f) + 0.0;
-        if force_n < 0.0 {
+        if !force_n.is_finite() || force_n < 0.0 {
             return Err(data_err(
                 file,
                 line,
-                Some(&headers[cols.force]),
-                format!("{f} {}: a wire tension must be ≥ 0", fu.name()),
+                Some(&cols.label(cols.force)),
+                format!(
+                    "{} {}: a wire tension must be finite and ≥ 0",
+                    short_number(f),
+                    fu.name()
+                ),
             ));
         }
         finest(0, fd);
@@ -488,6 +496,17 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
                     } else {
                         (2, lu.convert(v))
                     };
+                    if x.abs() > MAX_ABS_READING {
+                        return Err(data_err(
+                            file,
+                            line,
+                            Some(&cols.label(slot.column)),
+                            format!(
+                                "{}: a reading must be within ±{MAX_ABS_READING:e} (deg or mm)",
+                                short_number(x)
+                            ),
+                        ));
+                    }
                     finest(k, d);
                     values.push(Some(x));
                 }
@@ -509,10 +528,21 @@ pub fn import(file: &str, text: &str, s: &ImportSettings) -> Result<Imported> {
         &mut rows,
         s.phase,
         cols.phase.is_some(),
-        &headers[cols.force],
+        &cols.label(cols.force),
     )?;
     check_duplicates(file, &rows)?;
 
+    let total: usize = rows.iter().map(|r| r.values.iter().flatten().count()).sum();
+    if total > MAX_ROWS {
+        return Err(data_err(
+            file,
+            0,
+            None,
+            format!(
+                "{total} readings (rows × mapped cells that are not blank): a measurement file may have at most {MAX_ROWS}"
+            ),
+        ));
+    }
     let order = s.notch_order.unwrap_or(NotchOrder::DistalFirst);
     let mut csv = String::from("phase,trial,force_N,quantity,notch,value\n");
     let mut readings = 0usize;
@@ -632,9 +662,9 @@ fn assign_phases(
                             Some(force_col),
                             format!(
                                 "the tension of trial {trial} falls from {} N (line {}) to {} N: the table holds unloading rows; map a phase column (--columns phase=NAME) or pass --phase infer",
-                                num(a.force_n),
+                                short_number(a.force_n),
                                 a.line,
-                                num(b.force_n)
+                                short_number(b.force_n)
                             ),
                         ));
                     }
@@ -659,7 +689,7 @@ fn assign_phases(
                             Some(force_col),
                             format!(
                                 "the tension of trial {trial} rises again after its peak ({} N): more than one load cycle; give each cycle its own trial number",
-                                num(rows[peak].force_n)
+                                short_number(rows[peak].force_n)
                             ),
                         ));
                     }
@@ -698,7 +728,7 @@ fn check_duplicates(file: &str, rows: &[Row]) -> Result<()> {
                     "trial {} has two {} rows at {} N (lines {first} and {}): give repeats their own trial number",
                     r.trial,
                     if r.unload { "unloading" } else { "loading" },
-                    num(r.force_n),
+                    short_number(r.force_n),
                     r.line
                 ),
             ));

@@ -128,7 +128,8 @@ fn phases_from_a_column_or_inferred_and_falls_refused() {
     let s = settings("trial=trial,force=F,theta=T", None);
     let e = err(text, &s);
     assert!(
-        e.contains("line 5, column F") && e.contains("--phase infer"),
+        e.contains("line 5, column `F`: the tension of trial 1 falls")
+            && e.contains("--phase infer"),
         "{e}"
     );
     let infer = ImportSettings {
@@ -159,7 +160,7 @@ fn ambiguous_tables_are_refused_in_one_line() {
         (
             "Trial,F,Total\n1,0,2\n",
             settings("trial=Trial,force=Force,theta=Total", None),
-            "no column `Force`; the header has `Trial`, `F`, `Total`",
+            "line 1: --columns: no column `Force` in the header (3 columns)",
         ),
         (
             t,
@@ -202,12 +203,12 @@ fn ambiguous_tables_are_refused_in_one_line() {
         (
             "F,T\n-1,2\n",
             settings("force=F,theta=T", None),
-            "must be ≥ 0",
+            "line 2, column `F`: -1 N: a wire tension must be finite and ≥ 0",
         ),
         (
             "F,T\n0.5,x\n",
             settings("force=F,theta=T", None),
-            "line 2, column T: `x` is not a number",
+            "line 2, column `T`: not a finite number (a reading)",
         ),
         (
             "F,T\n0.5\n",
@@ -234,4 +235,137 @@ fn ambiguous_tables_are_refused_in_one_line() {
         let e = ColumnSpec::parse(bad).unwrap_err().to_string();
         assert!(e.contains(needle), "{bad}: {e}");
     }
+}
+
+/// The table may be anything: no message repeats a header or a cell; the columns are
+/// named as the mapping names them (quoted and shortened) or by position.
+#[test]
+fn messages_never_echo_the_table() {
+    let secret = "s3cr3t-Pa55";
+    let cases: Vec<(String, ImportSettings)> = vec![
+        (
+            format!("root:{secret}:0:0\n"),
+            settings("force=F,theta=T", None),
+        ),
+        (
+            format!("{secret},T\nx,1\n"),
+            settings("force=#1,theta=T", None),
+        ),
+        (
+            format!("F,T\n{secret},1\n"),
+            settings("force=F,theta=T", None),
+        ),
+        (
+            format!("F,T\n0.5,{secret}\n"),
+            settings("force=#1,theta=#2", None),
+        ),
+        (
+            format!("trial,F,T\n{secret},0.5,1\n"),
+            settings("trial=trial,force=F,theta=T", None),
+        ),
+        (
+            format!("ph,F,T\n{secret},0.5,1\n"),
+            settings("phase=ph,force=F,theta=T", None),
+        ),
+        (
+            format!("F (mN),T ({secret} rad)\n0.5,1\n"),
+            ImportSettings {
+                force_unit: Some(ForceUnit::N),
+                ..settings("force=#1,theta=#2", None)
+            },
+        ),
+        (
+            format!("F,T,{secret}\n0.5,1\n"),
+            settings("force=F,theta=T", None),
+        ),
+        (
+            format!("F,T\n0.5,\"1\n{secret}\n"),
+            settings("force=F,theta=T", None),
+        ),
+        (
+            format!("F (N),T (deg),{secret} (rad)\n0.5,1,2\n"),
+            settings("force=#1,notch=#2..#3", Some(NotchOrder::BaseFirst)),
+        ),
+    ];
+    for (text, s) in &cases {
+        let e = err(text, s);
+        assert!(!e.contains("s3cr"), "{e}");
+        assert!(!e.contains('\n') && e.starts_with("w.csv"), "{e}");
+    }
+    // A mapping name is the user's own: quoted, at most 80 characters, escaped.
+    let long = format!("{}\u{1b}[2J", "L".repeat(200));
+    let e = err(
+        "F,T\n0,1\n",
+        &ImportSettings {
+            columns: ColumnSpec::parse(&format!("force={long},theta=T")).unwrap(),
+            ..Default::default()
+        },
+    );
+    assert!(!e.contains('\u{1b}') && e.contains("…`"), "{e}");
+    assert!(e.chars().count() < 220, "{e}");
+    let e = ColumnSpec::parse(&format!("force=F,{long}=T"))
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains('\u{1b}') && e.chars().count() < 220, "{e}");
+    let e = NotchOrder::parse("\u{1b}[31mred").unwrap_err().to_string();
+    assert!(!e.contains('\u{1b}') && e.contains("\\u{1b}"), "{e}");
+}
+
+/// Readings beyond the measurement format's bound, tensions that overflow their unit and
+/// more readings than a measurement file holds are refused before anything is written.
+#[test]
+fn out_of_range_tables_are_refused() {
+    let e = err("F,T\n0.5,1e300\n", &settings("force=F,theta=T", None));
+    assert!(
+        e.contains("line 2, column `T`: 1e300: a reading must be within ±1e6"),
+        "{e}"
+    );
+    let gf = ImportSettings {
+        force_unit: Some(ForceUnit::GramForce),
+        ..settings("force=F,theta=T", None)
+    };
+    let e = err("F,T\n1e308,1\n", &gf);
+    assert!(e.contains("must be finite and ≥ 0"), "{e}");
+    // 40 000 rows of 6 readings: 240 000 readings.
+    let mut text = String::from("trial,F,A,B,C,D,E,T\n");
+    for k in 0..40_000 {
+        text += &format!("1,{},1,2,3,4,5,15\n", k as f64 * 1e-3);
+    }
+    let s = settings(
+        "trial=trial,force=F,notch=A..E,theta=T",
+        Some(NotchOrder::BaseFirst),
+    );
+    let e = err(&text, &s);
+    assert!(
+        e.contains("240000 readings") && e.contains("at most 200000"),
+        "{e}"
+    );
+}
+
+/// Many mapped names against a wide header resolve in linear time, and a name that is
+/// in the header many times lists at most ten positions.
+#[test]
+fn wide_headers_resolve_in_linear_time() {
+    let n = 20_000;
+    let header: Vec<String> = (0..n).map(|k| format!("c{k}")).collect();
+    let headers: Vec<String> = std::iter::once("F".to_string())
+        .chain(header.iter().cloned())
+        .collect();
+    let names = header.join("|");
+    let spec = ColumnSpec::parse(&format!("force=F,notch={names}")).unwrap();
+    let r = spec.resolve("w.csv", &headers).unwrap();
+    assert_eq!(r.notches(), n);
+    let dup: Vec<String> = std::iter::repeat_n("A".to_string(), 50)
+        .chain(["F".into()])
+        .collect();
+    let e = ColumnSpec::parse("force=F,theta=A")
+        .unwrap()
+        .resolve("w.csv", &dup)
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("appears 50 times in the header (columns 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, …)"),
+        "{e}"
+    );
 }

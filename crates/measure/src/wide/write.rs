@@ -69,29 +69,34 @@ pub fn to_wide(data: &Measurements, order: NotchOrder) -> (String, String) {
         mapping.push("theta=Total (deg)".into());
         columns.push(Quantity::Theta);
     }
-    let trials = data.trial_numbers();
+    // Every cell once: (trial, group) → the row's cells, in trial then group order.
+    let slot: std::collections::HashMap<Quantity, usize> =
+        columns.iter().enumerate().map(|(k, q)| (*q, k)).collect();
+    let mut rows: std::collections::BTreeMap<(u32, usize), Vec<Option<String>>> =
+        std::collections::BTreeMap::new();
+    for (gi, g) in data.groups.iter().enumerate() {
+        for (q, v) in &g.values {
+            let Some(&k) = slot.get(q) else { continue };
+            for &(t, x) in v {
+                let cells = rows
+                    .entry((t, gi))
+                    .or_insert_with(|| vec![None; columns.len()]);
+                // The first reading of a trial, as before (a trial has one per group).
+                cells[k].get_or_insert_with(|| num(x));
+            }
+        }
+    }
     let mut w = csv::Writer::from_writer(Vec::new());
     let _ = w.write_record(&header);
-    for t in trials {
-        for g in &data.groups {
-            let cell = |q: &Quantity| {
-                g.values
-                    .get(q)
-                    .and_then(|v| v.iter().find(|x| x.0 == t))
-                    .map(|x| num(x.1))
-            };
-            let cells: Vec<Option<String>> = columns.iter().map(cell).collect();
-            if cells.iter().all(Option::is_none) {
-                continue;
-            }
-            let mut row = vec![t.to_string()];
-            if unload {
-                row.push(g.phase.as_str().to_string());
-            }
-            row.push(num(g.force_n));
-            row.extend(cells.into_iter().map(Option::unwrap_or_default));
-            let _ = w.write_record(&row);
+    for ((t, gi), cells) in rows {
+        let g = &data.groups[gi];
+        let mut row = vec![t.to_string()];
+        if unload {
+            row.push(g.phase.as_str().to_string());
         }
+        row.push(num(g.force_n));
+        row.extend(cells.into_iter().map(Option::unwrap_or_default));
+        let _ = w.write_record(&row);
     }
     let text = w
         .into_inner()

@@ -192,8 +192,14 @@ fn read_curve(
         ModelError::Io { path, cause } => ModelError::config(
             source,
             field,
-            format!("cannot read {}: {cause}", path.display()),
+            format!("cannot read {}: {cause}", sidenotch_files::shown(&path)),
         ),
+        ModelError::File(sidenotch_files::FileError::Read { path, cause }) => ModelError::config(
+            source,
+            field,
+            format!("cannot read {}: {cause}", sidenotch_files::shown(&path)),
+        ),
+        ModelError::File(f) => ModelError::config(source, field, f.to_string()),
         other => other,
     })?;
     Ok((resolved, data))
@@ -208,6 +214,27 @@ fn check_range(source: &str, field: &str, v: f64, (lo, hi): (f64, f64), unit: &s
         ));
     }
     Ok(())
+}
+
+/// The loading branch of a curve must rise from (0, 0): a beam whose stress stays 0 over
+/// the first segment carries no moment at rest, so that every small angle is an
+/// equilibrium at zero tension and the path from rest is not defined (the solver would
+/// meet a singular system there).
+fn check_rises(source: &str, field: &str, resolved: &Path, data: &CurveData) -> Result<()> {
+    if data.loading.get(1).is_none_or(|p| p.1 > 0.0) {
+        return Ok(());
+    }
+    let file = sidenotch_files::shown(resolved);
+    let why = match data.loading.iter().position(|p| p.1 > 0.0) {
+        None => format!(
+            "{file}: every stress of the loading branch is 0 MPa, so the beams would carry no moment; give the measured stresses in MPa (column stress_mpa)"
+        ),
+        Some(k) => format!(
+            "{file}: the loading branch stays at 0 MPa from strain 0 to {}, so the beams carry no moment at rest; the curve must rise from (0, 0) with a positive slope",
+            short(data.loading[k - 1].0)
+        ),
+    };
+    Err(ModelError::config(source, field, why))
 }
 
 /// Validate `[material]` (absent: the preset `niti-annealed`).
@@ -282,7 +309,8 @@ pub(super) fn validate(
                         return Err(bad(
                             "material.preset",
                             format!(
-                                "unknown preset `{p}`; known: {}",
+                                "unknown preset `{}`; known: {}",
+                                crate::error::echo(p),
                                 material::PRESETS.join(", ")
                             ),
                         ));
@@ -294,6 +322,7 @@ pub(super) fn validate(
                 }
                 (None, Some(c)) => {
                     let (resolved, data) = read_curve(source, "material.curve_csv", base_dir, c)?;
+                    check_rises(source, "material.curve_csv", &resolved, &data)?;
                     MaterialChoice::Curve {
                         path: c.clone(),
                         resolved,

@@ -102,28 +102,13 @@ fn toml_message(e: &toml::de::Error) -> String {
 impl Instrument {
     /// Read and validate a config file.
     pub fn load(path: &Path) -> Result<Instrument> {
-        let io = |cause| ModelError::Io {
-            path: path.to_path_buf(),
-            cause,
-        };
-        let size = std::fs::metadata(path).map_err(io)?.len();
-        if size > MAX_CONFIG_BYTES {
-            return Err(ModelError::Config {
-                file: path.display().to_string(),
-                field: ".".into(),
-                message: format!(
-                    "{size} bytes: a config may be at most {} MB",
-                    MAX_CONFIG_BYTES >> 20
-                ),
-            });
-        }
-        let text = std::fs::read_to_string(path).map_err(io)?;
+        let text = sidenotch_files::read_text(path, MAX_CONFIG_BYTES, "a config")?;
         let base = path.parent().unwrap_or(Path::new("."));
         let stem = path
             .file_stem()
             .and_then(|s| s.to_str())
             .unwrap_or("instrument");
-        Instrument::from_toml_str(&text, &path.display().to_string(), base, stem)
+        Instrument::from_toml_str(&text, &sidenotch_files::shown(path), base, stem)
     }
 
     /// Parse and validate config text; `source` names it in errors, `base_dir` resolves

@@ -37,25 +37,8 @@ pub const MAX_CURVE_BYTES: u64 = 8 << 20;
 
 /// Read and validate a stress–strain CSV file.
 pub fn read_curve_csv(path: &Path) -> Result<CurveData> {
-    let io = |cause| ModelError::Io {
-        path: path.to_path_buf(),
-        cause,
-    };
-    let size = std::fs::metadata(path).map_err(io)?.len();
-    if size > MAX_CURVE_BYTES {
-        return Err(ModelError::Curve {
-            file: path.display().to_string(),
-            line: 0,
-            column: None,
-            message: format!(
-                "{} MB: a curve file may be at most {} MB ({MAX_CURVE_POINTS} points)",
-                size >> 20,
-                MAX_CURVE_BYTES >> 20
-            ),
-        });
-    }
-    let text = std::fs::read_to_string(path).map_err(io)?;
-    parse_curve_csv(&path.display().to_string(), &text)
+    let text = sidenotch_files::read_text(path, MAX_CURVE_BYTES, "a curve file")?;
+    parse_curve_csv(&sidenotch_files::shown(path), &text)
 }
 
 /// Parse a stress–strain CSV given as text; `file` names it in errors.
@@ -73,7 +56,13 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
         .from_reader(text.as_bytes());
     let headers = reader
         .headers()
-        .map_err(|e| err(1, None, format!("cannot read the header: {e}")))?
+        .map_err(|e| {
+            err(
+                1,
+                None,
+                format!("cannot read the header: {}", csv_cause(&e, 0)),
+            )
+        })?
         .clone();
     let find = |name: &str| headers.iter().position(|h| h == name);
     let (strain_col, strain_factor, strain_name) = match (find("strain"), find("strain_pct")) {
@@ -91,8 +80,8 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
                 1,
                 None,
                 format!(
-                    "missing column `strain` (or `strain_pct`); header is `{}`",
-                    headers.iter().collect::<Vec<_>>().join(",")
+                    "missing column `strain` (or `strain_pct`); the header must hold strain (or strain_pct), stress_mpa and optionally branch (it has {} column(s))",
+                    headers.len()
                 ),
             ));
         }
@@ -102,18 +91,19 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
             1,
             None,
             format!(
-                "missing column `stress_mpa`; header is `{}`",
-                headers.iter().collect::<Vec<_>>().join(",")
+                "missing column `stress_mpa`; the header must hold strain (or strain_pct), stress_mpa and optionally branch (it has {} column(s))",
+                headers.len()
             ),
         )
     })?;
     let branch_col = find("branch");
-    for (i, h) in headers.iter().enumerate() {
+    for i in 0..headers.len() {
         if i != strain_col && i != stress_col && Some(i) != branch_col {
             return Err(err(
                 1,
-                Some(h),
-                "unknown column (expected strain or strain_pct, stress_mpa, branch)".into(),
+                Some(&format!("#{}", i + 1)),
+                "unknown column: the columns are strain or strain_pct, stress_mpa and branch"
+                    .into(),
             ));
         }
     }
@@ -131,19 +121,19 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
         }
         let record = record.map_err(|e| {
             let line = e.position().map(|p| p.line()).unwrap_or(0);
-            err(line, None, format!("malformed row: {e}"))
+            err(line, None, csv_cause(&e, headers.len()))
         })?;
         let line = record.position().map(|p| p.line()).unwrap_or(0);
         let number = |col: usize, name: &str| -> Result<f64> {
             let cell = record.get(col).unwrap_or("");
             let v: f64 = cell
                 .parse()
-                .map_err(|_| err(line, Some(name), format!("`{cell}` is not a number")))?;
+                .map_err(|_| err(line, Some(name), "not a number".into()))?;
             if !v.is_finite() {
                 return Err(err(
                     line,
                     Some(name),
-                    format!("`{cell}` is not a finite number"),
+                    "not a finite number (NaN and infinities are refused)".into(),
                 ));
             }
             Ok(v)
@@ -154,7 +144,7 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
             return Err(err(
                 line,
                 Some(strain_name),
-                format!("negative strain {strain}"),
+                format!("negative strain {}: strain must be ≥ 0", short(strain)),
             ));
         }
         if strain > 1.0 {
@@ -162,7 +152,8 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
                 line,
                 Some(strain_name),
                 format!(
-                    "strain {strain} is above 1: `strain` is a fraction (0.05 = 5 %); use `strain_pct` for percent"
+                    "strain {} is above 1: `strain` is a fraction (0.05 = 5 %); use `strain_pct` for percent",
+                    short(strain)
                 ),
             ));
         }
@@ -170,7 +161,7 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
             return Err(err(
                 line,
                 Some("stress_mpa"),
-                format!("negative stress {stress} MPa"),
+                format!("negative stress {} MPa: stress must be ≥ 0", short(stress)),
             ));
         }
         let branch = match branch_col {
@@ -178,11 +169,11 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
             Some(c) => match record.get(c).unwrap_or("") {
                 "load" | "loading" => Some(Branch::Load),
                 "unload" | "unloading" => Some(Branch::Unload),
-                other => {
+                _ => {
                     return Err(err(
                         line,
                         Some("branch"),
-                        format!("`{other}` is not a branch (expected load or unload)"),
+                        "not a branch: the branch must be load or unload".into(),
                     ));
                 }
             },
@@ -219,7 +210,10 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
         return Err(err(
             first.0,
             Some("stress_mpa"),
-            format!("stress at zero strain must be 0, got {} MPa", first.2),
+            format!(
+                "stress at zero strain must be 0, got {} MPa",
+                short(first.2)
+            ),
         ));
     }
     let mut loading: Vec<(f64, f64)> = Vec::with_capacity(load.len() + 1);
@@ -250,6 +244,31 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
     Ok(CurveData { loading, unloading })
 }
 
+/// A number read from the file, for a message: its shortest form, never longer than 24
+/// characters (`1e300` is not written out in 301 digits). Messages never repeat a cell's
+/// text: the file may be anything.
+fn short(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-4..1e9).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The cause of a CSV error in words, without the content of the file.
+fn csv_cause(e: &csv::Error, header_fields: usize) -> String {
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths { len, .. } => {
+            format!("malformed row: {len} fields, the header has {header_fields}")
+        }
+        csv::ErrorKind::Utf8 { .. } => "not UTF-8 text".to_string(),
+        csv::ErrorKind::Io(_) => "cannot be read".to_string(),
+        _ => "malformed CSV".to_string(),
+    }
+}
+
 fn check_monotone(
     rows: &[&(u64, f64, f64, Option<Branch>)],
     ascending: bool,
@@ -270,7 +289,8 @@ fn check_monotone(
                 Some(strain_name),
                 format!(
                     "strain {} after {}: strain must strictly {dir} along the {branch} branch",
-                    w[1].1, w[0].1
+                    short(w[1].1),
+                    short(w[0].1)
                 ),
             ));
         }
@@ -312,7 +332,7 @@ mod tests {
         let e = parse("strain,stress_mpa\n0,0\n0.01,abc\n0.02,3\n")
             .unwrap_err()
             .to_string();
-        assert_eq!(e, "c.csv: line 3, column stress_mpa: `abc` is not a number");
+        assert_eq!(e, "c.csv: line 3, column stress_mpa: not a number");
         let e = parse("strain,stress_mpa\n0,0\n0.01,-5\n0.02,3\n")
             .unwrap_err()
             .to_string();
@@ -344,5 +364,35 @@ mod tests {
         assert!(e.contains("zero strain"), "{e}");
         let e = parse("").unwrap_err().to_string();
         assert!(e.contains("c.csv"), "{e}");
+    }
+
+    /// Pointing `curve_csv` at /etc/shadow printed its first line: no message repeats a
+    /// header or a cell, whatever rule the file breaks.
+    #[test]
+    fn errors_never_echo_the_file() {
+        let secret = "s3cr3t-Pa55";
+        let cases = [
+            format!("root:{secret}:19000:0:99999:7:::\ndaemon:*:19000\n"),
+            format!("strain,{secret}\n0,0\n"),
+            format!("strain,stress_mpa,{secret}\n0,0,1\n"),
+            format!("strain,stress_mpa\n0,0\n0.01,{secret}\n"),
+            format!("strain,stress_mpa\n{secret},0\n"),
+            format!("strain,stress_mpa,branch\n0,0,{secret}\n"),
+            format!("strain,stress_mpa\n0,0,{secret}\n"),
+            format!("strain,stress_mpa\n0,\"{secret}\n"),
+        ];
+        for text in &cases {
+            let e = parse(text).unwrap_err().to_string();
+            assert!(!e.contains("s3cr"), "{e}");
+            assert!(!e.contains('\n') && e.starts_with("c.csv: line"), "{e}");
+        }
+        let e = parse("strain,stress_mpa,x\n0,0,1\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("line 1, column #3: unknown column"), "{e}");
+        let e = parse("strain,stress_mpa\n0,0\n0.01,-1e300\n0.02,3\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("negative stress -1e300 MPa"), "{e}");
     }
 }

@@ -84,6 +84,11 @@ impl Continuation<'_, '_> {
         let (ta, tb) = self.segment_ends(path, k, ya, yb);
         let (fa, fb) = (path.points[k].f_t, path.points[k + 1].f_t);
         let h = seg.h;
+        if !(h > 0.0) || fa == fb {
+            // A segment of no length or no change of tension (two events at one point,
+            // e.g. a fold pair where the tension only touches a level): its end.
+            return Ok(end_state(path, k + 1));
+        }
         // Guess by cubic Hermite interpolation at σ from linear inverse interpolation.
         let w = ((target - fa) / (fb - fa)).clamp(0.0, 1.0);
         hermite(ya, ta, yb, tb, h, w, y);
@@ -115,12 +120,33 @@ impl Continuation<'_, '_> {
             if self
                 .correct(&mut polished, Constraint::Tension { target })
                 .is_ok()
-                && distance(&polished, y) < 1e-6
+                && distance(&polished, y) < polish_reach(y)
             {
                 y.copy_from_slice(&polished);
             }
         }
         Ok(self.path_state(y, seg.closed))
+    }
+}
+
+/// Largest move of the tension polish from the arclength solution (scaled units), absolute
+/// floor; relative to `|y|∞` where that is larger (it decides above `|y|∞ = 10`).
+const POLISH_REACH: f64 = 1e-6;
+/// Largest move of the tension polish relative to `|y|∞`.
+const POLISH_REACH_REL: f64 = 1e-7;
+
+/// How far the natural system's polish may move an arclength solution `y`.
+fn polish_reach(y: &[f64]) -> f64 {
+    let size = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    POLISH_REACH.max(POLISH_REACH_REL * size)
+}
+
+/// The stored point k as a located state.
+fn end_state(path: &Path, k: usize) -> PathState {
+    PathState {
+        f_app1_n: path.points[k].f_app1,
+        theta: path.theta(k).to_vec(),
+        closed: path.closed_at(k),
     }
 }
 
@@ -173,6 +199,9 @@ impl Continuation<'_, '_> {
         let (ta, tb) = self.segment_ends(path, k, ya, yb);
         let (pa, pb): (f64, f64) = (ya[1..].iter().sum(), yb[1..].iter().sum());
         let h = seg.h;
+        if !(h > 0.0) || pa == pb {
+            return Ok(end_state(path, k + 1));
+        }
         // Σ θ_j = target is the arclength constraint with t = (0, 1, …, 1), y0 = 0.
         sum[0] = 0.0;
         sum[1..].iter_mut().for_each(|v| *v = 1.0);
@@ -216,6 +245,9 @@ impl Continuation<'_, '_> {
             let seg = path.segs[k];
             let (ta, tb) = c.segment_ends(path, k, ya, yb);
             let h = seg.h;
+            if !(h > 0.0) {
+                return Ok(end_state(path, k + 1));
+            }
             let w = w.clamp(0.0, 1.0);
             c.on_arc((&ya[..], ta, &yb[..], tb), h, w, w * h, y)?;
             Ok(c.path_state(y, seg.closed))

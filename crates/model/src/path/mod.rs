@@ -25,7 +25,14 @@ mod trace;
 
 pub use system::Continuation;
 
+/// Floor of the tension ceiling of the trace \[N\] (the fixed ceiling of earlier versions):
+/// a tube whose force scale is small is still traced up to here.
+pub const FORCE_CEILING_FLOOR_N: f64 = 1e4;
+
 /// Settings of the continuation (defaults documented on each field).
+///
+/// Tolerances come in pairs, an absolute floor (`*_nmm`, `*_n`) and a part relative to
+/// the problem (`*_rel`), so that a solve at 10¹⁵ N asks no more digits than one at 1 N.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathSettings {
     /// First arclength step (scaled units: F/F_ref and rad). Default 0.02.
@@ -38,14 +45,31 @@ pub struct PathSettings {
     pub max_turn_rad: f64,
     /// Newton iterations per corrector. Default 10.
     pub newton_max_iter: usize,
-    /// Moment residual the corrector reaches \[N·mm\]. Default 1e-11.
+    /// Moment residual the corrector reaches, absolute floor \[N·mm\]. Default 1e-11.
+    /// The corrector stops at `max(tol_moment_nmm, tol_moment_rel · M_scale)`, with
+    /// `M_scale` the moments present (see [`crate::Residuals`]): 100 times inside the
+    /// acceptance bounds of spec §5.
     pub tol_moment_nmm: f64,
-    /// Tension residual of a force query \[N\]. Default 1e-11.
+    /// Moment residual the corrector reaches, relative to the moments present. Default
+    /// 1e-13 (≈ 450 ε: reachable in double precision at any load).
+    pub tol_moment_rel: f64,
+    /// Tension residual of a force query, absolute floor \[N\]. Default 1e-11. The
+    /// query stops at `max(tol_force_n, tol_force_rel · |target|)`.
     pub tol_force_n: f64,
+    /// Tension residual of a force query relative to the tension. Default 1e-13.
+    pub tol_force_rel: f64,
     /// Steps before the trace is declared runaway. Default 50 000.
     pub max_steps: usize,
-    /// Tension above which the trace stops even if notches are still open \[N\]. Default 1e4.
+    /// A cap on the tension of the trace set by the caller \[N\] (e.g. a design search
+    /// that needs no tension above its force limit). Default ∞. The trace stops, with
+    /// notches still open, above `min(force_ceiling_n, max(FORCE_CEILING_FLOOR_N,
+    /// force_ceiling_rel · F_ref))`, F_ref the model's force scale (the largest
+    /// frictionless tension that closes one notch alone, [`crate::Model::force_scale_n`]).
     pub force_ceiling_n: f64,
+    /// The tension ceiling in units of the force scale F_ref. Default 1e3: with friction
+    /// (μ ≤ 1, wrap angles below Θ_max) full closure needs far less, so a path still open
+    /// there does not close; the steps to reach it stay well below `max_steps`.
+    pub force_ceiling_rel: f64,
     /// Total angle \[rad\] at which the trace stops once the tension exceeds every
     /// tension before it (so every force query up to there is answered). Default ∞.
     pub angle_ceiling_rad: f64,
@@ -60,9 +84,12 @@ impl Default for PathSettings {
             max_turn_rad: 0.4,
             newton_max_iter: 10,
             tol_moment_nmm: 1e-11,
+            tol_moment_rel: 1e-13,
             tol_force_n: 1e-11,
+            tol_force_rel: 1e-13,
             max_steps: 50_000,
-            force_ceiling_n: 1e4,
+            force_ceiling_n: f64::INFINITY,
+            force_ceiling_rel: 1e3,
             angle_ceiling_rad: f64::INFINITY,
         }
     }
@@ -117,6 +144,9 @@ pub struct Path {
     complete: bool,
     /// Why the tracer stopped before closure, if it failed on the way.
     pub(crate) stopped: Option<String>,
+    /// Why the trace ended before closure without a failure (the tension ceiling, the
+    /// tip tension turning negative, the angle ceiling).
+    pub(crate) ended: Option<String>,
     steps: usize,
     evaluations: usize,
 }
@@ -169,6 +199,7 @@ impl Path {
             sufmin: Vec::new(),
             complete: false,
             stopped: None,
+            ended: None,
             steps: 0,
             evaluations: 0,
         }
@@ -220,6 +251,13 @@ impl Path {
     /// there is valid; `multiple_equilibria` and snap-throughs cover that part only).
     pub fn stopped(&self) -> Option<&str> {
         self.stopped.as_deref()
+    }
+
+    /// Why the trace ended before full closure without a failure (the tension ceiling of
+    /// the settings, the tip tension turning negative, the angle ceiling); `None` for a
+    /// complete path or one that [stopped](Path::stopped) on a failure.
+    pub fn ended(&self) -> Option<&str> {
+        self.ended.as_deref()
     }
 
     /// Tension at point k \[N\].

@@ -36,14 +36,22 @@ impl Continuation<'_, '_> {
             } else {
                 step *= 0.5;
                 if step < MIN_RAMP_STEP {
+                    // The load alone, at zero wire tension, has no equilibrium the model
+                    // can follow: the config's to change (the load or the design).
                     y[1..=n].copy_from_slice(&theta);
-                    return Err(self.fail(
-                        &format!(
-                            "no rest state under {} beyond {:.4} of the load",
-                            self.chain.model.spec.loads.keys(),
-                            lambda
+                    let model = self.chain.model;
+                    return Err(ModelError::config(
+                        &model.spec.source,
+                        model.spec.loads.keys(),
+                        format!(
+                            "no rest state at zero wire tension: the solver follows the load only up to {} of it (θ = [{}] deg there); use a smaller load",
+                            short(lambda),
+                            theta
+                                .iter()
+                                .map(|t| format!("{:.4}", t.to_degrees()))
+                                .collect::<Vec<_>>()
+                                .join(", ")
                         ),
-                        y,
                     ));
                 }
             }
@@ -61,13 +69,16 @@ impl Continuation<'_, '_> {
         rhs: &mut [f64],
     ) -> bool {
         let n = self.n;
-        let tol = self.settings.tol_moment_nmm;
         for _ in 0..STAGE_ITER {
             self.chain.eval(0.0, theta, &mut self.ev);
             let mut worst = 0.0f64;
+            // The moments present: the beams' and the loads' (no wire at rest).
+            let mut scale = 0.0f64;
             for j in 0..n {
                 let r = self.ev.beam_moment[j] - lambda * self.ev.external[j];
                 worst = worst.max(r.abs());
+                scale =
+                    scale.max(self.ev.beam_moment[j].abs() + (lambda * self.ev.external[j]).abs());
                 rhs[j] = -r;
                 for i in 0..n {
                     mat[j * n + i] = -lambda * self.ev.dexternal(j, i);
@@ -77,6 +88,10 @@ impl Continuation<'_, '_> {
             if !worst.is_finite() {
                 return false;
             }
+            let tol = self
+                .settings
+                .tol_moment_nmm
+                .max(self.settings.tol_moment_rel * scale);
             if worst <= tol {
                 return true;
             }

@@ -7,6 +7,14 @@ use crate::linalg::{solve_bordered_lower, solve_in_place};
 
 use super::PathSettings;
 
+/// Absolute floor of the arclength constraint's residual `|t · (y − y0) − σ|` (scaled
+/// units: F_app1 / F_ref and rad).
+const ARC_TOL: f64 = 1e-13;
+
+/// Arclength residual relative to the largest unknown `|y|∞` (≈ 45 ε: the rounding of
+/// `y` itself; it decides only where `|y|∞ > 10`, i.e. tensions above ten force scales).
+const ARC_TOL_REL: f64 = 1e-14;
+
 /// Which extra equation closes the bordered system.
 #[derive(Clone, Copy)]
 pub(super) enum Constraint<'a> {
@@ -106,6 +114,22 @@ impl<'c, 'm> Continuation<'c, 'm> {
         self.jacobian_ready = false;
     }
 
+    /// The moment residual the corrector reaches at the loaded point \[N·mm\]:
+    /// `max(tol_moment_nmm, tol_moment_rel · M_scale)` (the moments present, see
+    /// [`ChainEval::moment_scale`]).
+    pub(super) fn moment_tol(&self) -> f64 {
+        self.settings
+            .tol_moment_nmm
+            .max(self.settings.tol_moment_rel * self.ev.moment_scale())
+    }
+
+    /// The tension residual a force query at `target` reaches \[N\].
+    pub(super) fn force_tol(&self, target: f64) -> f64 {
+        self.settings
+            .tol_force_n
+            .max(self.settings.tol_force_rel * target.abs())
+    }
+
     /// Largest |R_j| over the open notches at the loaded point \[N·mm\].
     pub(super) fn max_residual(&self) -> f64 {
         self.open
@@ -175,7 +199,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
             let dim = m + 1;
             self.fill_jacobian();
             let last = m * dim;
-            let mut done = self.max_residual() <= self.settings.tol_moment_nmm;
+            let mut done = self.max_residual() <= self.moment_tol();
             match con {
                 Constraint::Arc { t, y0, sigma } => {
                     self.mat[last] = t[0];
@@ -188,7 +212,8 @@ impl<'c, 'm> Continuation<'c, 'm> {
                     }
                     g -= sigma;
                     self.rhs[m] = -g;
-                    done &= g.abs() <= 1e-13;
+                    let size = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    done &= g.abs() <= ARC_TOL.max(ARC_TOL_REL * size);
                 }
                 Constraint::Theta { j, value } => {
                     self.mat[last..last + dim].iter_mut().for_each(|v| *v = 0.0);
@@ -203,7 +228,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
                     self.mat[last..last + dim].copy_from_slice(&self.grad[..dim]);
                     let g = self.ev.tension() - target;
                     self.rhs[m] = -g;
-                    done &= g.abs() <= self.settings.tol_force_n;
+                    done &= g.abs() <= self.force_tol(target);
                 }
             }
             if done && it > 0 {

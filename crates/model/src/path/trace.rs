@@ -14,8 +14,17 @@ const CORNER_STEP: f64 = 1e-6;
 /// Largest distance of the corrected point from the predicted one, per unit step.
 const MAX_CORRECTION: f64 = 0.2;
 
-/// Contact moments below this are numerical noise at an event point \[N·mm\].
+/// Contact moments below this are numerical noise at an event point, absolute floor
+/// \[N·mm\]; the noise is ten times the corrector's (scaled) moment tolerance where that
+/// is larger (see [`Continuation::contact_noise`]).
 const CONTACT_NOISE_NMM: f64 = 1e-10;
+
+/// Contact noise in units of the corrector's moment tolerance at the point.
+const CONTACT_NOISE_PER_TOL: f64 = 10.0;
+
+/// A tension counts as a new record (for the angle ceiling) when it exceeds every earlier
+/// one by this fraction.
+const RECORD_MARGIN: f64 = 1e-6;
 
 /// Two events closer than this fraction of the step are the same point.
 const COINCIDENT: f64 = 1e-7;
@@ -40,6 +49,8 @@ struct Here {
     lam: Vec<f64>,
     /// dλ_j/ds along the outgoing tangent (0 for open notches).
     lam_rate: Vec<f64>,
+    /// Contact moments within this of zero are zero here \[N·mm\].
+    noise: f64,
 }
 
 impl Continuation<'_, '_> {
@@ -65,13 +76,23 @@ impl Continuation<'_, '_> {
                     }
                 })
                 .collect(),
+            noise: self.contact_noise(),
         }
     }
 
-    /// Contact moments within this of zero are zero to the corrector \[N·mm\]: ten times
-    /// its moment tolerance, at least [`CONTACT_NOISE_NMM`].
+    /// Contact moments within this of zero are zero to the corrector at the loaded point
+    /// \[N·mm\]: ten times its moment tolerance there (which scales with the moments
+    /// present), at least [`CONTACT_NOISE_NMM`].
     fn contact_noise(&self) -> f64 {
-        CONTACT_NOISE_NMM.max(10.0 * self.settings.tol_moment_nmm)
+        CONTACT_NOISE_NMM.max(CONTACT_NOISE_PER_TOL * self.moment_tol())
+    }
+
+    /// The tension above which the trace stops with notches still open \[N\]:
+    /// `min(force_ceiling_n, max(FORCE_CEILING_FLOOR_N, force_ceiling_rel · F_ref))`.
+    pub(super) fn force_ceiling(&self) -> f64 {
+        let scaled =
+            super::FORCE_CEILING_FLOOR_N.max(self.settings.force_ceiling_rel * self.f_scale);
+        self.settings.force_ceiling_n.min(scaled)
     }
 
     /// Trace the path from rest to full closure (or to the force ceiling). If the tracer
@@ -97,7 +118,6 @@ impl Continuation<'_, '_> {
         let n = self.n;
         let dim = n + 1;
         let s = self.settings;
-        let noise = self.contact_noise();
         let chain = self.chain;
         let theta_max: Vec<f64> = chain.model.notches.iter().map(|nm| nm.theta_max).collect();
         self.set_closed(0);
@@ -273,7 +293,7 @@ impl Continuation<'_, '_> {
             // interior, and its bracket [0, h] would return the start. A shorter step.
             if lam_new
                 .iter()
-                .any(|&(j, lb, _)| here.lam[j] <= noise && here.lam_rate[j] > 0.0 && lb < 0.0)
+                .any(|&(j, lb, _)| here.lam[j] <= here.noise && here.lam_rate[j] > 0.0 && lb < 0.0)
                 && h > 4.0 * s.step_min
             {
                 h *= 0.5;
@@ -289,7 +309,7 @@ impl Continuation<'_, '_> {
                     if event_error.is_none()
                         && la >= 0.0
                         && lb < 0.0
-                        && (lb < -noise || (la > noise && rate_b < 0.0))
+                        && (lb < -next.noise || (la > here.noise && rate_b < 0.0))
                     {
                         match self.locate_contact(step, j, la, lb, &mut y_ev) {
                             Ok(sig) => offer(sig, PointKind::Reopen(j), true, &y_ev, &mut y_best),
@@ -369,8 +389,20 @@ impl Continuation<'_, '_> {
                 }
             }
             let last = &path.points[path.points.len() - 1];
-            if last.f_app1 < 0.0 || last.f_t > s.force_ceiling_n {
+            if last.f_app1 < 0.0 || last.f_t > self.force_ceiling() {
                 // Leaves the physical domain, or beyond any force of interest.
+                path.ended = Some(if last.f_app1 < 0.0 {
+                    "the tension at the tip (F_app1) turns negative there".to_string()
+                } else {
+                    format!(
+                        "the tension ceiling of the tracer, {} N = min(the cap of the settings, max({} N, {} × the force scale {} N)), is passed with notches {:?} open",
+                        crate::error::number(self.force_ceiling()),
+                        crate::error::number(super::FORCE_CEILING_FLOOR_N),
+                        crate::error::number(s.force_ceiling_rel),
+                        crate::error::short(self.f_scale),
+                        self.open.iter().map(|j| j + 1).collect::<Vec<_>>()
+                    )
+                });
                 break;
             }
             if s.angle_ceiling_rad.is_finite() {
@@ -379,9 +411,13 @@ impl Continuation<'_, '_> {
                     record = record.max(path.points[record_upto].f_t);
                     record_upto += 1;
                 }
-                if path.points[k].f_t > record * (1.0 + 1e-6)
+                if path.points[k].f_t > record * (1.0 + RECORD_MARGIN)
                     && path.total_angle(k) >= s.angle_ceiling_rad
                 {
+                    path.ended = Some(format!(
+                        "the angle ceiling of the settings, {} rad, is reached",
+                        s.angle_ceiling_rad
+                    ));
                     break;
                 }
             }

@@ -5,10 +5,12 @@
 use crate::error::Result;
 use crate::path::{Continuation, Path};
 
-use super::{Solver, too_high};
+use super::{Solver, at_force, too_high, unsolved};
+use crate::friction::Phase;
 
 /// Force queries on the loading path of one solver (see [`Solver::loading_probe`]).
 pub struct LoadingProbe<'a, 'm> {
+    model: &'m crate::Model,
     path: &'a Path,
     cont: Continuation<'a, 'm>,
 }
@@ -26,8 +28,13 @@ impl<'a, 'm> LoadingProbe<'a, 'm> {
         let c = self
             .path
             .first_crossing(force_n)
-            .ok_or_else(|| too_high(self.path, force_n))?;
-        Ok(self.cont.state_at(self.path, c, force_n)?.theta)
+            .ok_or_else(|| too_high(self.model, self.path, force_n))?;
+        let model = self.model;
+        Ok(self
+            .cont
+            .state_at(self.path, c, force_n)
+            .map_err(unsolved(model, || at_force(force_n, Phase::Load)))?
+            .theta)
     }
 
     /// Angles θ_j \[rad\] and tension \[N\] of the exact equilibrium of segment `k` of the
@@ -45,6 +52,7 @@ impl<'m> Solver<'m> {
         self.loading_path()?;
         let path = self.load.path.as_ref().expect("traced above");
         Ok(LoadingProbe {
+            model: self.model,
             path,
             cont: Continuation::new(&self.load.chain, self.settings),
         })

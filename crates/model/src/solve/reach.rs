@@ -35,7 +35,20 @@ impl Solver<'_> {
     /// angle-constrained solve) or where a snap-through lands past it (at the fold
     /// tension). The angle may fall again along the path (notches reopening, strong
     /// friction); each part is judged by where it starts and ends.
+    ///
+    /// A failure of the solver on the way is [`crate::ModelError::Unsolvable`].
     pub fn force_to_reach(&mut self, target_rad: f64) -> Result<Option<Reach>> {
+        let model = self.model;
+        self.force_to_reach_unwrapped(target_rad)
+            .map_err(super::unsolved(model, || {
+                format!(
+                    "the tension that bends the tube to Θ = {}°",
+                    crate::error::short(target_rad.to_degrees())
+                )
+            }))
+    }
+
+    fn force_to_reach_unwrapped(&mut self, target_rad: f64) -> Result<Option<Reach>> {
         self.loading_path()?;
         let path: &Path = self.load.path.as_ref().expect("traced above");
         if path.total_angle(0) >= target_rad {

@@ -9,7 +9,10 @@ use crate::path::{Continuation, Crossing, Path, PathState};
 use crate::state::State;
 use crate::stroke::{stroke_mm, wire_path_mm};
 
-use super::{Solver, too_high};
+use super::{Solver, too_high, unsolved};
+
+/// What to change when a stroke asked for cannot be solved.
+const HINT_STROKES: &str = "ask for other strokes (a smaller range or another step: --stroke), or change the design ([material], [[notches]], [effects] or [wire] of the config)";
 
 /// Samples of the stroke between two stored points of the path (exact equilibria).
 const SAMPLES_PER_SEGMENT: usize = 8;
@@ -160,7 +163,14 @@ impl Solver<'_> {
 
     /// The loading path as the actuator sees it (stroke, tension, Θ).
     pub fn stroke_profile(&mut self) -> Result<StrokeProfile> {
-        let (_, profile, rest) = self.stroke_samples()?;
+        let model = self.model;
+        let (_, profile, rest) = self.stroke_samples().map_err(|e| {
+            e.unsolvable_at(
+                &model.spec.source,
+                || "the stroke profile of the loading path".into(),
+                || HINT_STROKES.to_string(),
+            )
+        })?;
         let model = self.model;
         let path = self.loading_path()?;
         let complete = path.is_complete();
@@ -185,12 +195,36 @@ impl Solver<'_> {
     /// The loading states at every stroke of `strokes` \[mm\] (any order): the first
     /// crossing of each along the traced path; beyond full closure the stroke only
     /// stretches the wire (refused for an inextensible one).
+    ///
+    /// A stroke the solver cannot solve is [`ModelError::Unsolvable`] naming it.
     pub fn stroke_curve(&mut self, strokes: &[f64]) -> Result<Vec<StrokePoint>> {
+        let model = self.model;
+        let mut at: Option<f64> = None;
+        self.stroke_curve_unwrapped(strokes, &mut at)
+            .map_err(|e| match at {
+                Some(u) => e.unsolvable_at(
+                    &model.spec.source,
+                    || format!("a stroke of {} mm", crate::error::number(u)),
+                    || HINT_STROKES.to_string(),
+                ),
+                None => e,
+            })
+            .map_err(unsolved(model, || "the loading path from rest".into()))
+    }
+
+    fn stroke_curve_unwrapped(
+        &mut self,
+        strokes: &[f64],
+        at: &mut Option<f64>,
+    ) -> Result<Vec<StrokePoint>> {
         for &u in strokes {
             if !(u.is_finite() && u >= 0.0) {
                 return Err(ModelError::request(
                     "--stroke",
-                    format!("{u} mm: a stroke must be a finite number ≥ 0"),
+                    format!(
+                        "{} mm: a stroke must be a finite number ≥ 0",
+                        crate::error::number(u)
+                    ),
                 ));
             }
         }
@@ -217,6 +251,7 @@ impl Solver<'_> {
         let mut ev = crate::chain::ChainEval::new(model.len());
         let mut out = Vec::with_capacity(strokes.len());
         for &u in strokes {
+            *at = Some(u);
             let (ps, again): (PathState, bool) = if u <= samples[0].stroke {
                 (
                     cont.state_at(path, Crossing::Point(0), path.tension(0))?,
@@ -237,7 +272,9 @@ impl Solver<'_> {
                 let last = path.len() - 1;
                 let u_last = samples[samples.len() - 1].stroke;
                 let f = path.tension(last) + (u - u_last) / compliance;
-                let c = path.first_crossing(f).ok_or_else(|| too_high(path, f))?;
+                let c = path
+                    .first_crossing(f)
+                    .ok_or_else(|| too_high(model, path, f))?;
                 (cont.state_at(path, c, f)?, false)
             } else {
                 return Err(ModelError::request(
@@ -262,8 +299,11 @@ impl Solver<'_> {
             if !state.residuals.ok() {
                 return Err(ModelError::NonConvergence {
                     context: format!(
-                        "state at a stroke of {u} mm misses the residual bounds: |ΔM| = {:.2e} N·mm, contact = {:.2e} N·mm",
-                        state.residuals.moment_nmm, state.residuals.contact_nmm
+                        "the state found misses the residual bounds: |ΔM| = {:.2e} N·mm (bound {:.2e}), contact = {:.2e} N·mm (bound {:.2e})",
+                        state.residuals.moment_nmm,
+                        state.residuals.moment_bound_nmm(),
+                        state.residuals.contact_nmm,
+                        state.residuals.contact_bound_nmm()
                     ),
                 });
             }

@@ -1,0 +1,128 @@
+//! What a message may repeat of the user's input.
+//!
+//! Messages never quote the content of a file that failed to parse (a cell, a header, a
+//! line: the file may be anything, `/etc/shadow` included); they name the file, the line
+//! and the column and state the rule that was broken. Text the user typed on the command
+//! line (a `--columns` name) may be quoted, through [`quote_input`]: in backticks, at most
+//! [`MAX_QUOTED_CHARS`] characters, control characters escaped, so that a message stays
+//! one short line.
+
+/// Most characters of user input one quotation holds (escapes included).
+pub const MAX_QUOTED_CHARS: usize = 80;
+
+/// Characters a terminal would act on instead of printing: C0/C1 controls, and the
+/// bidirectional overrides and isolates that reorder the rest of the line.
+fn is_unsafe(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' | '\u{feff}')
+}
+
+/// `s` with control characters escaped (`\n`, `\t`, `\u{1b}`), at most `max` characters
+/// (`…` marks a cut; an escape is never cut in two).
+pub fn escape_bounded(s: &str, max: usize) -> String {
+    let mut out = String::new();
+    let mut used = 0usize;
+    for c in s.chars() {
+        let piece: String = if !is_unsafe(c) {
+            c.to_string()
+        } else {
+            let e: String = c.escape_debug().collect();
+            if e.chars().count() > 1 {
+                e
+            } else {
+                c.escape_unicode().collect()
+            }
+        };
+        let n = piece.chars().count();
+        if used + n > max {
+            out.push('…');
+            return out;
+        }
+        used += n;
+        out.push_str(&piece);
+    }
+    out
+}
+
+/// `s` as a message may quote it: in backticks, control characters escaped, at most
+/// [`MAX_QUOTED_CHARS`] characters of it (then `…`). For text the user typed (an option's
+/// value), never for the content of a file.
+///
+/// ```
+/// use sidenotch_measure::quote_input;
+/// assert_eq!(quote_input("Force (mN)"), "`Force (mN)`");
+/// assert_eq!(quote_input("a\nb"), "`a\\nb`");
+/// assert!(quote_input(&"x".repeat(500)).chars().count() <= 80 + 3);
+/// ```
+pub fn quote_input(s: &str) -> String {
+    format!("`{}`", escape_bounded(s, MAX_QUOTED_CHARS))
+}
+
+/// A file name (or an option with its value) for a message: control characters escaped
+/// (a name is the user's own, so it is not shortened).
+pub(crate) fn file_name(s: &str) -> String {
+    if s.chars().any(is_unsafe) {
+        escape_bounded(s, usize::MAX)
+    } else {
+        s.to_string()
+    }
+}
+
+/// A number read from a file, for a message: its shortest form, never longer than 24
+/// characters (`1e300` is not written out in 301 digits).
+pub(crate) fn short_number(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-4..1e9).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+/// The cause of a CSV error in words, without the content of the file (the `csv`
+/// crate's own messages are kept to their kind, position and counts).
+pub(crate) fn csv_cause(e: &csv::Error, header_fields: usize) -> String {
+    match e.kind() {
+        csv::ErrorKind::UnequalLengths { len, .. } => {
+            format!("malformed row: {len} fields, the header has {header_fields}")
+        }
+        csv::ErrorKind::Utf8 { .. } => "not UTF-8 text".to_string(),
+        csv::ErrorKind::Io(_) => "cannot be read".to_string(),
+        _ => "malformed CSV".to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quotes_are_short_one_line_and_escaped() {
+        assert_eq!(quote_input("Force (mN)"), "`Force (mN)`");
+        assert_eq!(quote_input("a\nb\tc\u{1b}[31m"), "`a\\nb\\tc\\u{1b}[31m`");
+        assert_eq!(quote_input("x\u{202e}y"), "`x\\u{202e}y`");
+        let long = quote_input(&"é".repeat(500));
+        assert_eq!(long.chars().count(), 80 + 3);
+        assert!(long.ends_with("…`"));
+        // An escape is never cut in two.
+        let esc = quote_input(&format!("{}\n", "a".repeat(79)));
+        assert_eq!(esc, format!("`{}…`", "a".repeat(79)));
+        assert!(!quote_input(&"\r\n".repeat(100)).contains(['\r', '\n']));
+    }
+
+    #[test]
+    fn numbers_stay_short() {
+        assert_eq!(short_number(0.5), "0.5");
+        assert_eq!(short_number(-0.5), "-0.5");
+        assert_eq!(short_number(12.0), "12");
+        assert_eq!(short_number(1e300), "1e300");
+        assert_eq!(short_number(-1.5e-300), "-1.5e-300");
+        assert!(
+            short_number(f64::MAX).len() <= 24,
+            "{}",
+            short_number(f64::MAX)
+        );
+        assert!(short_number(123456789.123).len() <= 24);
+    }
+}
