@@ -276,12 +276,9 @@ fn a_solver_message_repeats_at_most_80_characters_of_a_long_config_path() {
 }
 
 #[test]
-#[ignore = "needs `simulate`'s default range to stay inside the traced path when it stops \
-            early (crates/cli/src/simulate.rs, default_forces: 0 → the path's top when \
-            `Path::is_complete()` is false, not nice_ceiling(1.05 × top))"]
 fn the_default_range_stays_inside_the_traced_path() {
-    // Today: exit code 2 (it was 1) for a tension the user never gave, 27.75 N =
-    // nice_ceiling(1.05 × 27.33 N) beyond the stop at 27.33 N.
+    // The path stops early at 27.33 N: the default range ends there (it used to end at
+    // nice_ceiling(1.05 × 27.33 N) = 27.75 N and refuse a tension the user never gave).
     let config = regression("tracer-stops-early.toml");
     let v = simulate_json(config.to_str().unwrap(), None);
     let states = v["states"].as_array().unwrap();

@@ -243,6 +243,12 @@ fn write_table(
 /// 0 → the tension that closes every notch (rounded up), 40 steps.
 fn default_forces(solver: &mut Solver) -> Result<Vec<f64>> {
     let path = solver.loading_path()?;
+    if !path.is_complete() {
+        // The path stopped before full closure: end the range where it ends, never at a
+        // tension the path does not reach.
+        let top = path.max_tension();
+        return Ok((0..=40).map(|k| top * k as f64 / 40.0).collect());
+    }
     let top = (0..path.len()).map(|k| path.tension(k)).fold(0.0, f64::max);
     let nice = nice_ceiling(top * 1.05);
     Ok((0..=40).map(|k| nice * k as f64 / 40.0).collect())
