@@ -1,4 +1,4 @@
-//! Physics beyond the paper, end to end (beyond.md B1–B6): `diagnose` finds each new
+//! Physics beyond the paper, end to end (docs/model.md §10 B1–B6): `diagnose` finds each new
 //! candidate hidden in synthetic data (the fiber law's compression side, the temperature,
 //! per-notch rest angles, a fixed-direction tip force) on two geometries, loading and
 //! unloading; rest angles read at zero tension are pinned; the wire stroke, the fiber law's

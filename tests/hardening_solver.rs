@@ -45,7 +45,7 @@ fn num(v: &Value) -> f64 {
 }
 
 /// Every state of a `simulate --json` output is all closed at Θ_max and meets the bounds
-/// of spec §5 scaled with the problem: |ΔF_t| ≤ max(1e-9, 1e-12 F_t) and the contact
+/// of docs/model.md §5 scaled with the problem: |ΔF_t| ≤ max(1e-9, 1e-12 F_t) and the contact
 /// moments ≥ −max(1e-9, 1e-12 M), M the largest moment present.
 fn assert_all_closed_within_scaled_bounds(v: &Value, notches: usize) {
     let theta_max = num(&v["theta_max_deg"]);

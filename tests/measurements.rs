@@ -1,4 +1,4 @@
-//! The measurements workflow end to end: `synth`, `compare` (metrics of spec §7, files,
+//! The measurements workflow end to end: `synth`, `compare` (metrics of docs/measurements.md, "Metrics", files,
 //! report), `fit`, and the reader's errors.
 
 mod common;

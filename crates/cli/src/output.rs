@@ -1,4 +1,4 @@
-//! Tables of solved states: CSV, JSON and the measurement CSV of interfaces.md §2.
+//! Tables of solved states: CSV, JSON and the measurement CSV of docs/formats.md §2.
 
 use serde::Serialize;
 use sidenotch_model::{LoadPoint, Model, Residuals, SnapThrough, State};
@@ -74,7 +74,7 @@ pub fn table_csv(model: &Model, points: &[LoadPoint], strokes: Option<&[f64]>) -
     out
 }
 
-/// The states as measurements (interfaces.md §2, trial 1): Θ, every θ_j and the corners
+/// The states as measurements (docs/formats.md §2, trial 1): Θ, every θ_j and the corners
 /// O2/O3 of every notch, so that a simulation can be fed to `compare`.
 pub fn measurements_csv(points: &[LoadPoint]) -> String {
     let mut out = String::from("phase,trial,force_N,quantity,notch,value\n");

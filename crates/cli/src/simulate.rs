@@ -16,7 +16,7 @@ use crate::{figures, output};
 pub enum Format {
     /// One row per force: Θ, every θ_j, every point O0–O3, F_app1, closed notches.
     Table,
-    /// The measurement CSV of interfaces.md §2 (trial 1), readable by `compare`.
+    /// The measurement CSV of docs/formats.md §2 (trial 1), readable by `compare`.
     Measurements,
 }
 

@@ -68,7 +68,7 @@ impl Writer<'_> {
     }
 }
 
-/// The header comment every program starts with (interfaces.md §4).
+/// The header comment every program starts with (docs/formats.md §4).
 pub fn header_comment(p: &Profile, offset_letter: char) -> String {
     let s = &p.settings;
     let mut h = format!(

@@ -1,5 +1,5 @@
 //! Wire-EDM cut files for side-notched tube instruments: the side profile of any
-//! instrument config in the frame of interfaces.md §4, as a DXF drawing, an ISO G-code
+//! instrument config in the frame of docs/formats.md §4, as a DXF drawing, an ISO G-code
 //! program, an SVG shop drawing and a cut sheet. Every program is read back by an
 //! independent G-code reader and inspected before it is handed out: the notches the wire
 //! cuts must match the config within 1 µm and no cut may enter a tooth or a beam.

@@ -1,5 +1,5 @@
 //! The side profile of the tube as it is to be cut, in the cut-file frame of
-//! interfaces.md §4: X along the axis from the distal tip (X = 0) towards the base, Y
+//! docs/formats.md §4: X along the axis from the distal tip (X = 0) towards the base, Y
 //! across the tube from the beam-side wall (Y = 0) to the wire-side wall (Y = OD). Notch j
 //! removes X ∈ [start_j, start_j + L_j], Y ∈ [OD − g_j, OD], with its bottom corners
 //! rounded by the wire.

@@ -271,7 +271,7 @@ pub fn solver_case(data: &[u8]) -> SolverCase {
 }
 
 /// The invariants of every solved state of a history: finite, θ_j ≤ θ_max,j, the
-/// residuals of spec §5.
+/// residuals of docs/model.md §5.
 pub fn check_history(case: &SolverCase, points: &[LoadPoint]) {
     let toml = &case.toml;
     for p in points {

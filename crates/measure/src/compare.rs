@@ -13,7 +13,7 @@ use crate::summary::{Summary, summarize};
 /// Everything `compare` reports.
 #[derive(Debug, Clone, Serialize)]
 pub struct Comparison {
-    /// The metrics of spec/model.md §7.
+    /// The metrics of docs/measurements.md, "Metrics".
     #[serde(flatten)]
     pub metrics: Metrics,
     /// Where the model fails most.

@@ -1,4 +1,4 @@
-//! Measurements (interfaces.md §2): one CSV row per measured quantity,
+//! Measurements (docs/formats.md §2): one CSV row per measured quantity,
 //! `phase,trial,force_N,quantity,notch,value`, grouped by (phase, force) with every trial.
 
 use std::collections::{BTreeMap, HashMap};

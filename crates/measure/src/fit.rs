@@ -28,7 +28,7 @@ pub struct FitSettings {
     /// Trust-region iterations at most. Default 60.
     pub max_iter: u64,
     /// Set per-notch rest angles from the data's zero-tension readings instead of fitting
-    /// them (beyond.md B3). Default true.
+    /// them (docs/model.md §10 B3). Default true.
     pub pin_rest_angles: bool,
 }
 

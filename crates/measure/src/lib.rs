@@ -1,7 +1,7 @@
 //! # sidenotch-measure
 //!
 //! From measured shapes to the missing physical effect: read measurement CSVs
-//! (interfaces.md §2), compare the model with them (the metrics of spec/model.md §7, every
+//! (docs/formats.md §2), compare the model with them (the metrics of docs/measurements.md, "Metrics", every
 //! residual, where the model fails most), fit named parameters by bounded least squares,
 //! diagnose which library effect is missing by an information criterion, and synthesize
 //! measurements for tutorials and tests.

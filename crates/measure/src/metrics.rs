@@ -1,4 +1,4 @@
-//! Model against measurements (spec/model.md §7): angle and position RMSE, absolute and
+//! Model against measurements (docs/measurements.md, "Metrics"): angle and position RMSE, absolute and
 //! normalised as in the paper (Sec. 3.3), loading and unloading separately and together;
 //! the residual of every point at every tension; the weighted residual vector of the fits.
 
@@ -252,7 +252,7 @@ fn phase_metrics(r: &Residuals, phase: Option<Phase>, height_mm: f64) -> PhaseMe
     }
 }
 
-/// The metrics of spec/model.md §7 for residuals of `model`'s instrument.
+/// The metrics of docs/measurements.md, "Metrics" for residuals of `model`'s instrument.
 pub fn metrics(model: &Model, r: &Residuals) -> Metrics {
     let h = model.backbone_height_mm();
     Metrics {

@@ -29,9 +29,9 @@ pub enum ParamRef {
     Temperature,
 }
 
-/// Allowed and fitted range of `material.compression_ratio` (beyond.md: fit in [0.8, 2.0]).
+/// Allowed and fitted range of `material.compression_ratio` (docs/model.md §10: fit in [0.8, 2.0]).
 pub const COMPRESSION_RATIO_RANGES: (f64, f64, f64, f64) = (0.1, 10.0, 0.8, 2.0);
-/// Allowed and fitted range of `material.temperature_c` \[°C\] (beyond.md: fit in [−20, 80]).
+/// Allowed and fitted range of `material.temperature_c` \[°C\] (docs/model.md §10: fit in [−20, 80]).
 pub const TEMPERATURE_RANGES: (f64, f64, f64, f64) = (-100.0, 200.0, -20.0, 80.0);
 
 const MATERIAL_PARAMS: &str = "material parameters: plateau_scale (superelastic), youngs_modulus_mpa (linear), compression_ratio (fiber law), temperature_c (presets)";

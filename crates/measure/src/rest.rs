@@ -1,4 +1,4 @@
-//! Rest angles from the data (beyond.md B3): where a data set has per-notch readings
+//! Rest angles from the data (docs/model.md §10 B3): where a data set has per-notch readings
 //! θ_j at zero tension, they pin the per-notch rest angles `notch_set.theta0_deg[j]`
 //! instead of leaving them to the fit.
 

@@ -1,4 +1,4 @@
-//! The fiber law against the paper's law (beyond.md B1): cost per force along a 1000-force
+//! The fiber law against the paper's law (docs/model.md §10 B1): cost per force along a 1000-force
 //! loading curve (with the path traced from rest, and the queries alone on a traced
 //! path), and the cost of building the model (the fiber law tabulates M(κ) per distinct
 //! notch depth). `cargo bench -p sidenotch-model --bench fiber` writes the figures to

@@ -1,6 +1,6 @@
 //! The moment–curvature law of one flexible beam (Eqs. 16–18, 24), with the hooks the
 //! effects use: a stress-free initial curvature and an inserted device in parallel; or the
-//! tabulated fiber law of the real section (beyond.md B1) with the same hooks.
+//! tabulated fiber law of the real section (docs/model.md §10 B1) with the same hooks.
 
 use crate::fiber::FiberTable;
 
@@ -57,7 +57,7 @@ impl BeamLaw {
 }
 
 impl BeamLaw {
-    /// The fiber law with the effects' terms (beyond.md B1):
+    /// The fiber law with the effects' terms (docs/model.md §10 B1):
     ///
     /// ```text
     /// M(θ) = M_fiber(κ − κ0) + EI_ins κ,   dM/dθ = (M'_fiber(κ − κ0) + EI_ins) / L

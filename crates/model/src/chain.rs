@@ -17,7 +17,7 @@ use crate::state::{NotchState, Residuals, State};
 pub enum Law {
     /// The loading law (Eq. 7).
     Loading,
-    /// The unloading law from each notch's strain before unloading ε_bu,j (spec §3).
+    /// The unloading law from each notch's strain before unloading ε_bu,j (docs/model.md §3).
     Unloading(Vec<f64>),
 }
 
@@ -372,7 +372,7 @@ impl<'m> Chain<'m> {
         ev.tension() * self.sign_mu * ev.dbeta[i]
     }
 
-    /// The full reported state at a solution (Eqs. 29–34 and spec/model.md §6).
+    /// The full reported state at a solution (Eqs. 29–34 and docs/model.md §6).
     pub fn state(&self, f_app1: f64, theta: &[f64], closed: u64, ev: &mut ChainEval) -> State {
         self.eval(f_app1, theta, ev);
         let model = self.model;

@@ -1,6 +1,6 @@
 //! External loads: moments on the beams that do not come from the wire (a force on the
 //! tip from tissue, a tool's weight), one composing hook for every effect that has one
-//! (beyond.md B4).
+//! (docs/model.md §10 B4).
 //!
 //! An effect adds its load to [`crate::ModelSpec::loads`]; at every evaluation of the
 //! chain each load adds its moment about the top `O1_j` of every beam and the derivatives

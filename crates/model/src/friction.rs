@@ -15,7 +15,7 @@ pub enum BetaMode {
     Unsigned,
 }
 
-/// Phase of the wire motion; friction opposes it (spec/model.md §5).
+/// Phase of the wire motion; friction opposes it (docs/model.md §5).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Phase {

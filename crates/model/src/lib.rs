@@ -2,7 +2,7 @@
 //!
 //! The static large-displacement model of superelastic side-notched tube instruments of
 //! Legrand et al., "A Large Displacement Model for Superelastic Material Side-Notched Tube
-//! Instruments", as specified in `spec/model.md`: per-notch constant-curvature beams with a
+//! Instruments", as specified in `docs/model.md`: per-notch constant-curvature beams with a
 //! strain-dependent equivalent modulus, capstan wire friction, tooth contact, loading and
 //! unloading with hysteresis, solved along the quasi-static equilibrium path.
 //!

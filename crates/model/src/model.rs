@@ -14,7 +14,7 @@ use crate::material::{Material, MaterialKind};
 use crate::roots::{Bracket, brent};
 use crate::section::{Cut, Section, SectionInertia, SegmentSeries};
 
-/// Which moment–curvature law the beams follow (`[model] section_law`, beyond.md B1).
+/// Which moment–curvature law the beams follow (`[model] section_law`, docs/model.md §10 B1).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SectionLaw {
     /// Eq. (24): `M = E_eq(ε) I_CA ε / y_max`, a rectangle-like section, tension =
@@ -39,7 +39,7 @@ pub enum ContactMoment {
 /// Which solver answers a force (`[model] solver`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum SolverKind {
-    /// The quasi-static path traced from rest (spec/model.md §5).
+    /// The quasi-static path traced from rest (docs/model.md §5).
     #[default]
     Path,
     /// The paper's sequential algorithm (one root per section, then invert F_t).
@@ -87,7 +87,7 @@ pub struct WireSpec {
     pub offset_mm: f64,
 }
 
-/// The pull wire from the actuator to the wrist base (`[wire]`, beyond.md B5).
+/// The pull wire from the actuator to the wrist base (`[wire]`, docs/model.md §10 B5).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PullWire {
     /// Free length from the capstan or motor to the wrist base \[mm\] (0: inextensible).
@@ -240,7 +240,7 @@ impl NotchModel {
     }
 
     /// Peak tension and compression strains at angle θ with neutral axis `u_n`
-    /// (beyond.md B1): `κ_e (R_o − u_n)` and `κ_e (u_n − u_min)`, κ_e = κ − κ0; for
+    /// (docs/model.md §10 B1): `κ_e (R_o − u_n)` and `κ_e (u_n − u_min)`, κ_e = κ − κ0; for
     /// the paper's law u_n is the centroid C_A. Under backward bending the sides swap and
     /// both are reported as magnitudes.
     pub fn peak_strains(&self, theta: f64, neutral_axis_mm: f64) -> (f64, f64) {

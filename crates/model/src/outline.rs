@@ -1,5 +1,5 @@
 //! The outline of the bent tube in the base frame: both walls of every tooth and beam
-//! (spec/model.md §6), for plots and lumen-envelope checks.
+//! (docs/model.md §6), for plots and lumen-envelope checks.
 
 use serde::Serialize;
 

@@ -1,11 +1,11 @@
 //! Cross-section of one flexible beam: the annulus cut by the notch plane
-//! (Eqs. 11–15 and 47 of the paper; spec/model.md §2).
+//! (Eqs. 11–15 and 47 of the paper; docs/model.md §2).
 //!
 //! Coordinates: `u` is measured from the tube centre towards the beam side
 //! (away from the wire). A notch of depth `g` (from the wire-side outer wall)
 //! leaves the material `u ≥ d` with `d = g − R_o` (a wire-EDM cut, `[tube] cut =
 //! "planar"`), or the annular sector `|φ| ≤ α`, `α = acos(d/R_o)`, of a laser cut whose
-//! faces point at the tube axis (`cut = "on-axis"`, beyond.md B6).
+//! faces point at the tube axis (`cut = "on-axis"`, docs/model.md §10 B6).
 
 use std::f64::consts::FRAC_PI_4;
 
@@ -215,7 +215,7 @@ impl Section {
     }
 
     /// Section of an on-axis (laser) cut of depth `g_mm`: the annular sector of half-angle
-    /// `α = acos((g − R_o)/R_o)` (beyond.md B6), always with its centroidal second moment.
+    /// `α = acos((g − R_o)/R_o)` (docs/model.md §10 B6), always with its centroidal second moment.
     ///
     /// ```text
     /// A_T = α (R_o² − R_i²),   C_A = 2 sin α (R_o³ − R_i³) / (3 α (R_o² − R_i²))
@@ -314,7 +314,7 @@ mod tests {
         Section::new(od / 2.0, id / 2.0, g, inertia, SegmentSeries::Exact)
     }
 
-    /// spec/model.md §2 reference values (OD 2.3, ID 1.8, g = 2.0).
+    /// docs/model.md §2 reference values (OD 2.3, ID 1.8, g = 2.0).
     #[test]
     fn reference_values_of_the_spec() {
         let s = sec(2.3, 1.8, 2.0, SectionInertia::Centroidal);
@@ -328,7 +328,7 @@ mod tests {
         assert!((s.inertia_centre_mm4 - 0.29).abs() < 0.005);
     }
 
-    /// spec §2: OD 2.3, ID 2.0, g = 1.94: printed Eq. (15) 0.00319 vs centroidal 0.00204 mm⁴.
+    /// docs/model.md §2: OD 2.3, ID 2.0, g = 1.94: printed Eq. (15) 0.00319 vs centroidal 0.00204 mm⁴.
     #[test]
     fn printed_eq15_differs_for_annular_beams() {
         let c = sec(2.3, 2.0, 1.94, SectionInertia::Centroidal);

@@ -1,6 +1,6 @@
 //! The paper's sequential algorithm (Algorithm 1): one root per section from the tip to
 //! the base for a given `F_app1`, then `F_t(F_app1) = target` inverted by a bracketed
-//! root. It has no solution where `F_t(F_app1)` jumps (spec/model.md §5); it stays
+//! root. It has no solution where `F_t(F_app1)` jumps (docs/model.md §5); it stays
 //! available as `[model] solver = "sequential"`, for `contact_moment = "algorithm1"`,
 //! and as a cross-check of the path solver wherever it has a solution.
 
@@ -173,7 +173,7 @@ pub fn solve(chain: &Chain<'_>, target: f64, contact: ContactMoment) -> Result<S
     }
     let f = brent(phi, Bracket::new(0.0, -target, hi, phi_hi), 1e-15 * hi, 400)?;
     let ch = chain_at(chain, f, contact)?;
-    // A root meets the force bound of spec §5 (scaled with the tension); a bracket that
+    // A root meets the force bound of docs/model.md §5 (scaled with the tension); a bracket that
     // closes on a jump of F_t(F_app1) does not.
     if (ch.f_t - target).abs() <= crate::state::Residuals::force_bound(target) {
         return Ok(SequentialOutcome::Solved {

@@ -1,6 +1,6 @@
 //! Solving a model at wire tensions: loading, unloading from a peak with reversed
 //! friction, hysteresis and the static-friction stick rule, and whole load histories
-//! (spec/model.md §5). Traced paths are cached per phase and material law.
+//! (docs/model.md §5). Traced paths are cached per phase and material law.
 
 use serde::Serialize;
 
@@ -264,7 +264,7 @@ impl<'m> Solver<'m> {
     /// The limit points of the loading path that force control jumps over: local maxima
     /// of the tension that exceed every tension before them.
     ///
-    /// A fold whose tension dips by no more than the force bound of spec §5 before it
+    /// A fold whose tension dips by no more than the force bound of docs/model.md §5 before it
     /// rises again is no snap-through (force control does not jump there).
     pub fn snap_throughs(&mut self) -> Result<Vec<SnapThrough>> {
         let model = self.model;

@@ -1,11 +1,11 @@
-//! What a solve returns (spec/model.md §6).
+//! What a solve returns (docs/model.md §6).
 
 use serde::Serialize;
 
 use crate::friction::Phase;
 use crate::kinematics::Point;
 
-/// Residuals of a reported state (spec/model.md §5); all are violations, ≥ 0.
+/// Residuals of a reported state (docs/model.md §5); all are violations, ≥ 0.
 ///
 /// The acceptance bounds scale with the problem: each is an absolute floor plus a part
 /// relative to what the residual is measured against,
@@ -18,7 +18,7 @@ use crate::kinematics::Point;
 /// ```
 ///
 /// (`F_app1 m_j` is the wire's moment at beam j, tension × lever arm, Eqs. 25–27). Up to
-/// 1000 N and 1000 N·mm the absolute floors decide, which are the bounds of spec §5; far
+/// 1000 N and 1000 N·mm the absolute floors decide, which are the bounds of docs/model.md §5; far
 /// above, a fixed number of N cannot be met in floating point (the spacing of doubles at
 /// 10¹⁵ N is 0.125 N) and the relative parts decide.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
@@ -38,15 +38,15 @@ pub struct Residuals {
 }
 
 impl Residuals {
-    /// Absolute floor of the force bound (spec/model.md §5) \[N\].
+    /// Absolute floor of the force bound (docs/model.md §5) \[N\].
     pub const FORCE_TOL_N: f64 = 1e-9;
     /// Force bound relative to the tension (≈ 4500 ε of double precision).
     pub const FORCE_TOL_REL: f64 = 1e-12;
-    /// Absolute floor of the moment residual bound (spec/model.md §5) \[N·mm\].
+    /// Absolute floor of the moment residual bound (docs/model.md §5) \[N·mm\].
     pub const MOMENT_TOL_NMM: f64 = 1e-9;
     /// Moment bound relative to the moments present.
     pub const MOMENT_TOL_REL: f64 = 1e-12;
-    /// Absolute floor of the contact moment bound (spec/model.md §5) \[N·mm\].
+    /// Absolute floor of the contact moment bound (docs/model.md §5) \[N·mm\].
     pub const CONTACT_TOL_NMM: f64 = 1e-9;
     /// Contact bound relative to the moments present.
     pub const CONTACT_TOL_REL: f64 = 1e-12;
@@ -71,7 +71,7 @@ impl Residuals {
         Self::CONTACT_TOL_NMM.max(Self::CONTACT_TOL_REL * self.moment_scale_nmm)
     }
 
-    /// True when every residual is within its bound (spec/model.md §5, scaled as above).
+    /// True when every residual is within its bound (docs/model.md §5, scaled as above).
     pub fn ok(&self) -> bool {
         self.force_n <= self.force_bound_n()
             && self.moment_nmm <= self.moment_bound_nmm()
@@ -136,7 +136,7 @@ pub struct State {
     pub theta_rad: f64,
     /// Notches, j = 1 (distal) first.
     pub notches: Vec<NotchState>,
-    /// The equilibrium curve crosses this tension more than once (spec §5).
+    /// The equilibrium curve crosses this tension more than once (docs/model.md §5).
     pub multiple_equilibria: bool,
     /// Static friction holds the wire: the state is the one at the last reversal.
     pub stuck: bool,
@@ -165,7 +165,7 @@ impl State {
 mod tests {
     use super::Residuals;
 
-    /// Up to 1000 N and 1000 N·mm the bounds are those of spec §5; far above they grow
+    /// Up to 1000 N and 1000 N·mm the bounds are those of docs/model.md §5; far above they grow
     /// with the tension and the moments, and a residual just outside is refused.
     #[test]
     fn residual_bounds_scale_with_the_tension_and_the_moments() {

@@ -1,4 +1,4 @@
-//! Wire stroke (position control, beyond.md B5): the wire runs through the tooth corners,
+//! Wire stroke (position control, docs/model.md §10 B5): the wire runs through the tooth corners,
 //! so its length inside the wrist is the polyline from the base through
 //! `O2_n, O3_n, …, O2_1, O3_1` (base frame); pulling it bends the wrist by shortening
 //! that path, and stretches the wire itself by `F_t · length / (E_w A_w)`:

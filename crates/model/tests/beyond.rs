@@ -1,4 +1,4 @@
-//! Physics beyond the paper in the model (beyond.md B1–B6): the checks listed there and
+//! Physics beyond the paper in the model (docs/model.md §10 B1–B6): the checks listed there and
 //! cross-checks of the new laws against independent computations.
 
 mod common;

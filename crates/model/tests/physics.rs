@@ -1,4 +1,4 @@
-//! The physical checks of spec/model.md §8, on the paper's four samples and on
+//! The physical checks of docs/model.md §8, on the paper's four samples and on
 //! constructed instruments, plus closed-form and independent cross-checks.
 
 mod common;
@@ -272,7 +272,7 @@ fn identical_notches_close_base_first_and_tip_first_patterns_close_from_the_tip(
 }
 
 /// Wherever the sequential algorithm has a solution, the path state equals it; at
-/// several of the paper's forces it has none (spec/model.md §5).
+/// several of the paper's forces it has none (docs/model.md §5).
 #[test]
 fn path_state_equals_the_sequential_algorithm_where_it_has_a_solution() {
     for (name, _, fmax) in samples::SAMPLES {

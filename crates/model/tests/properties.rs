@@ -3,7 +3,7 @@
 //! Θ(F) is non-decreasing under loading; the unloading angle is at least the loading angle
 //! at the same force; every θ_j ≤ L_j / l_c,j; Θ is continuous in F away from the
 //! snap-throughs and closures the solver reports; every state meets the residual bounds
-//! of spec §5; and μ = 0 ⇔ F_app1 = F_t. Where the model's equations make a property
+//! of docs/model.md §5; and μ = 0 ⇔ F_app1 = F_t. Where the model's equations make a property
 //! conditional, the condition is stated at the test (a dip of Θ needs a reopening notch;
 //! unloading ≥ loading is checked for equal depths, with the counter-example pinned).
 
@@ -173,7 +173,7 @@ proptest! {
             // Θ is non-decreasing with little friction. With more, the model's own
             // equations let it fall while the pull rises: as proximal notches bend, their
             // wrap angles take tension from the tip (e^{−μβ}) and a distal notch unbends
-            // (pinned below), a closed notch can reopen (spec §8), and force control can
+            // (pinned below), a closed notch can reopen (docs/model.md §8), and force control can
             // snap to a branch of smaller total angle.
             if case.mu <= MONOTONE_MU && !snaps.iter().any(|sn| sn.force_n > w[0].force_n - 1e-12 && sn.force_n <= w[1].force_n + 1e-12) {
                 prop_assert!(

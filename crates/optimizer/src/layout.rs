@@ -43,7 +43,7 @@ pub struct DepthRange {
     pub max_mm: f64,
 }
 
-/// Strain at closure of a notch of depth `g_mm`: `ε_close = y_max / l_c` (spec §4).
+/// Strain at closure of a notch of depth `g_mm`: `ε_close = y_max / l_c` (docs/model.md §4).
 pub fn closure_strain(problem: &DesignProblem, g_mm: f64) -> f64 {
     let b = &problem.base;
     let s = Section::new(

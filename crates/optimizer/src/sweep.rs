@@ -419,7 +419,7 @@ mod tests {
     }
 
     /// The tip-first recipe: equal notches close base first (friction adds moment
-    /// proximally, spec §8); cutting the tip deeper turns the order around.
+    /// proximally, docs/model.md §8); cutting the tip deeper turns the order around.
     #[test]
     fn a_positive_depth_gradient_turns_base_first_into_tip_first() {
         // Six identical notches (sample 2's second notch), μ = 0.42.

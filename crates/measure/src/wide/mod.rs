@@ -1,6 +1,6 @@
 //! Wide tables, as benches write them: one row per reading (trial, tension, one column
 //! per notch angle, the total, perhaps positions), to the measurement CSV of
-//! interfaces.md §2 ([`import`]) and back ([`to_wide`], for synthetic bench data).
+//! docs/formats.md §2 ([`import`]) and back ([`to_wide`], for synthetic bench data).
 //!
 //! The table's columns are named by a `--columns` mapping (`trial=Trial,force=F (mN),
 //! theta=Total,notch=A..D`); the order of the notch columns is never guessed
@@ -185,7 +185,7 @@ fn sig2(x: f64) -> String {
 pub struct Imported {
     /// The measurements (read back from the long CSV written).
     pub data: Measurements,
-    /// The long CSV of interfaces.md §2.
+    /// The long CSV of docs/formats.md §2.
     pub csv: String,
     /// What was read and inferred.
     pub report: ImportReport,

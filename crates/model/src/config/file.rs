@@ -1,4 +1,4 @@
-//! The serde mirror of the instrument config (interfaces.md §1 and §5): what users write,
+//! The serde mirror of the instrument config (docs/formats.md §1 and §5): what users write,
 //! every unknown key refused. [`super::Instrument`] validates it.
 
 use serde::{Deserialize, Serialize};
@@ -25,7 +25,7 @@ pub struct ConfigFile {
     /// Options of the model.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<ModelFile>,
-    /// The pull wire from the actuator to the wrist (stroke input, beyond.md B5).
+    /// The pull wire from the actuator to the wrist (stroke input, docs/model.md §10 B5).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wire: Option<WireFile>,
     /// Effects: a table present = effect on.

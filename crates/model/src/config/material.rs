@@ -1,5 +1,5 @@
 //! `[material]` validated: the tension law (a preset, a measured curve or linear), the
-//! compression law of the fiber law (beyond.md B1) and the temperature of use (B2).
+//! compression law of the fiber law (docs/model.md §10 B1) and the temperature of use (B2).
 
 use std::path::{Path, PathBuf};
 
@@ -125,7 +125,7 @@ impl Compression {
     }
 }
 
-/// The temperature of use and the reference the law belongs to (beyond.md B2).
+/// The temperature of use and the reference the law belongs to (docs/model.md §10 B2).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Thermal {
     /// `temperature_c` as given.

@@ -1,4 +1,4 @@
-//! The instrument config (TOML, interfaces.md §1 and §5): a serde mirror with unknown keys
+//! The instrument config (TOML, docs/formats.md §1 and §5): a serde mirror with unknown keys
 //! refused ([`file`]), validated into an [`Instrument`], which builds the [`Model`] and
 //! writes itself back as a config that every command reads.
 
@@ -208,7 +208,7 @@ impl Instrument {
         Ok(inst)
     }
 
-    /// The tension law at the temperature of use (beyond.md B2).
+    /// The tension law at the temperature of use (docs/model.md §10 B2).
     pub fn tension_material(&self) -> Result<Material> {
         let delta = self.thermal.delta_mpa();
         if delta != 0.0
@@ -544,7 +544,7 @@ hysteresis = {}
         assert!(e.contains("model.solver"), "{e}");
     }
 
-    /// Every key of beyond.md round-trips through the written config.
+    /// Every key of docs/model.md §10 round-trips through the written config.
     #[test]
     fn round_trips_the_keys_beyond_the_paper() {
         let text = SAMPLE

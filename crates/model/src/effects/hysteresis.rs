@@ -1,5 +1,5 @@
 //! `hysteresis = {}`: unloading follows the material's unloading branch, with the
-//! fibre-wise equivalent modulus and each notch's strain before unloading (spec §3).
+//! fibre-wise equivalent modulus and each notch's strain before unloading (docs/model.md §3).
 
 use super::{Effect, EffectEntry};
 use crate::error::Result;

@@ -1,4 +1,4 @@
-//! `notch_set = { theta0_deg = [θ0_1, …, θ0_n] }`: per-notch rest angles (beyond.md B3).
+//! `notch_set = { theta0_deg = [θ0_1, …, θ0_n] }`: per-notch rest angles (docs/model.md §10 B3).
 //! Beam j rests at θ0_j with zero strain (`κ0,j = θ0_j / L_j`), as `initial_set` does with
 //! one value for every notch; the values are given distal first, one per notch, each in
 //! [−10°, 10°]. `fit` and `diagnose` treat them as n parameters `theta0_deg[j]`, pinned to

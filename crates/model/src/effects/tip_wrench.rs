@@ -1,5 +1,5 @@
 //! `tip_wrench = { fx_n, fy_n, m_nmm }`: a force of fixed direction on the tip, and a
-//! moment (beyond.md B4): tissue pressing from one side, a tool's weight. The force
+//! moment (docs/model.md §10 B4): tissue pressing from one side, a tool's weight. The force
 //! `(fx, fy)` is fixed in the base frame (x along the unbent tube, distal; y towards the
 //! wire side) and acts at the distal corner O3_1 of tooth 1; the moment m acts about z.
 //! About the top O1_j of beam j, from the current shape:

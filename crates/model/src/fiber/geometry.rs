@@ -1,6 +1,6 @@
 //! The beam section as chord widths `b(u)` and their exact moments
 //! `∫ u^k b(u) du` (k = 0, 1, 2) over any slice `[a, b]`, for the fiber integrals of
-//! beyond.md B1 and B6.
+//! docs/model.md §10 B1 and B6.
 //!
 //! - Planar cut (model.md §2): `b(u) = 2(√(R_o² − u²) − √(max(R_i² − u², 0)))`, `d ≤ u ≤ R_o`.
 //! - On-axis cut (B6): the annular sector `R_i ≤ r ≤ R_o`, `|φ| ≤ α`, sliced at

@@ -1,4 +1,4 @@
-//! The moment–curvature law of one beam by fiber integration (beyond.md B1): the neutral
+//! The moment–curvature law of one beam by fiber integration (docs/model.md §10 B1): the neutral
 //! axis from axial balance (a bracketed, safeguarded Newton root), the moment about it and
 //! the exact derivatives.
 //!

@@ -1,4 +1,4 @@
-//! The fiber law (beyond.md B1, B6): the moment–curvature law of a beam integrated over
+//! The fiber law (docs/model.md §10 B1, B6): the moment–curvature law of a beam integrated over
 //! its real cross-section, fibre by fibre, with a compression law of its own.
 //!
 //! - [`geometry`]: the section as chord widths and their exact moments (planar and

@@ -1,4 +1,4 @@
-//! The stress over the section at one curvature, and its integrals (beyond.md B1).
+//! The stress over the section at one curvature, and its integrals (docs/model.md §10 B1).
 //!
 //! Fibres at `u` strain `ε(u) = κ (u − u_n)`; tension fibres follow the tension law σ_t,
 //! compression fibres `σ = −σ_c(−ε)`. On unloading every fibre reversed at its strain at

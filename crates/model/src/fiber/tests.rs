@@ -1,4 +1,4 @@
-//! Checks of beyond.md B1 and B6 on the fiber law.
+//! Checks of docs/model.md §10 B1 and B6 on the fiber law.
 
 use approx::assert_relative_eq;
 

@@ -1,4 +1,4 @@
-//! Materials and their equivalent modulus (Eqs. 1–10, 24; spec/model.md §3).
+//! Materials and their equivalent modulus (Eqs. 1–10, 24; docs/model.md §3).
 //!
 //! A material is a loading stress–strain curve (piecewise linear, MPa) and, for
 //! superelastic materials with hysteresis, a lower (reverse-plateau) boundary from which
@@ -53,7 +53,7 @@ impl Material {
         }
     }
 
-    /// The preset `niti-annealed` (spec/model.md §3), every stress times `plateau_scale`.
+    /// The preset `niti-annealed` (docs/model.md §3), every stress times `plateau_scale`.
     ///
     /// Loading: (0, 0) → (0.012353, 420) → (0.065, 470), then slope E_M = 10 000 MPa.
     /// Reverse plateau: the line through (0.0052941, 180) and (0.060, 230), extended
@@ -79,7 +79,7 @@ impl Material {
     }
 
     /// The preset `niti-annealed` at a temperature whose plateaus lie `delta_mpa` above
-    /// those of the reference temperature (beyond.md B2): every point of the
+    /// those of the reference temperature (docs/model.md §10 B2): every point of the
     /// transformation plateaus (the loading plateau's start and end, the lower line) moves
     /// by `Δ` along the austenite line, `(ε, σ) → (ε + Δ/E_A, σ + Δ)`, after the stresses
     /// are scaled by `plateau_scale`; the austenite line, `E_A` (the scaled curve's initial
@@ -139,7 +139,7 @@ impl Material {
         }
     }
 
-    /// The compression law of this (tension) law with ratio `r_c` (beyond.md B1):
+    /// The compression law of this (tension) law with ratio `r_c` (docs/model.md §10 B1):
     /// `σ_c(e) = r_c · σ_t(e / r_c)`, every knot `(ε, σ) → (r_c ε, r_c σ)` on the loading
     /// curve and the lower line; the slopes, so `E_A`, are unchanged. `r_c = 1` is a copy.
     pub fn compression_scaled(&self, r_c: f64) -> Material {
@@ -226,7 +226,7 @@ impl Material {
         self.load.stress_mpa(eps)
     }
 
-    /// Unloading stress from the reversal strain `eps_r` (spec/model.md §3); the loading
+    /// Unloading stress from the reversal strain `eps_r` (docs/model.md §3); the loading
     /// stress when there is no unloading branch or `eps ≥ eps_r`.
     pub fn unloading_stress_mpa(&self, eps: f64, eps_r: f64) -> f64 {
         match &self.lower {
@@ -246,7 +246,7 @@ impl Material {
     /// Unloading moment function for a beam that reached `eps_bu` before unloading:
     /// exact fibre-wise integration for `0 < ε ≤ ε_bu` (at ε_bu the values agree and the
     /// derivative is the unloading one), the loading law elsewhere
-    /// (spec/model.md §3 Decision). Without an unloading branch: the loading law.
+    /// (docs/model.md §3 Decision). Without an unloading branch: the loading law.
     #[inline]
     pub fn unloading_moment_function(&self, eps: f64, eps_bu: f64) -> (f64, f64) {
         match &self.lower {
@@ -303,7 +303,7 @@ mod tests {
     use super::*;
     use approx::assert_relative_eq;
 
-    /// spec/model.md §3 check values of the preset's loading E_eq (±1 MPa).
+    /// docs/model.md §3 check values of the preset's loading E_eq (±1 MPa).
     #[test]
     fn preset_loading_equivalent_modulus_check_values() {
         let m = Material::niti_annealed(1.0);

@@ -1,9 +1,9 @@
 //! Unloading branch of a superelastic law and its equivalent modulus by fibre-wise
-//! integration (paper Sec. 3.2.2 and Fig. 15; spec/model.md §3, Decision).
+//! integration (paper Sec. 3.2.2 and Fig. 15; docs/model.md §3, Decision).
 
 use super::curve::Pwl;
 
-/// The unloading rule from a reversal strain `e_r` (spec/model.md §3):
+/// The unloading rule from a reversal strain `e_r` (docs/model.md §3):
 ///
 /// ```text
 /// σ_unl(e; e_r) = min( σ_load(e), max( lower(e), σ_load(e_r) − E_A (e_r − e) ) ),  e ≤ e_r

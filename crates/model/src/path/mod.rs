@@ -1,5 +1,5 @@
 //! The quasi-static equilibrium path: pseudo-arclength continuation from rest through
-//! folds, with notches closing and reopening as events (spec/model.md §5, Decision
+//! folds, with notches closing and reopening as events (docs/model.md §5, Decision
 //! "Which equilibrium").
 //!
 //! Unknowns `y = (F_app1 / F_ref, θ_1, …, θ_n)`; the closed notches' angles are held at
@@ -48,7 +48,7 @@ pub struct PathSettings {
     /// Moment residual the corrector reaches, absolute floor \[N·mm\]. Default 1e-11.
     /// The corrector stops at `max(tol_moment_nmm, tol_moment_rel · M_scale)`, with
     /// `M_scale` the moments present (see [`crate::Residuals`]): 100 times inside the
-    /// acceptance bounds of spec §5.
+    /// acceptance bounds of docs/model.md §5.
     pub tol_moment_nmm: f64,
     /// Moment residual the corrector reaches, relative to the moments present. Default
     /// 1e-13 (≈ 450 ε: reachable in double precision at any load).
@@ -404,7 +404,7 @@ impl Path {
 
     /// Going back from a state in segment/point `from` towards rest, the last crossing of
     /// `target`: the largest point index k ≤ `from_point` with `F_t ≤ target`
-    /// and the crossing right after it (unloading, spec §5).
+    /// and the crossing right after it (unloading, docs/model.md §5).
     pub fn last_crossing_before(&self, from: Crossing, target: f64) -> Option<Crossing> {
         let start = match from {
             Crossing::Point(k) => k,

@@ -1,4 +1,4 @@
-//! The rest state under external loads (beyond.md B4): at zero wire tension the beams
+//! The rest state under external loads (docs/model.md §10 B4): at zero wire tension the beams
 //! carry only the loads' moments, `M_beam,j(θ_j) = M_ext,j(θ)` for every j. A load fixed in
 //! the base frame couples every angle, so the system is solved whole: Newton on the n
 //! angles with the loads ramped from zero (`λ M_ext`, λ: 0 → 1), each stage started from

@@ -1,4 +1,4 @@
-//! Stroke queries (beyond.md B5): the state of the traced loading path where the wire has
+//! Stroke queries (docs/model.md §10 B5): the state of the traced loading path where the wire has
 //! been pulled by a given stroke. The stroke is a function of arclength along the path, and
 //! a stroke query is its first crossing, as a force query is of the tension; where the
 //! stroke keeps rising through a fold of the tension, position control passes continuously
