@@ -5,15 +5,18 @@
 use serde::Serialize;
 
 use crate::chain::{Chain, ChainEval, Law};
-use crate::error::{ModelError, Result, echo, number, number_below};
+use crate::error::{ModelError, Result, number};
 use crate::friction::Phase;
 use crate::model::{Model, SolverKind};
 mod probe;
 mod reach;
 mod stroke;
+mod unsolved;
 pub use probe::LoadingProbe;
 pub use reach::Reach;
 pub use stroke::{StrokeFold, StrokePoint, StrokeProfile};
+use unsolved::{HINT_REST, no_sequential_solution, no_solution_note};
+pub(crate) use unsolved::{at_force, too_high, unsolved};
 
 use crate::path::{Continuation, Crossing, Fold, Path, PathSettings, PathState};
 use crate::sequential::{self, SequentialOutcome};
@@ -623,213 +626,5 @@ fn stuck_at(s: &State, phase: Phase, f: f64) -> State {
     s
 }
 
-fn no_solution_note(f: f64) -> String {
-    format!(
-        "sequential algorithm: F_t(F_app1) jumps over {} N (no solution)",
-        number(f)
-    )
-}
-
-/// What to change when a tension asked for cannot be solved.
-const HINT_FORCES: &str = "ask for other tensions (a smaller range or another step: --forces), or change the design ([material], [[notches]] or [effects] of the config)";
-
-/// What to change when the path cannot even start from rest.
-const HINT_REST: &str = "the solver finds no equilibrium path from zero tension: change the design ([material], [[notches]] or [effects] of the config)";
-
-/// A non-convergence at the state `at` the user asked for, as the input error
-/// [`ModelError::Unsolvable`] of the model's config (other errors unchanged).
-pub(crate) fn unsolved<'a>(
-    model: &'a Model,
-    at: impl FnOnce() -> String + 'a,
-) -> impl FnOnce(ModelError) -> ModelError + 'a {
-    move |e| e.unsolvable_at(&model.spec.source, at, || HINT_FORCES.to_string())
-}
-
-/// `F_t = 2.5 N (load phase)`: a state asked for, in messages.
-pub(crate) fn at_force(force: f64, phase: Phase) -> String {
-    format!("F_t = {} N ({} phase)", number(force), phase.as_str())
-}
-
-/// The sequential algorithm has no solution at `force` (F_t(F_app1) jumps over it).
-fn no_sequential_solution(model: &Model, force: f64, phase: Phase) -> ModelError {
-    ModelError::Unsolvable {
-        file: echo(&model.spec.source),
-        at: at_force(force, phase),
-        reason: "the sequential algorithm has no solution (F_t(F_app1) jumps over this tension)".into(),
-        hint: "use the quasi-static path, which has a solution at every tension ([model] solver = \"path\", the default), or ask for other tensions (--forces)".into(),
-    }
-}
-
-/// A tension beyond the traced part of the path: the path stopped (tracer failure, the
-/// tension ceiling, the tip tension turning negative) before `force` was reached.
-pub(crate) fn too_high(model: &Model, path: &Path, force: f64) -> ModelError {
-    let top = number_below(path.max_tension());
-    let why = match (path.stopped(), path.ended()) {
-        (Some(why), _) => format!(
-            "beyond the traced equilibrium path, which stops at {top} N: {}",
-            why.trim_start_matches("solver did not converge: ")
-        ),
-        (None, Some(end)) => format!(
-            "beyond the traced equilibrium path, which stops at {top} N before every notch is closed: {end}"
-        ),
-        (None, None) => format!(
-            "beyond the traced equilibrium path, which stops at {top} N before every notch is closed"
-        ),
-    };
-    ModelError::Unsolvable {
-        file: echo(&model.spec.source),
-        at: format!("F_t = {} N", number(force)),
-        reason: why,
-        hint: format!(
-            "ask for tensions up to {top} N (--forces), or change the design ([material], [[notches]] or [effects] of the config)"
-        ),
-    }
-}
-
 #[cfg(test)]
-mod tests {
-    use crate::{Instrument, ModelError, Residuals, Solver};
-
-    fn model_of(text: &str) -> crate::Model {
-        Instrument::from_toml_str(text, "case.toml", std::path::Path::new("."), "case")
-            .unwrap()
-            .model()
-            .unwrap()
-    }
-
-    fn sample(name: &str) -> crate::Model {
-        crate::samples::instrument(name).unwrap().model().unwrap()
-    }
-
-    /// Sample 1's geometry with another `[material]`/`[effects]` tail.
-    fn sample_1_with(tail: &str) -> String {
-        let text = crate::samples::SAMPLE_1;
-        let head = &text[..text.find("[material]").unwrap()];
-        format!("{head}{tail}")
-    }
-
-    #[test]
-    fn tensions_far_beyond_full_closure_meet_the_scaled_bounds() {
-        let model = sample("sample-1");
-        let mut solver = Solver::new(&model);
-        for f in [1e4, 1e6, 1e15, 1e300] {
-            let s = solver.loading(f).unwrap();
-            assert!(s.residuals.ok(), "{f}: {:?}", s.residuals);
-            assert_eq!(s.closed_notches(), (1..=6).collect::<Vec<_>>());
-            assert!((s.theta_rad - model.theta_max_total()).abs() < 1e-12);
-            assert!(s.residuals.force_n <= Residuals::FORCE_TOL_REL * f);
-            for n in &s.notches {
-                assert!(n.contact_moment_nmm > 0.0 && n.contact_moment_nmm.is_finite());
-            }
-        }
-        // Loading and unloading from far above closure: the same all-closed shape.
-        let back = solver.unloading(1e15, 1e12).unwrap();
-        assert!(back.residuals.ok() && back.closed_notches().len() == 6);
-    }
-
-    #[test]
-    fn a_tension_whose_moments_overflow_is_an_input_error() {
-        let model = sample("sample-1");
-        let e = Solver::new(&model).loading(1e308).unwrap_err();
-        assert!(matches!(e, ModelError::Unsolvable { .. }), "{e}");
-        assert!(e.is_input_error());
-        let m = e.to_string();
-        assert!(
-            m.contains("F_t = 1e308 N") && m.contains("not a finite number"),
-            "{m}"
-        );
-    }
-
-    /// A linear tube 10⁵ times stiffer than NiTi at rest closes near 1e5 N: past the old
-    /// fixed ceiling of 1e4 N, with moments whose rounding the old absolute corrector
-    /// tolerance (1e-11 N·mm) could not meet. The ceiling now scales with the force scale.
-    #[test]
-    fn a_stiff_tube_is_traced_to_full_closure() {
-        let model = model_of(&sample_1_with(
-            "[material]\nkind = \"linear\"\nyoungs_modulus_mpa = 1e9\n[effects]\nfriction = { mu = 0.31 }\n",
-        ));
-        assert!(model.force_scale_n > 1e5);
-        let mut solver = Solver::new(&model);
-        let path = solver.loading_path().unwrap();
-        assert!(
-            path.is_complete(),
-            "{:?} {:?}",
-            path.stopped(),
-            path.ended()
-        );
-        let top = path.max_tension();
-        assert!(top > 1e4, "{top}");
-        let forces: Vec<f64> = (0..=20).map(|k| 1.1 * top * k as f64 / 20.0).collect();
-        let states = solver.loading_curve(&forces).unwrap();
-        assert!(states.iter().all(|s| s.residuals.ok()));
-        assert_eq!(states.last().unwrap().closed_notches().len(), 6);
-    }
-
-    /// The tip-first example under a small tip load has a fold pair of zero length on its
-    /// loading path (the tension touches a level and rises again): no snap-through, and no
-    /// NaN from a segment without length.
-    #[test]
-    fn a_fold_pair_of_no_length_is_no_snap_through() {
-        let text = include_str!("../../../configs/examples/tip-first.toml")
-            .replace("[effects]\n", "[effects]\ntip_load = { force_n = 0.05 }\n");
-        let model = model_of(&text);
-        let mut solver = Solver::new(&model);
-        let path = solver.loading_path().unwrap().clone();
-        let pair = (1..path.len() - 1).any(|k| {
-            let same_angles = path
-                .theta(k)
-                .iter()
-                .zip(path.theta(k + 1))
-                .all(|(a, b)| (a - b).abs() <= 1e-9);
-            same_angles && (path.tension(k) - path.tension(k + 1)).abs() <= 1e-12
-        });
-        assert!(pair, "the case no longer has a fold pair of no length");
-        let snaps = solver.snap_throughs().unwrap();
-        for s in &snaps {
-            assert!(s.theta_after_rad > s.theta_before_rad, "{s:?}");
-        }
-        for k in 0..path.len() - 1 {
-            let f = 0.5 * (path.tension(k) + path.tension(k + 1));
-            let s = solver.loading(f).unwrap();
-            assert!(s.theta_rad.is_finite() && s.residuals.ok());
-        }
-    }
-
-    /// `unloading` of the sequential solver with hysteresis takes the strains on the way
-    /// up from the path, which it traces first (it used to expect it traced, a panic).
-    #[test]
-    fn sequential_unloading_with_hysteresis_traces_the_path_it_needs() {
-        let text = format!(
-            "{}\n[model]\nsolver = \"sequential\"\n",
-            crate::samples::SAMPLE_1
-        );
-        let model = model_of(&text);
-        assert!(model.spec.hysteresis);
-        let s = Solver::new(&model).unloading(0.3, 0.1).unwrap();
-        assert!(s.residuals.ok() && s.theta_rad > 0.0);
-    }
-
-    #[test]
-    fn a_tension_beyond_a_path_that_stops_early_names_the_config_and_the_top() {
-        let text = std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/tests/regressions/tracer-stops-early.toml"
-        ))
-        .unwrap();
-        let model = model_of(&text);
-        let mut solver = Solver::new(&model);
-        let top = solver.loading_path().unwrap().max_tension();
-        let e = solver.loading(2.0 * top).unwrap_err();
-        assert!(e.is_input_error(), "{e}");
-        let m = e.to_string();
-        assert!(m.starts_with("case.toml: F_t = "), "{m}");
-        let bound: f64 = m
-            .split("ask for tensions up to ")
-            .nth(1)
-            .and_then(|r| r.split(' ').next())
-            .and_then(|x| x.parse().ok())
-            .unwrap_or_else(|| panic!("{m}"));
-        assert!(bound <= top && bound > 0.9999 * top, "{bound} vs {top}");
-        assert!(solver.loading(bound).unwrap().residuals.ok());
-    }
-}
+mod tests;

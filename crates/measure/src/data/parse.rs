@@ -1,0 +1,278 @@
+//! The measurement CSV reader: rows checked one by one, grouped by (phase, force).
+
+use std::collections::{BTreeMap, HashMap};
+
+use sidenotch_model::Phase;
+
+use super::*;
+use crate::error::{MeasureError, Result};
+use crate::quote::{csv_cause, short_number};
+
+impl Measurements {
+    /// Parse measurement CSV text; `file` names it in errors.
+    ///
+    /// Errors name the file, the line and the column and state the rule broken; they
+    /// never repeat the text of a cell or of the header (the file may be anything).
+    /// Numbers the reader parsed may appear, in their shortest form.
+    pub fn parse(file: &str, text: &str) -> Result<Measurements> {
+        let err = |line: u64, column: Option<&str>, message: String| MeasureError::Data {
+            file: file.to_string(),
+            line,
+            column: column.map(str::to_string),
+            message,
+        };
+        let mut rdr = csv::ReaderBuilder::new()
+            .trim(csv::Trim::All)
+            .comment(Some(b'#'))
+            .flexible(false)
+            .from_reader(text.as_bytes());
+        let headers = rdr
+            .headers()
+            .map_err(|e| {
+                err(
+                    1,
+                    None,
+                    format!("cannot read the header: {}", csv_cause(&e, 0)),
+                )
+            })?
+            .clone();
+        if headers.is_empty() || headers.iter().all(|h| h.is_empty()) {
+            return Err(err(
+                0,
+                None,
+                format!("empty file: expected the header {HEADER}"),
+            ));
+        }
+        let mut col = [0usize; 6];
+        for (k, name) in COLUMNS.iter().enumerate() {
+            col[k] = headers.iter().position(|h| h == *name).ok_or_else(|| {
+                let hint = match *name {
+                    "force_N" if headers.iter().any(|h| h.starts_with("force")) => {
+                        " (forces are in N, column force_N)"
+                    }
+                    _ => "",
+                };
+                err(
+                    1,
+                    Some(name),
+                    format!(
+                        "missing column `{name}`{hint}; the header must hold {HEADER} (it has {} column(s))",
+                        headers.len()
+                    ),
+                )
+            })?;
+        }
+        let ignored_columns: Vec<String> = headers
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| !col.contains(i))
+            .map(|(_, h)| h.to_string())
+            .collect();
+
+        let mut groups: Vec<Group> = Vec::new();
+        let mut index: BTreeMap<(u8, u64), usize> = BTreeMap::new();
+        let mut seen: BTreeMap<(u8, u64, u32, Quantity), u64> = BTreeMap::new();
+        // Unknown quantities: the first MAX_IGNORED_LISTED listed, every one counted
+        // (a set, so that a file of distinct unknown names stays linear).
+        let mut ignored: Vec<Ignored> = Vec::new();
+        let mut ignored_at: HashMap<String, usize> = HashMap::new();
+        let mut unlisted: std::collections::HashSet<String> = std::collections::HashSet::new();
+        let mut rest = IgnoredRest::default();
+        let mut ignored_rows = 0usize;
+        let mut rows = 0usize;
+        for record in rdr.records() {
+            let record = record.map_err(|e| {
+                let line = e.position().map(|p| p.line()).unwrap_or(0);
+                err(line, None, csv_cause(&e, headers.len()))
+            })?;
+            let line = record.position().map(|p| p.line()).unwrap_or(0);
+            if rows + ignored_rows >= MAX_ROWS {
+                return Err(err(
+                    line,
+                    None,
+                    format!(
+                        "more than {MAX_ROWS} rows: a measurement file may have at most {MAX_ROWS}"
+                    ),
+                ));
+            }
+            let cell = |k: usize| record.get(col[k]).unwrap_or("");
+            let phase = match cell(0) {
+                "load" => Phase::Load,
+                "unload" => Phase::Unload,
+                _ => {
+                    return Err(err(
+                        line,
+                        Some("phase"),
+                        "not a phase: the phase must be load or unload".into(),
+                    ));
+                }
+            };
+            let trial: u32 = cell(1).parse().map_err(|_| {
+                err(
+                    line,
+                    Some("trial"),
+                    "not a trial number (an integer from 0 to 4294967295)".into(),
+                )
+            })?;
+            let force: f64 = cell(2).parse().map_err(|_| {
+                err(
+                    line,
+                    Some("force_N"),
+                    "not a number: the tension in N, without a unit".into(),
+                )
+            })?;
+            if !force.is_finite() || force < 0.0 {
+                return Err(err(
+                    line,
+                    Some("force_N"),
+                    format!(
+                        "{} N: a wire tension must be finite and ≥ 0",
+                        short_number(force)
+                    ),
+                ));
+            }
+            let qname = cell(3);
+            let notch_cell = cell(4);
+            let value: f64 = cell(5)
+                .parse()
+                .map_err(|_| err(line, Some("value"), "not a number".into()))?;
+            if !value.is_finite() {
+                return Err(err(
+                    line,
+                    Some("value"),
+                    "not a finite number (NaN and infinities are refused)".into(),
+                ));
+            }
+            if value.abs() > MAX_ABS_READING {
+                return Err(err(
+                    line,
+                    Some("value"),
+                    format!(
+                        "{}: a reading must be within ±{MAX_ABS_READING:e} (deg or mm)",
+                        short_number(value)
+                    ),
+                ));
+            }
+            let notch = if notch_cell.is_empty() {
+                None
+            } else {
+                let j: usize = notch_cell.parse().map_err(|_| {
+                    err(
+                        line,
+                        Some("notch"),
+                        "not a notch number (1 = the most distal)".into(),
+                    )
+                })?;
+                if j == 0 {
+                    return Err(err(
+                        line,
+                        Some("notch"),
+                        "notches are numbered from 1 (the most distal)".into(),
+                    ));
+                }
+                Some(j)
+            };
+            let q = match (qname, notch) {
+                ("theta_deg", None) => Quantity::Theta,
+                ("theta_deg", Some(_)) => {
+                    return Err(err(line, Some("notch"), "theta_deg is the total angle: leave notch empty (theta_j_deg is per notch)".into()));
+                }
+                (name, None) if QUANTITIES.contains(&name) => {
+                    return Err(err(
+                        line,
+                        Some("notch"),
+                        format!("{name} needs a notch number"),
+                    ));
+                }
+                ("theta_j_deg", Some(j)) => Quantity::ThetaJ(j),
+                ("x_O2_mm", Some(j)) => Quantity::XO2(j),
+                ("y_O2_mm", Some(j)) => Quantity::YO2(j),
+                ("x_O3_mm", Some(j)) => Quantity::XO3(j),
+                ("y_O3_mm", Some(j)) => Quantity::YO3(j),
+                (other, _) => {
+                    ignored_rows += 1;
+                    if let Some(&i) = ignored_at.get(other) {
+                        ignored[i].rows += 1;
+                    } else if ignored.len() < MAX_IGNORED_LISTED {
+                        ignored_at.insert(other.to_string(), ignored.len());
+                        ignored.push(Ignored {
+                            quantity: other.to_string(),
+                            rows: 1,
+                            first_line: line,
+                        });
+                    } else {
+                        rest.rows += 1;
+                        if !unlisted.contains(other) {
+                            unlisted.insert(other.to_string());
+                            rest.quantities += 1;
+                        }
+                    }
+                    continue;
+                }
+            };
+            let pkey = if phase == Phase::Load { 0u8 } else { 1u8 };
+            // −0 and 0 are one tension (they would print alike and group apart).
+            let force = force + 0.0;
+            let fkey = force.to_bits();
+            if let Some(first) = seen.insert((pkey, fkey, trial, q), line) {
+                let (name, j) = q.csv();
+                let what = j
+                    .map(|j| format!("{name} of notch {j}"))
+                    .unwrap_or_else(|| name.to_string());
+                return Err(err(
+                    line,
+                    Some("quantity"),
+                    format!(
+                        "duplicate row: {what} of trial {trial} at {} {} N is already on line {first}",
+                        phase.as_str(),
+                        short_number(force)
+                    ),
+                ));
+            }
+            let g = *index.entry((pkey, fkey)).or_insert_with(|| {
+                groups.push(Group {
+                    phase,
+                    force_n: force,
+                    values: BTreeMap::new(),
+                });
+                groups.len() - 1
+            });
+            groups[g].values.entry(q).or_default().push((trial, value));
+            rows += 1;
+        }
+        if rows == 0 {
+            let distinct = ignored.len() + rest.quantities;
+            return Err(err(
+                0,
+                None,
+                match ignored.first() {
+                    None => "no measurements: the file has a header but no rows".into(),
+                    Some(first) => format!(
+                        "no known quantity: its {ignored_rows} row(s) hold {distinct} unknown quantit{} (the first on line {}); the known ones are {}",
+                        if distinct == 1 { "y" } else { "ies" },
+                        first.first_line,
+                        QUANTITIES.join(", ")
+                    ),
+                },
+            ));
+        }
+        for g in &mut groups {
+            for v in g.values.values_mut() {
+                v.sort_by_key(|x| x.0);
+            }
+        }
+        groups.sort_by(|a, b| match (a.phase, b.phase) {
+            (Phase::Load, Phase::Unload) => std::cmp::Ordering::Less,
+            (Phase::Unload, Phase::Load) => std::cmp::Ordering::Greater,
+            (Phase::Load, Phase::Load) => a.force_n.total_cmp(&b.force_n),
+            (Phase::Unload, Phase::Unload) => b.force_n.total_cmp(&a.force_n),
+        });
+        Ok(Measurements {
+            file: file.to_string(),
+            groups,
+            ignored,
+            ignored_rest: rest,
+            ignored_columns,
+        })
+    }
+}
