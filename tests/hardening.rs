@@ -28,6 +28,14 @@ fn tree(dir: &Path) -> Vec<String> {
     out
 }
 
+/// Make a FIFO at `path` (false where `mkfifo` is missing or refuses).
+fn mkfifo(path: &Path) -> bool {
+    Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
 fn no_staging_left(dir: &Path) {
     for p in tree(dir) {
         assert!(
@@ -75,11 +83,7 @@ fn force_never_replaces_what_is_not_a_regular_file_and_keeps_permissions() {
     assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
     // A FIFO as output is refused before any work.
     let fifo = dir.join("fifo.csv");
-    if Command::new("mkfifo")
-        .arg(&fifo)
-        .status()
-        .is_ok_and(|s| s.success())
-    {
+    if mkfifo(&fifo) {
         let o = sidenotch(
             dir,
             &["synth", "--config", cfg, "--out", "fifo.csv", "--force"],
@@ -114,10 +118,7 @@ fn inputs_must_be_regular_files() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path();
     let fifo = dir.join("fifo");
-    let have_fifo = Command::new("mkfifo")
-        .arg(&fifo)
-        .status()
-        .is_ok_and(|s| s.success());
+    let have_fifo = mkfifo(&fifo);
     // Each would grow without end (/dev/zero) or block forever (a FIFO) if read.
     let mut cases: Vec<(Vec<&str>, &str)> = vec![
         (
@@ -384,7 +385,10 @@ fn a_full_disk_gives_one_line_and_no_partial_file() {
         &["simulate", "--forces", "0:3:0.01", "--json", "--out", "s"],
     );
     let err = stderr(&o);
+    // The run has ended: whatever it left on the tmpfs is there now.
+    let left = tree(&mnt);
     let _ = Command::new("umount").arg(&mnt).status();
+    assert!(left.is_empty(), "left on the full disk: {left:?}");
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(
@@ -392,8 +396,6 @@ fn a_full_disk_gives_one_line_and_no_partial_file() {
         "{err}"
     );
     assert!(!err.contains("Os {") && !err.contains("panicked"), "{err}");
-    // Unmounted: what the run left on the tmpfs is gone with it; check before unmount
-    // would race the binary, so the output folder's absence is checked on the error line.
     assert!(!err.contains(".partial"), "{err}");
 }
 

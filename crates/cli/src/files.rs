@@ -81,8 +81,7 @@ pub fn check_new(path: &Path) -> Result<()> {
 
 /// Declare a figure (its SVG and PNG).
 pub fn check_figure(base: &Path) -> Result<()> {
-    check_new(&base.with_extension("svg"))?;
-    check_new(&base.with_extension("png"))
+    plan_all(&figure_files(base))
 }
 
 /// Declare that the command owns `dir`: files of `family` there that this run does not
@@ -139,7 +138,7 @@ pub fn figure(
     base: &Path,
     render: impl FnOnce(&Path) -> std::result::Result<Vec<PathBuf>, sidenotch_plot::PlotError>,
 ) -> Result<Vec<PathBuf>> {
-    let (svg, png) = (base.with_extension("svg"), base.with_extension("png"));
+    let [svg, png] = figure_files(base);
     let staged = with(|o| -> Result<PathBuf> {
         let s = o.stage(&svg)?;
         o.stage(&png)?;

@@ -69,9 +69,6 @@ pub struct SynthArgs {
 pub fn run(a: SynthArgs) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
     let forces = parse_forces(&a.forces)?;
-    if a.trials == 0 {
-        return Err(input("--trials: at least 1"));
-    }
     let wide = match a.layout.as_str() {
         "long" => None,
         "wide" => Some(NotchOrder::parse(&a.notch_order)?),
@@ -89,8 +86,7 @@ pub fn run(a: SynthArgs) -> Result<()> {
         angles_only: a.angles_only,
         round: [a.round_n, a.round_deg, a.round_mm],
     };
-    // Budgets and every output refused before any work.
-    sidenotch_measure::synth::check_settings(&s, inst.notches.len())?;
+    // The output refused before any work (`synthesize` checks the budgets first).
     if let Some(p) = &a.out {
         crate::files::check_new(p)?;
     }

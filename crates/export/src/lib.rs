@@ -56,6 +56,16 @@ impl Format {
     /// Every format.
     pub const ALL: [Format; 4] = [Format::Dxf, Format::Gcode, Format::Svg, Format::Sheet];
 
+    /// The files of this format for the stem `stem` (`stem.nc`, `stem-sheet.md`, ...).
+    pub fn file_names(self, stem: &str) -> Vec<String> {
+        match self {
+            Format::Dxf => vec![format!("{stem}.dxf")],
+            Format::Gcode => vec![format!("{stem}.nc")],
+            Format::Svg => vec![format!("{stem}.svg")],
+            Format::Sheet => vec![format!("{stem}-sheet.md"), format!("{stem}-sheet.csv")],
+        }
+    }
+
     /// The word of `--format`: `dxf`, `gcode`, `svg` or `sheet`.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -189,15 +199,7 @@ pub fn export(p: &Profile, dialect: &Dialect, formats: &[Format], stem: &str) ->
     let wire: Vec<geometry::Segment> = run.moves.iter().map(|m| m.seg).collect();
     let mut files = Vec::new();
     let mut dxf_difference_mm = None;
-    let names: Vec<String> = formats
-        .iter()
-        .flat_map(|f| match f {
-            Format::Dxf => vec![format!("{stem}.dxf")],
-            Format::Gcode => vec![format!("{stem}.nc")],
-            Format::Svg => vec![format!("{stem}.svg")],
-            Format::Sheet => vec![format!("{stem}-sheet.md"), format!("{stem}-sheet.csv")],
-        })
-        .collect();
+    let names: Vec<String> = formats.iter().flat_map(|f| f.file_names(stem)).collect();
     for f in formats {
         match f {
             Format::Dxf => {

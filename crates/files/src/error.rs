@@ -84,12 +84,6 @@ pub enum FileError {
         /// The OS error.
         cause: std::io::Error,
     },
-    /// The same output was written twice in one run (a bug of the command).
-    #[error("{}: written twice in one run", shown(path))]
-    Twice {
-        /// The file.
-        path: PathBuf,
-    },
 }
 
 /// A byte count for messages: "4 MB", "12 KB", "17 bytes".
@@ -108,7 +102,7 @@ fn bytes(n: u64) -> String {
 impl FileError {
     /// Every file error is the user's to fix (exit code 2).
     pub fn is_input_error(&self) -> bool {
-        !matches!(self, FileError::Twice { .. })
+        true
     }
 }
 

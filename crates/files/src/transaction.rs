@@ -175,10 +175,6 @@ impl Outputs {
     /// Create `dir` and its missing parents now; the ones this run created are removed
     /// again (if left empty) when the transaction is not committed.
     pub fn create_folder(&mut self, dir: &Path) -> Result<(), FileError> {
-        self.ensure_dir(dir)
-    }
-
-    fn ensure_dir(&mut self, dir: &Path) -> Result<(), FileError> {
         let mut missing = Vec::new();
         let mut d = Some(dir);
         while let Some(p) = d {
@@ -202,7 +198,7 @@ impl Outputs {
         if let Some(s) = self.staging.get(dir) {
             return Ok(s.clone());
         }
-        self.ensure_dir(dir)?;
+        self.create_folder(dir)?;
         let pid = std::process::id();
         for k in 0..1000 {
             let s = dir.join(format!(".sidenotch-staging-{pid}-{k}"));
@@ -250,11 +246,6 @@ impl Outputs {
     /// Where `target`'s content is now: its staged file, if it was written in this run.
     pub fn staged_path(&self, target: &Path) -> Option<&Path> {
         self.staged.get(target).map(PathBuf::as_path)
-    }
-
-    /// The files staged so far (their final paths).
-    pub fn targets(&self) -> impl Iterator<Item = &Path> {
-        self.staged.keys().map(PathBuf::as_path)
     }
 
     /// Move every staged file into place as one step (see the module docs). Returns the

@@ -80,19 +80,6 @@ pub(crate) fn short_number(x: f64) -> String {
     }
 }
 
-/// The cause of a CSV error in words, without the content of the file (the `csv`
-/// crate's own messages are kept to their kind, position and counts).
-pub(crate) fn csv_cause(e: &csv::Error, header_fields: usize) -> String {
-    match e.kind() {
-        csv::ErrorKind::UnequalLengths { len, .. } => {
-            format!("malformed row: {len} fields, the header has {header_fields}")
-        }
-        csv::ErrorKind::Utf8 { .. } => "not UTF-8 text".to_string(),
-        csv::ErrorKind::Io(_) => "cannot be read".to_string(),
-        _ => "malformed CSV".to_string(),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

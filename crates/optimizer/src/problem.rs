@@ -188,8 +188,9 @@ pub const MAX_YIELD_SAMPLES: usize = 100_000;
 pub const MAX_FINALISTS: usize = 64;
 
 /// Most notch evaluations a design run may plan ([`DesignProblem::work`]): about
-/// 15 minutes on two cores at the measured rate (results/bench.md, ~60 000 notch
-/// evaluations per second).
+/// 11 minutes on two cores at the rate of results/bench.md (the default run's `explore`
+/// stage, 4 096 samples × (4 + … + 10) notches in 2.67 s: about 75 000 notch evaluations
+/// per second).
 pub const MAX_NOTCH_EVALUATIONS: u64 = 50_000_000;
 
 /// The work a design run plans, counted before it starts.
@@ -362,7 +363,7 @@ impl DesignProblem {
             return Err(DesignError::input(
                 "--samples",
                 format!(
-                    "{} per notch count over --notches {lo}..{hi} (with {} finalists and {} parts each) plans {:.1e} notch evaluations, at most {:.0e} (about 15 minutes on two cores): lower --samples or --yield-samples, or narrow --notches",
+                    "{} per notch count over --notches {lo}..{hi} (with {} finalists and {} parts each) plans {:.1e} notch evaluations, at most {:.0e} (about 11 minutes on two cores): lower --samples or --yield-samples, or narrow --notches",
                     s.samples_per_count,
                     s.finalists,
                     r.samples,

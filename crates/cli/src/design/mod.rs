@@ -25,7 +25,8 @@ use report::print_report;
 use summary::summary_json;
 use tables::{write_evaluations, write_pareto};
 
-/// Above this planned work (about a minute on two cores) a run announces itself.
+/// Above this planned work (about 40 s on two cores, see `MAX_NOTCH_EVALUATIONS`) a run
+/// announces itself.
 const LONG_RUN_NOTCH_EVALUATIONS: u64 = 3_000_000;
 
 /// Run `sidenotch-design`.
@@ -43,22 +44,11 @@ pub fn run() -> Result<()> {
 /// writes there. Others in the folder (a user's notes) are never touched.
 fn design_family(rel: &Path) -> bool {
     let name = rel.to_string_lossy();
-    let top = [
-        "design.toml",
-        "summary.json",
-        "evaluations.csv",
-        "pareto.csv",
-        "design.svg",
-        "design.png",
-        "envelope.svg",
-        "envelope.png",
-        "pareto-length.svg",
-        "pareto-length.png",
-        "pareto-strain.svg",
-        "pareto-strain.png",
-    ];
     if rel.components().count() == 1 {
-        return top.contains(&name.as_ref());
+        return TABLES.contains(&name.as_ref())
+            || FIGURES
+                .iter()
+                .any(|f| name == format!("{f}.svg") || name == format!("{f}.png"));
     }
     let in_cut = rel.parent().is_some_and(|p| p == Path::new("cut"));
     let cut_file = ["dxf", "nc", "svg"]
@@ -69,27 +59,30 @@ fn design_family(rel: &Path) -> bool {
     in_cut && cut_file
 }
 
+/// The tables of a design folder (the last only with `--pareto`).
+const TABLES: [&str; 4] = [
+    "design.toml",
+    "summary.json",
+    "evaluations.csv",
+    "pareto.csv",
+];
+
+/// The figures of a design folder, SVG and PNG each (the last two only with `--pareto`).
+const FIGURES: [&str; 4] = ["design", "envelope", "pareto-length", "pareto-strain"];
+
 /// Every file a run with these options writes (the cut files by the design's name).
 fn design_outputs(a: &DesignArgs, problem: &DesignProblem, dir: &Path, name: &str) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = ["design.toml", "summary.json", "evaluations.csv"]
-        .iter()
-        .map(|f| dir.join(f))
-        .collect();
-    if problem.pareto {
-        v.push(dir.join("pareto.csv"));
-    }
+    let with_pareto = if problem.pareto { 4 } else { 3 };
+    let mut v: Vec<PathBuf> = TABLES[..with_pareto].iter().map(|f| dir.join(f)).collect();
     if !a.no_plot {
-        let mut figs = vec!["design", "envelope"];
-        if problem.pareto {
-            figs.extend(["pareto-length", "pareto-strain"]);
-        }
-        for f in figs {
+        let figures = if problem.pareto { 4 } else { 2 };
+        for f in &FIGURES[..figures] {
             v.extend(crate::files::figure_files(&dir.join(f)));
         }
     }
     let stem = crate::args::sanitize(name);
-    for f in [".dxf", ".nc", ".svg", "-sheet.md", "-sheet.csv"] {
-        v.push(dir.join("cut").join(format!("{stem}{f}")));
+    for f in sidenotch_export::Format::ALL {
+        v.extend(f.file_names(&stem).iter().map(|n| dir.join("cut").join(n)));
     }
     v
 }

@@ -6,7 +6,8 @@ use sidenotch_model::Phase;
 
 use super::*;
 use crate::error::{MeasureError, Result};
-use crate::quote::{csv_cause, short_number};
+use crate::quote::short_number;
+use sidenotch_model::material::csv_cause;
 
 impl Measurements {
     /// Parse measurement CSV text; `file` names it in errors.

@@ -22,8 +22,9 @@ pub use write::to_wide;
 
 use crate::data::{MAX_ABS_READING, MAX_FILE_BYTES, MAX_ROWS, Measurements, num};
 use crate::error::{MeasureError, Result};
-use crate::quote::{csv_cause, short_number};
+use crate::quote::short_number;
 use cells::{detect_delimiter, header_unit, number};
+use sidenotch_model::material::csv_cause;
 
 /// How the loading and unloading rows are told apart.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -257,8 +257,10 @@ fn short(x: f64) -> String {
     }
 }
 
-/// The cause of a CSV error in words, without the content of the file.
-fn csv_cause(e: &csv::Error, header_fields: usize) -> String {
+/// The cause of a CSV error in words, without the content of the file (the `csv`
+/// crate's own messages are kept to their kind, position and counts). Every CSV reader
+/// of the workspace words its errors with this.
+pub fn csv_cause(e: &csv::Error, header_fields: usize) -> String {
     match e.kind() {
         csv::ErrorKind::UnequalLengths { len, .. } => {
             format!("malformed row: {len} fields, the header has {header_fields}")
