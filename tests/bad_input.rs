@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{assert_refused, root, sidenotch};
+use common::{assert_refused, root, sidenotch, stderr};
 
 #[test]
 fn every_corpus_config_is_refused_with_its_message() {
@@ -89,4 +89,76 @@ fn an_output_folder_that_cannot_be_created_is_a_clear_input_error() {
         ],
     );
     assert_refused(&o, &["file/sub", "cannot write", "Not a directory"]);
+}
+
+#[test]
+fn mistyped_commands_and_options_get_a_did_you_mean() {
+    let tmp = tempfile::tempdir().unwrap();
+    let o = sidenotch(tmp.path(), &["simulat"]);
+    assert_refused(
+        &o,
+        &["simulat", "tip: a similar subcommand exists: 'simulate'"],
+    );
+    let o = sidenotch(tmp.path(), &["simulate", "--unlaod"]);
+    assert_refused(
+        &o,
+        &["--unlaod", "tip: a similar argument exists: '--unload'"],
+    );
+    // Nothing close: no tip, the message as before.
+    let o = sidenotch(tmp.path(), &["xyzzy"]);
+    assert_refused(&o, &["unrecognized subcommand 'xyzzy'"]);
+    assert!(!stderr(&o).contains("tip:"), "{}", stderr(&o));
+}
+
+/// Sample 1 with `effects` as its `[effects]` table.
+fn sample_with(effects: &str) -> String {
+    let text = std::fs::read_to_string(root().join("configs/sample-1.toml")).unwrap();
+    let head = text.split("[effects]").next().unwrap().to_string();
+    format!("{head}[effects]\n{effects}\n")
+}
+
+#[test]
+fn a_mistyped_effect_name_gets_a_did_you_mean() {
+    let tmp = tempfile::tempdir().unwrap();
+    std::fs::write(
+        tmp.path().join("c.toml"),
+        sample_with("frictoin = { mu = 0.3 }"),
+    )
+    .unwrap();
+    let o = sidenotch(tmp.path(), &["info", "--config", "c.toml"]);
+    assert_refused(
+        &o,
+        &[
+            "c.toml: effects.frictoin: unknown effect; the library has friction, hysteresis,",
+            ", tip_wrench; did you mean `friction`?",
+        ],
+    );
+    // A name far from every effect keeps the message without a guess.
+    std::fs::write(
+        tmp.path().join("d.toml"),
+        sample_with("magnetism = { b = 1 }"),
+    )
+    .unwrap();
+    let o = sidenotch(tmp.path(), &["info", "--config", "d.toml"]);
+    assert_refused(&o, &["effects.magnetism: unknown effect; the library has"]);
+    assert!(!stderr(&o).contains("did you mean"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_mistyped_effect_parameter_gets_a_did_you_mean() {
+    let tmp = tempfile::tempdir().unwrap();
+    let config = sample_with("friction = { mu = 0.3 }\ninsert_stiffness = { ei_nm2 = 4 }");
+    std::fs::write(tmp.path().join("c.toml"), config).unwrap();
+    let o = sidenotch(tmp.path(), &["info", "--config", "c.toml"]);
+    assert_refused(
+        &o,
+        &[
+            "c.toml: effects.insert_stiffness.ei_nm2: unknown parameter; expected ei_nmm2; did you mean `ei_nmm2`?",
+        ],
+    );
+    let config = sample_with("friction = { mu = 0.3, nu = 2 }");
+    std::fs::write(tmp.path().join("d.toml"), config).unwrap();
+    let o = sidenotch(tmp.path(), &["info", "--config", "d.toml"]);
+    assert_refused(&o, &["effects.friction.nu: unknown parameter; expected mu"]);
+    assert!(!stderr(&o).contains("did you mean"), "{}", stderr(&o));
 }

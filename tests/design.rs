@@ -31,7 +31,7 @@ const DEFAULTS: Requirement = Requirement {
 /// reaches the target and the closing order up to full closure.
 fn check_design(dir: &Path, req: &Requirement) -> (f64, Vec<usize>) {
     let inst = Instrument::load(&dir.join("design.toml")).expect("design.toml reads back");
-    let model = inst.model().expect("design.toml builds");
+    let model = inst.model().clone();
     let target = req.target_deg.to_radians();
     // Capacity, Eq. (44).
     assert!(
@@ -65,9 +65,9 @@ fn check_design(dir: &Path, req: &Requirement) -> (f64, Vec<usize>) {
         assert!(*e <= req.strain_limit + 1e-12, "notch {}: {e}", j + 1);
     }
     // Manufacturability with the default shop limits, and the length.
-    let od = inst.outer_diameter_mm;
+    let od = inst.outer_diameter_mm();
     let mut length = 0.0;
-    for t in &inst.notches {
+    for t in inst.notches() {
         assert!(t.beam_length_mm >= 0.25 + 2.0 * 0.02 - 1e-9);
         assert!(t.tooth_height_mm >= 0.5 - 1e-9);
         assert!(od - t.depth_mm >= 0.1 - 1e-9);
@@ -271,7 +271,7 @@ fn a_tip_first_design_closes_its_notches_in_order_from_the_tip() {
     let (_, order) = check_design(&out, &DEFAULTS);
     let n = Instrument::load(&out.join("design.toml"))
         .unwrap()
-        .notches
+        .notches()
         .len();
     assert_eq!(order, (1..=n).collect::<Vec<_>>(), "closing order");
     assert!(stdout(&o).contains("closing order under loading: [1, 2"));

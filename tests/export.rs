@@ -212,7 +212,7 @@ fn options_reach_the_files() {
     );
     let nc = std::fs::read_to_string(out2.join("sample-3.nc")).unwrap();
     let inst = sidenotch_model::samples::instrument("sample-3").unwrap();
-    assert_eq!(nc.matches("\nM00\n").count(), inst.notches.len());
+    assert_eq!(nc.matches("\nM00\n").count(), inst.notches().len());
     assert!(
         nc.contains("\nM60\nE1001\n")
             && nc.contains("(dialect shop-a)")

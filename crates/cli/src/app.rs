@@ -1,15 +1,16 @@
 //! The `sidenotch` command line: the verbs and their dispatch.
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, Parser, Subcommand};
 
 use crate::{
-    calibrate, compare, diagnose, error, export, fit, import, info, simulate, sweep, synth,
+    calibrate, compare, completions, diagnose, error, export, fit, import, info, manpages,
+    simulate, sweep, synth,
 };
 
-/// Model superelastic (NiTi) side-notched tube instruments: bending under wire tension,
-/// loading and unloading, with friction, contact and hysteresis.
+/// Model superelastic (NiTi) side-notched tube instruments, check them against bench
+/// measurements and write their cut files (the design search is `sidenotch-design`).
 #[derive(Parser, Debug)]
-#[command(name = "sidenotch", version, about, long_about = None, propagate_version = true)]
+#[command(name = "sidenotch", version, long_about = None, propagate_version = true)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -20,13 +21,13 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Solve an instrument at a series of wire tensions: table of Θ, every θ_j and point, and plots.
+    /// Solve an instrument at a series of wire tensions (or strokes): Θ, every θ_j and point, snap-throughs; a table and plots.
     Simulate(simulate::SimulateArgs),
     /// Compare the model with measured shapes: metrics, residuals, where it fails most, plots.
     Compare(compare::CompareArgs),
-    /// Calibrate named parameters against measurements (bounded least squares).
+    /// Calibrate named parameters against measurements (bounded least squares) and write the calibrated config.
     Fit(fit::FitArgs),
-    /// Find which physical effect is missing: add, fit and rank every library effect.
+    /// Find which physical effect is missing: add, fit and rank every library effect (`--greedy`: add them step by step).
     Diagnose(diagnose::DiagnoseArgs),
     /// Calibrate a tube stock once on several instruments (shared and per-instrument parameters) and predict the next.
     Calibrate(calibrate::CalibrateArgs),
@@ -34,12 +35,21 @@ enum Command {
     Synth(synth::SynthArgs),
     /// Convert a wide bench table (one column per notch angle) to the measurement CSV.
     Import(import::ImportArgs),
-    /// Vary parameters over a grid: closing order, force to a target angle, bending radius, peak strain.
+    /// Vary parameters over a grid: closing order, force to a target angle, bending radius, peak strain, lateral extent.
     Sweep(sweep::SweepArgs),
     /// Wire-EDM cut files: DXF, ISO G-code, SVG drawing and cut sheet, each program read back and inspected.
     Export(export::ExportArgs),
     /// Show the derived geometry of an instrument: sections, closure angles and strains.
     Info(info::InfoArgs),
+    /// Print a shell completion script for `sidenotch` or `sidenotch-design`.
+    Completions(completions::CompletionsArgs),
+    /// Write the manual pages (roff) of `sidenotch`, each of its commands and `sidenotch-design`.
+    Man(manpages::ManArgs),
+}
+
+/// The command line of `sidenotch`, as clap describes it (for completions and manual pages).
+pub fn command() -> clap::Command {
+    Cli::command()
 }
 
 /// Parse the arguments of `sidenotch` and run the verb.
@@ -60,6 +70,8 @@ pub fn run() -> anyhow::Result<()> {
         Command::Info(a) => info::run(a),
         Command::Sweep(a) => sweep::run(a),
         Command::Export(a) => export::run(a),
+        Command::Completions(a) => completions::run(a),
+        Command::Man(a) => manpages::run(a),
     };
     crate::files::finish(result)
 }
@@ -92,6 +104,15 @@ pub fn clap_exit(e: clap::Error) -> anyhow::Result<()> {
         && let Some(next) = lines.next()
     {
         first = format!("{first} {next}");
+    }
+    // A did-you-mean of clap ("tip: a similar subcommand exists: 'simulate'") joins the line.
+    let tips: Vec<&str> = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| l.starts_with("tip: "))
+        .collect();
+    for tip in tips {
+        first = format!("{first}; {tip}");
     }
     Err(error::input(format!("{first} (see --help)")))
 }

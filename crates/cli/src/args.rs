@@ -24,7 +24,7 @@ impl ConfigData {
     pub fn load(&self) -> Result<(Instrument, Measurements)> {
         let inst = load_instrument(self.config.as_deref())?;
         let m = Measurements::load(&self.data)?;
-        m.check_notches(inst.notches.len())?;
+        m.check_notches(inst.notches().len())?;
         Ok((inst, m))
     }
 }

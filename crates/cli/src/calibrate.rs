@@ -61,7 +61,7 @@ fn load_set(text: &str, flag: &str) -> Result<Set> {
     }
     let instrument = Instrument::load(Path::new(config))?;
     let data = Measurements::load(Path::new(data))?;
-    data.check_notches(instrument.notches.len())?;
+    data.check_notches(instrument.notches().len())?;
     Ok(Set { instrument, data })
 }
 
@@ -183,7 +183,7 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
         Some(dir) => sets
             .iter()
             .chain(&predict)
-            .map(|s| dir.join(format!("{}.toml", sanitize(&s.instrument.name))))
+            .map(|s| dir.join(format!("{}.toml", sanitize(s.instrument.name()))))
             .collect(),
         None => Vec::new(),
     };

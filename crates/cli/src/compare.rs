@@ -128,7 +128,7 @@ fn residual_tables(c: &Comparison) -> (String, String) {
 
 pub fn run(a: CompareArgs) -> Result<()> {
     let (inst, data) = a.input.load()?;
-    let dir = output_dir(a.out.as_deref(), "compare", &inst.name);
+    let dir = output_dir(a.out.as_deref(), "compare", inst.name());
     // Every output refused before any work.
     crate::files::plan_all(&[dir.join("residuals.csv"), dir.join("angles.csv")])?;
     if !a.no_plot || a.report.is_some() {
@@ -139,7 +139,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
         crate::files::check_new(path)?;
     }
     let c = compare(&inst, &data)?;
-    let model = inst.model()?;
+    let model = inst.model();
     create_dir(&dir)?;
     let (pts, ang) = residual_tables(&c);
     let mut written = Vec::new();
@@ -152,7 +152,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     if !a.no_plot || a.report.is_some() {
         figs.extend(figures::compare_figure(
             &dir.join("compare"),
-            &model,
+            model,
             &data,
             &c,
         )?);
@@ -171,7 +171,7 @@ pub fn run(a: CompareArgs) -> Result<()> {
     } else {
         println!(
             "{} against {} ({} tensions, {} measured quantities)",
-            inst.name,
+            inst.name(),
             data.file,
             data.groups.len(),
             c.residual_count

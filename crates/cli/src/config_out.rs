@@ -11,12 +11,12 @@ pub fn write_config(inst: &Instrument, path: &Path) -> Result<String> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         crate::files::create_dir(dir)?;
     }
-    let mut inst = inst.clone();
+    let mut parts = inst.to_builder();
     if let MaterialChoice::Curve {
         path: rel,
         resolved,
         ..
-    } = &mut inst.material
+    } = &mut parts.material
     {
         let abs = resolved.canonicalize().unwrap_or_else(|_| resolved.clone());
         let dir: PathBuf = path
@@ -30,11 +30,13 @@ pub fn write_config(inst: &Instrument, path: &Path) -> Result<String> {
             Err(_) => abs.display().to_string(),
         };
     }
+    // Only the path as written changes: the instrument is the same.
+    let inst = parts.build()?;
     // The source may hold any character (a newline in a path would end the comment).
     let text = format!(
         "# Written by sidenotch {} from {}.\n{}",
         env!("CARGO_PKG_VERSION"),
-        sidenotch_files::quoted(&inst.source),
+        sidenotch_files::quoted(inst.source()),
         inst.to_toml_string()
     );
     crate::files::write(path, &text)?;

@@ -52,12 +52,16 @@ pub struct DiagnoseArgs {
     pub refit: Vec<String>,
 }
 
-/// Apply `--bench` items to the instrument's `[bench]`.
-pub fn declare_bench(inst: &mut Instrument, items: &[String]) -> Result<()> {
+/// The instrument with the `--bench` items added to its `[bench]`.
+pub fn declare_bench(inst: Instrument, items: &[String]) -> Result<Instrument> {
+    if items.is_empty() {
+        return Ok(inst);
+    }
+    let mut parts = inst.to_builder();
     for item in items {
         match item.trim() {
-            "insert" => inst.bench.insert = true,
-            "tip_contact" | "tip-contact" => inst.bench.tip_contact = true,
+            "insert" => parts.bench.insert = true,
+            "tip_contact" | "tip-contact" => parts.bench.tip_contact = true,
             other => {
                 return Err(crate::error::input(format!(
                     "--bench {other}: the bench items are insert and tip_contact"
@@ -65,7 +69,7 @@ pub fn declare_bench(inst: &mut Instrument, items: &[String]) -> Result<()> {
             }
         }
     }
-    Ok(())
+    Ok(parts.build()?)
 }
 
 /// How `run_diagnosis` runs.
@@ -197,7 +201,7 @@ pub fn text(inst: &Instrument, data: &Measurements, d: &Diagnosis) -> String {
     }
     let mut s = format!(
         "{} against {}: {} (noise floor {}; {})\n",
-        inst.name,
+        inst.name(),
         data.file,
         rmse(&d.baseline.metrics).trim(),
         floor.join(", "),
@@ -297,8 +301,8 @@ pub fn ladder_text(g: &Greedy) -> String {
 }
 
 pub fn run(a: DiagnoseArgs) -> Result<()> {
-    let (mut inst, data) = a.input.load()?;
-    declare_bench(&mut inst, &a.bench)?;
+    let (inst, data) = a.input.load()?;
+    let inst = declare_bench(inst, &a.bench)?;
     sidenotch_measure::diagnose::check_exclude(&a.exclude)?;
     let t = std::time::Instant::now();
     let mode = Mode {
@@ -308,7 +312,7 @@ pub fn run(a: DiagnoseArgs) -> Result<()> {
     };
     // Every output refused before any work.
     if a.greedy {
-        let dir = output_dir(a.plot_dir.as_deref(), "diagnose", &inst.name);
+        let dir = output_dir(a.plot_dir.as_deref(), "diagnose", inst.name());
         crate::files::check_figure(&dir.join("ladder"))?;
     }
     if let Some(out) = &a.out {
@@ -318,7 +322,7 @@ pub fn run(a: DiagnoseArgs) -> Result<()> {
     let seconds = t.elapsed().as_secs_f64();
     let mut written = Vec::new();
     if a.greedy && !g.ladder.is_empty() {
-        let dir = output_dir(a.plot_dir.as_deref(), "diagnose", &inst.name);
+        let dir = output_dir(a.plot_dir.as_deref(), "diagnose", inst.name());
         create_dir(&dir)?;
         // Angles-only data: the ladder of the Θ RMSE.
         let by_angle = g.first.baseline.metrics.all.position_rmse_mm.is_none();

@@ -173,7 +173,7 @@ pub fn write_cut_files(
     dir: &Path,
 ) -> Result<ExportSummary> {
     let profile = Profile::new(inst, settings)?;
-    let stem = crate::args::sanitize(&inst.name);
+    let stem = crate::args::sanitize(inst.name());
     let e = export(&profile, dialect, formats, &stem)?;
     // Every file refused before the first is written.
     crate::files::plan_all(
@@ -195,7 +195,7 @@ pub fn write_cut_files(
         eprintln!("warning: cut files: {w}");
     }
     Ok(ExportSummary {
-        name: inst.name.clone(),
+        name: inst.name().to_string(),
         files,
         notches: profile.notches.len(),
         kerf_radius_mm: profile.kerf_radius_mm(),
@@ -214,7 +214,7 @@ pub fn run(a: ExportArgs) -> Result<()> {
     let formats = Format::parse_list(&a.format)?;
     let settings = a.cut.settings()?;
     let dialect = a.cut.dialect()?;
-    let dir = output_dir(a.out.as_deref(), "export", &inst.name);
+    let dir = output_dir(a.out.as_deref(), "export", inst.name());
     let s = write_cut_files(&inst, &settings, &dialect, &formats, &dir)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&s)?);

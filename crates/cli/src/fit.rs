@@ -100,7 +100,7 @@ pub fn run(a: FitArgs) -> Result<()> {
     } else {
         println!(
             "{} against {}: {} parameter(s), {} weighted residuals, {} model evaluations",
-            inst.name,
+            inst.name(),
             data.file,
             refs.len(),
             r.residuals,

@@ -73,7 +73,7 @@ fn read_table(path: &std::path::Path) -> Result<String> {
 
 pub fn run(a: ImportArgs) -> Result<()> {
     let notches = match &a.config {
-        Some(p) => Some(sidenotch_model::Instrument::load(p)?.notches.len()),
+        Some(p) => Some(sidenotch_model::Instrument::load(p)?.notches().len()),
         None => None,
     };
     let phase = match a.phase.as_deref() {

@@ -63,7 +63,7 @@ struct Info {
 
 pub fn run(a: InfoArgs) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
-    let model = inst.model()?;
+    let model = inst.model();
     let info = Info {
         name: model.spec.name.clone(),
         material: model.spec.material.source().to_string(),
@@ -75,16 +75,20 @@ pub fn run(a: InfoArgs) -> Result<()> {
             Cut::Planar => "planar",
             Cut::OnAxis => "on-axis",
         },
-        temperature_c: inst.thermal.temperature_c(),
-        reference_temperature_c: inst.thermal.reference_c(),
-        compression: match &inst.compression {
+        temperature_c: inst.thermal().temperature_c(),
+        reference_temperature_c: inst.thermal().reference_c(),
+        compression: match &inst.compression() {
             Compression::Ratio(r) => format!("ratio {r}"),
             Compression::Curve { path, .. } => format!("curve {path}"),
         },
         wire_compliance_mm_per_n: model.wire_compliance_mm_per_n(),
         mu: model.spec.wire.mu,
         hysteresis: model.spec.hysteresis,
-        effects: inst.effects.iter().map(|e| e.name().to_string()).collect(),
+        effects: inst
+            .effects()
+            .iter()
+            .map(|e| e.name().to_string())
+            .collect(),
         theta_max_deg: model.theta_max_total().to_degrees(),
         backbone_height_mm: model.backbone_height_mm(),
         notches: model

@@ -38,13 +38,13 @@ pub fn write(
         .filter(|p| p.extension().is_some_and(|e| e == "svg"))
         .collect();
     let mut h = String::new();
-    let title = format!("{} against {}", inst.name, data.file);
+    let title = format!("{} against {}", inst.name(), data.file);
     let _ = write!(
         h,
         "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>sidenotch: {t}</title>\n<style>body{{font-family:sans-serif;max-width:1600px;margin:2em auto;padding:0 1em;color:#222}}pre{{background:#f6f6f6;padding:1em;overflow-x:auto}}table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:.3em .6em;text-align:right}}th{{background:#eee}}td:first-child,th:first-child{{text-align:left}}svg{{max-width:100%;height:auto}}.verdict{{font-size:1.1em;background:#eef6ee;padding:.8em;border-left:4px solid #4a4}}</style></head><body>\n<h1>{t}</h1>\n<p>sidenotch {v}; config {src}; {g} tensions, {q} measured quantities.</p>\n",
         t = esc(&title),
         v = env!("CARGO_PKG_VERSION"),
-        src = esc(&inst.source),
+        src = esc(inst.source()),
         g = data.groups.len(),
         q = c.residual_count
     );

@@ -1,6 +1,8 @@
 //! `sidenotch simulate`: the forward model at a series of wire tensions.
 
-use std::io::Write;
+mod summary;
+
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 
 use anyhow::{Context, Result};
@@ -18,6 +20,17 @@ pub enum Format {
     Table,
     /// The measurement CSV of docs/formats.md §2 (trial 1), readable by `compare`.
     Measurements,
+}
+
+/// What `simulate` prints on standard output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Print {
+    /// A few lines for a person: instrument, tensions, Θ, snap-throughs, closure, files.
+    Summary,
+    /// The table as CSV, in the `--format` layout (what the table file holds without `--json`).
+    Csv,
+    /// The table as JSON, with every per-notch quantity (what `--json` prints).
+    Json,
 }
 
 /// Arguments of `simulate`.
@@ -38,9 +51,14 @@ pub struct SimulateArgs {
     /// Append the unloading series from B back to A (after the loading series).
     #[arg(long)]
     pub unload: bool,
-    /// Print JSON instead of CSV.
+    /// Write the table as JSON (table.json) instead of CSV; it is printed unless `--print`
+    /// asks for something else.
     #[arg(long, conflicts_with = "format")]
     pub json: bool,
+    /// What to print on standard output. Default: `json` with `--json`, otherwise
+    /// `summary` on a terminal and `csv` when the output is a pipe or a file.
+    #[arg(long, value_enum, value_name = "WHAT")]
+    pub print: Option<Print>,
     /// Table layout.
     #[arg(long, value_enum, default_value_t = Format::Table)]
     pub format: Format,
@@ -57,9 +75,9 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         return run_stroke(a);
     }
     let inst = load_instrument(a.config.as_deref())?;
-    let model = inst.model()?;
+    let model = inst.model();
     plan_outputs(&a, &model.spec.name)?;
-    let mut solver = Solver::new(&model);
+    let mut solver = Solver::new(model);
     let load_forces = match &a.forces {
         Some(text) => parse_forces(text)?,
         None => default_forces(&mut solver)?,
@@ -79,38 +97,58 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     } else {
         solver.history(&load_forces)
     }
-    .with_context(|| format!("{}: solving", inst.source))?;
+    .with_context(|| format!("{}: solving", inst.source()))?;
     let snaps = solver.snap_throughs().unwrap_or_default();
-    let (text, dir, mut written) = write_table(&a, &model, &snaps, &points, None)?;
+    let (text, dir, mut written) = write_table(&a, model, &snaps, &points, None)?;
     if !a.no_plot {
         written.extend(figures::simulate_figure(
             &dir.join("shapes"),
-            &model,
+            model,
             &mut solver,
             &points,
         )?);
     }
-    let mut stdout = std::io::stdout().lock();
-    // A closed pipe (e.g. `| head`) is not an error.
-    let _ = stdout.write_all(text.as_bytes());
-    summary(&model, &points, &snaps, &written);
+    if print_mode(&a) == Print::Summary {
+        print(&summary::forces(model, &points, &snaps, &written));
+    } else {
+        print(&text);
+        report(model, &points, &snaps, &written);
+    }
     Ok(())
+}
+
+/// What to print: `--print`, else JSON with `--json`, else a summary on a terminal and
+/// the CSV table otherwise (pipes and files get the table, as scripts expect).
+fn print_mode(a: &SimulateArgs) -> Print {
+    a.print.unwrap_or(if a.json {
+        Print::Json
+    } else if std::io::stdout().is_terminal() {
+        Print::Summary
+    } else {
+        Print::Csv
+    })
+}
+
+/// Write `text` to standard output; a closed pipe (e.g. `| head`) is not an error.
+fn print(text: &str) {
+    let mut stdout = std::io::stdout().lock();
+    let _ = stdout.write_all(text.as_bytes());
 }
 
 /// `simulate --stroke`: the loading path under position control.
 fn run_stroke(a: SimulateArgs) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
-    let model = inst.model()?;
+    let model = inst.model();
     plan_outputs(&a, &model.spec.name)?;
-    let mut solver = Solver::new(&model);
+    let mut solver = Solver::new(model);
     let strokes = parse_strokes(a.stroke.as_deref().unwrap_or_default())?;
     check_budget(&a, strokes.len(), model.len())?;
     let solved = solver
         .stroke_curve(&strokes)
-        .with_context(|| inst.source.clone())?;
+        .with_context(|| inst.source().to_string())?;
     let profile = solver
         .stroke_profile()
-        .with_context(|| format!("{}: solving", inst.source))?;
+        .with_context(|| format!("{}: solving", inst.source()))?;
     let snaps = solver.snap_throughs().unwrap_or_default();
     let points: Vec<LoadPoint> = solved
         .iter()
@@ -121,19 +159,21 @@ fn run_stroke(a: SimulateArgs) -> Result<()> {
             note: None,
         })
         .collect();
-    let (text, dir, mut written) = write_table(&a, &model, &snaps, &points, Some(&strokes))?;
+    let (text, dir, mut written) = write_table(&a, model, &snaps, &points, Some(&strokes))?;
     if !a.no_plot {
         written.extend(figures::stroke_figure(
             &dir.join("shapes"),
-            &model,
+            model,
             &profile,
             &snaps,
             &solved,
         )?);
     }
-    let mut stdout = std::io::stdout().lock();
-    // A closed pipe (e.g. `| head`) is not an error.
-    let _ = stdout.write_all(text.as_bytes());
+    if print_mode(&a) == Print::Summary {
+        print(&summary::strokes(model, &solved, &profile, &written));
+        return Ok(());
+    }
+    print(&text);
     let name = &model.spec.name;
     if let Some(last) = solved.last() {
         eprintln!(
@@ -174,15 +214,17 @@ fn check_budget(a: &SimulateArgs, states: usize, notches: usize) -> Result<()> {
             "{what}: {states} states{unload} × {notches} notches = {cells} notch states, at most {MAX_NOTCH_STATES}: use a larger STEP"
         )));
     }
-    // Bytes per notch state of each layout (measured on sample 1, rounded up).
-    let per_cell: u64 = if a.json { 1200 } else { 200 };
+    // Bytes per notch state of each layout (measured on sample 1, rounded up); a JSON
+    // printed beside a CSV file is held too.
+    let json = a.json || a.print == Some(Print::Json);
+    let per_cell: u64 = if json { 1200 } else { 200 };
     let bytes = cells as u64 * per_cell;
     if bytes > MAX_TABLE_BYTES {
         return Err(input(format!(
             "{what}: {states} states{unload} × {notches} notches make a table of about {} MB, at most {} MB: use a larger STEP{}",
             bytes >> 20,
             MAX_TABLE_BYTES >> 20,
-            if a.json { " or CSV" } else { "" }
+            if json { " or CSV" } else { "" }
         )));
     }
     Ok(())
@@ -212,7 +254,8 @@ fn plan_outputs(a: &SimulateArgs, name: &str) -> Result<()> {
 }
 
 /// The table in the layout asked for (with a `stroke_mm` column when `strokes` are given),
-/// written to the output folder: `(text, folder, files written)`.
+/// written to the output folder: `(text to print, folder, files written)`. The text is the
+/// file's, or the other layout when `--print` asks for it.
 fn write_table(
     a: &SimulateArgs,
     model: &sidenotch_model::Model,
@@ -225,19 +268,28 @@ fn write_table(
         .as_ref()
         .map(|p| p.display().to_string())
         .unwrap_or_else(|| "<embedded sample-1>".into());
-    let text = if a.json {
-        output::table_json(model, &source, snaps, points, strokes)
-    } else {
-        match a.format {
-            Format::Table => output::table_csv(model, points, strokes),
-            Format::Measurements => output::measurements_csv(points),
+    let render = |json: bool| {
+        if json {
+            output::table_json(model, &source, snaps, points, strokes)
+        } else {
+            match a.format {
+                Format::Table => output::table_csv(model, points, strokes),
+                Format::Measurements => output::measurements_csv(points),
+            }
         }
     };
+    let text = render(a.json);
     let (dir, file) = table_target(a, &model.spec.name);
     create_dir(&dir)?;
     let table_path = dir.join(file);
     crate::files::write(&table_path, &text)?;
-    Ok((text, dir, vec![table_path]))
+    let shown = match (print_mode(a), a.json) {
+        (Print::Csv, true) => render(false),
+        (Print::Json, false) => render(true),
+        (Print::Summary, _) => String::new(),
+        _ => text,
+    };
+    Ok((shown, dir, vec![table_path]))
 }
 
 /// 0 → the tension that closes every notch (rounded up), 40 steps.
@@ -268,7 +320,8 @@ fn nice_ceiling(x: f64) -> f64 {
     10.0 * e
 }
 
-fn summary(
+/// The report on standard error that goes with a printed table.
+fn report(
     model: &sidenotch_model::Model,
     points: &[sidenotch_model::LoadPoint],
     snaps: &[sidenotch_model::SnapThrough],

@@ -95,7 +95,7 @@ pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>> {
 
 pub fn run(a: SweepArgs) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
-    let model = inst.model()?;
+    let model = inst.model();
     let mut axes = Vec::new();
     for v in &a.vary {
         let (name, range) = v.split_once('=').ok_or_else(|| {
@@ -111,7 +111,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
         Some(t) => parse_angle(t, "--target")?,
         None => 0.9 * model.theta_max_total(),
     };
-    let dir = output_dir(a.out.as_deref(), "sweep", &inst.name);
+    let dir = output_dir(a.out.as_deref(), "sweep", inst.name());
     crate::files::check_new(&dir.join("sweep.csv"))?;
     if !a.no_plot {
         let names: &[&str] = match axes.len() {
@@ -126,7 +126,7 @@ pub fn run(a: SweepArgs) -> Result<()> {
     let observer = BarObserver::default();
     let points = sweep(&inst, &axes, target, &observer)?;
     observer.clear();
-    let n = inst.notches.len();
+    let n = inst.notches().len();
     create_dir(&dir)?;
     let csv_path = dir.join("sweep.csv");
     write_csv(&csv_path, &axes, &points, n)?;
@@ -136,14 +136,14 @@ pub fn run(a: SweepArgs) -> Result<()> {
     }
     if a.json {
         let out = serde_json::json!({
-            "config": inst.source,
+            "config": inst.source(),
             "target_deg": target.to_degrees(),
             "parameters": axes.iter().map(|x| x.param.name()).collect::<Vec<_>>(),
             "points": points,
         });
         println!("{}", serde_json::to_string_pretty(&out)?);
     } else {
-        report(&inst.name, &axes, &points, target, &files);
+        report(inst.name(), &axes, &points, target, &files);
     }
     Ok(())
 }

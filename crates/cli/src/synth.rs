@@ -94,7 +94,7 @@ pub fn run(a: SynthArgs) -> Result<()> {
     if made.unsolved > 0 {
         eprintln!(
             "{}: {} tension(s) had no solution and were left out",
-            sidenotch_files::quoted(&inst.name),
+            sidenotch_files::quoted(inst.name()),
             made.unsolved
         );
     }
@@ -120,7 +120,7 @@ pub fn run(a: SynthArgs) -> Result<()> {
                 p.display(),
                 data.groups.len(),
                 a.trials,
-                inst.name,
+                inst.name(),
                 a.seed
             );
             if let Some(m) = &mapping {

@@ -62,33 +62,33 @@ impl Profile {
     /// drawn (an opening narrower than the cut, a depth shallower than the corner radius).
     pub fn new(inst: &Instrument, settings: &CutSettings) -> Result<Profile> {
         settings.validate()?;
-        if inst.cut == Cut::OnAxis {
+        if inst.cut() == Cut::OnAxis {
             return Err(ExportError::Input {
-                field: format!("{}: tube.cut", inst.source),
+                field: format!("{}: tube.cut", inst.source()),
                 message: "\"on-axis\" notches have radial cut faces (a laser pointing at the tube axis); a wire-EDM cut is a plane through the tube, so these files would cut a different beam: export a planar design (cut = \"planar\"), or send the laser shop the notch table of `sidenotch info`".into(),
             });
         }
-        let od = inst.outer_diameter_mm;
+        let od = inst.outer_diameter_mm();
         if !(od.is_finite() && od > 0.0 && od <= MAX_OUTER_DIAMETER_MM) {
             return Err(ExportError::input(
-                format!("{}: tube.outer_diameter_mm", inst.source),
+                format!("{}: tube.outer_diameter_mm", inst.source()),
                 format!(
                     "a {} mm tube: at most {MAX_OUTER_DIAMETER_MM} mm can be cut",
                     shown_mm(od)
                 ),
             ));
         }
-        if inst.notches.len() > MAX_NOTCHES {
+        if inst.notches().len() > MAX_NOTCHES {
             return Err(ExportError::input(
-                format!("{}: notches", inst.source),
-                format!("{} notches: at most {MAX_NOTCHES}", inst.notches.len()),
+                format!("{}: notches", inst.source()),
+                format!("{} notches: at most {MAX_NOTCHES}", inst.notches().len()),
             ));
         }
         let rho = settings.corner_radius_mm();
         let r = settings.kerf_radius_mm();
         // Every length is bounded before anything is built from it (limits.rs).
-        for (k, n) in inst.notches.iter().enumerate() {
-            let field = |f: &str| format!("{}: notches[{}].{f}", inst.source, k + 1);
+        for (k, n) in inst.notches().iter().enumerate() {
+            let field = |f: &str| format!("{}: notches[{}].{f}", inst.source(), k + 1);
             for (f, what, v) in [
                 ("beam_length_mm", "opening", n.beam_length_mm),
                 ("tooth_height_mm", "tooth height", n.tooth_height_mm),
@@ -117,14 +117,14 @@ impl Profile {
             }
         }
         let notched: f64 = inst
-            .notches
+            .notches()
             .iter()
             .map(|n| n.tooth_height_mm + n.beam_length_mm)
             .sum();
         let part = notched + settings.clamp_length_mm;
         if part > MAX_PART_LENGTH_MM {
             return Err(ExportError::input(
-                format!("{}: notches", inst.source),
+                format!("{}: notches", inst.source()),
                 format!(
                     "part length {} mm ({} mm of notches and teeth + {} mm clamp): at most {MAX_PART_LENGTH_MM} mm",
                     shown_mm(part),
@@ -134,10 +134,10 @@ impl Profile {
             ));
         }
         let mut x = 0.0;
-        let mut notches = Vec::with_capacity(inst.notches.len());
-        for (k, n) in inst.notches.iter().enumerate() {
+        let mut notches = Vec::with_capacity(inst.notches().len());
+        for (k, n) in inst.notches().iter().enumerate() {
             let j = k + 1;
-            let field = |f: &str| format!("{}: notches[{j}].{f}", inst.source);
+            let field = |f: &str| format!("{}: notches[{j}].{f}", inst.source());
             if n.beam_length_mm < 2.0 * rho - 1e-12 {
                 let why = if rho > r + 1e-12 {
                     format!("two corners of radius {rho:.3} mm (--corner-radius)")
@@ -183,11 +183,11 @@ impl Profile {
         }
         if notches.is_empty() {
             return Err(ExportError::input(
-                format!("{}: notches", inst.source),
+                format!("{}: notches", inst.source()),
                 "an instrument without notches has nothing to cut",
             ));
         }
-        let material = match &inst.material {
+        let material = match &inst.material() {
             MaterialChoice::Linear { youngs_modulus_mpa } => {
                 format!("linear elastic, E = {youngs_modulus_mpa} MPa")
             }
@@ -212,19 +212,19 @@ impl Profile {
                 .map(|p| p.value)
         });
         let profile = Profile {
-            name: inst.name.clone(),
-            source: std::path::Path::new(&inst.source)
+            name: inst.name().to_string(),
+            source: std::path::Path::new(&inst.source())
                 .file_name()
                 .map(|f| f.to_string_lossy().into_owned())
-                .unwrap_or_else(|| inst.source.clone()),
+                .unwrap_or_else(|| inst.source().to_string()),
             outer_diameter_mm: od,
-            inner_diameter_mm: inst.inner_diameter_mm,
+            inner_diameter_mm: inst.inner_diameter_mm(),
             notches,
             settings: settings.clone(),
             material,
             modelled_depth_offset_mm,
         };
-        profile.check_wire_path(&crate::toolpath::toolpath(&profile), &inst.source)?;
+        profile.check_wire_path(&crate::toolpath::toolpath(&profile), inst.source())?;
         Ok(profile)
     }
 

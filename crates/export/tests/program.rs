@@ -119,7 +119,7 @@ fn programs_use_arcs_for_rounder_corners_and_the_compensation_words_only_when_as
     let text = program(&round, &Dialect::default());
     assert!(text.starts_with("(sidenotch wire_diameter_mm=0.250 spark_gap_mm=0.020 compensation=G42 register=D1 offset_mm=0.1450)\n"), "{text}");
     // G42 cuts base to tip: the arcs turn clockwise; one G42 and one G40.
-    assert_eq!(text.matches("G02 ").count(), 2 * inst.notches.len());
+    assert_eq!(text.matches("G02 ").count(), 2 * inst.notches().len());
     assert_eq!(text.matches("G42 D1").count(), 1);
     assert_eq!(text.matches("G40").count(), 1);
     // The path-mode program with the same corners has arcs of radius ρ − r about the same centres.
@@ -135,7 +135,7 @@ fn programs_use_arcs_for_rounder_corners_and_the_compensation_words_only_when_as
         .run(&program(&round_path, &Dialect::default()))
         .unwrap();
     let radii: Vec<f64> = run.moves.iter().filter_map(|m| m.seg.radius()).collect();
-    assert_eq!(radii.len(), 2 * inst.notches.len());
+    assert_eq!(radii.len(), 2 * inst.notches().len());
     assert!(
         radii.iter().all(|r| (r - (0.25 - 0.145)).abs() < 1e-4),
         "{radii:?}"

@@ -15,7 +15,7 @@ use sidenotch_export::{
     Compensation, CutSettings, Dialect, Export, Format, Machine, Profile, Sanitized, export, gcode,
     toolpath,
 };
-use sidenotch_model::Instrument;
+use sidenotch_model::{Instrument, InstrumentBuilder};
 
 // ---- peak allocation of the current thread ----
 
@@ -63,11 +63,22 @@ fn sample(name: &str) -> Instrument {
     sidenotch_model::samples::instrument(name).unwrap()
 }
 
+/// The sample `name` with its parts changed by `edit`, built (and so checked).
+fn edited(
+    name: &str,
+    edit: impl FnOnce(&mut InstrumentBuilder),
+) -> sidenotch_model::Result<Instrument> {
+    let mut parts = sample(name).to_builder();
+    edit(&mut parts);
+    parts.build()
+}
+
 fn hostile(name: &str) -> Instrument {
-    let mut inst = sample(name);
-    inst.name = HOSTILE.to_string();
-    inst.source = "conf\rM30\n(a).toml".to_string();
-    inst
+    edited(name, |p| {
+        p.name = HOSTILE.to_string();
+        p.source = "conf\rM30\n(a).toml".to_string();
+    })
+    .unwrap()
 }
 
 fn file<'a>(e: &'a Export, ext: &str) -> &'a str {
@@ -391,32 +402,33 @@ fn a_huge_lead_in_is_refused_before_anything_is_built() {
 
 #[test]
 fn a_beam_of_a_kilometre_is_refused_naming_its_field() {
-    let mut inst = sample("sample-2");
-    inst.source = "long.toml".into();
-    inst.notches[2].beam_length_mm = 1e6;
+    let inst = edited("sample-2", |p| {
+        p.source = "long.toml".into();
+        p.notches[2].beam_length_mm = 1e6;
+    })
+    .unwrap();
     assert_refused_cheaply(
         || Profile::new(&inst, &CutSettings::default()),
         &["long.toml: notches[3].beam_length_mm: opening 1e6 mm: at most 2000 mm"],
     );
-    let mut inst = sample("sample-2");
-    inst.notches[0].tooth_height_mm = f64::NAN;
-    assert_refused_cheaply(
-        || Profile::new(&inst, &CutSettings::default()),
-        &["notches[1].tooth_height_mm: tooth height NaN mm: must be zero or a positive"],
+    // A NaN tooth or a 1 km tube is no instrument at all: refused when it is built,
+    // before anything could cut it.
+    let e = edited("sample-2", |p| p.notches[0].tooth_height_mm = f64::NAN).unwrap_err();
+    assert!(
+        e.to_string().contains("notches[1].tooth_height_mm: NaN"),
+        "{e}"
     );
-    let mut inst = sample("sample-2");
-    inst.outer_diameter_mm = 1e6;
-    assert_refused_cheaply(
-        || Profile::new(&inst, &CutSettings::default()),
-        &["tube.outer_diameter_mm: a 1e6 mm tube: at most 50 mm"],
-    );
+    let e = edited("sample-2", |p| p.tube.outer_diameter_mm = 1e6).unwrap_err();
+    assert!(e.to_string().contains("notches[1].depth_mm"), "{e}");
     // Each piece within the limit, the part not.
-    let mut inst = sample("sample-2");
-    for n in &mut inst.notches {
-        n.beam_length_mm = 150.0;
-        n.tooth_height_mm = 200.0;
-        assert!(n.tooth_height_mm < MAX_PART_LENGTH_MM);
-    }
+    let inst = edited("sample-2", |p| {
+        for n in &mut p.notches {
+            n.beam_length_mm = 150.0;
+            n.tooth_height_mm = 200.0;
+            assert!(n.tooth_height_mm < MAX_PART_LENGTH_MM);
+        }
+    })
+    .unwrap();
     assert_refused_cheaply(
         || Profile::new(&inst, &CutSettings::default()),
         &[
@@ -428,9 +440,7 @@ fn a_beam_of_a_kilometre_is_refused_naming_its_field() {
 #[test]
 fn a_wire_path_beyond_the_limit_is_refused_with_its_parts() {
     // 64 deep notches entered through a high clearance: every piece allowed, the path not.
-    let mut inst = sample("sample-2");
-    let n0 = inst.notches[0];
-    inst.notches = vec![n0; 64];
+    let inst = edited("sample-2", |p| p.notches = vec![p.notches[0]; 64]).unwrap();
     let s = CutSettings {
         clearance_mm: 60.0,
         ..CutSettings::default()
@@ -462,10 +472,12 @@ fn a_wire_path_beyond_the_limit_is_refused_with_its_parts() {
 fn the_inspection_of_a_long_program_holds_no_sampled_points() {
     // A legal 1200 mm part with 6 notches: ~8·10⁶ samples, which the inspection used to
     // keep for every plunge (16 bytes each).
-    let mut inst = sample("sample-2");
-    for n in &mut inst.notches {
-        n.beam_length_mm = 200.0;
-    }
+    let inst = edited("sample-2", |p| {
+        for n in &mut p.notches {
+            n.beam_length_mm = 200.0;
+        }
+    })
+    .unwrap();
     let p = Profile::new(&inst, &CutSettings::default()).unwrap();
     let path = toolpath::toolpath(&p);
     let nc = gcode::write(&p, &path, &Dialect::default(), &mut Vec::new());

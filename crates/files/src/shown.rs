@@ -49,6 +49,54 @@ pub fn shown(path: &Path) -> String {
     quoted(&path.to_string_lossy())
 }
 
+/// Characters a terminal would act on instead of printing: C0/C1 controls, and the
+/// bidirectional overrides and isolates that reorder the rest of the line.
+pub fn is_unsafe(c: char) -> bool {
+    c.is_control()
+        || matches!(c, '\u{200e}' | '\u{200f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' | '\u{feff}')
+}
+
+/// `s` with control characters escaped (`\n`, `\t`, `\u{1b}`), at most `max` characters
+/// (`…` marks a cut; an escape is never cut in two).
+pub fn escape_bounded(s: &str, max: usize) -> String {
+    let mut out = String::new();
+    let mut used = 0usize;
+    for c in s.chars() {
+        let piece: String = if !is_unsafe(c) {
+            c.to_string()
+        } else {
+            let e: String = c.escape_debug().collect();
+            if e.chars().count() > 1 {
+                e
+            } else {
+                c.escape_unicode().collect()
+            }
+        };
+        let n = piece.chars().count();
+        if used + n > max {
+            out.push('…');
+            return out;
+        }
+        used += n;
+        out.push_str(&piece);
+    }
+    out
+}
+
+/// `s` as a message may quote it: in backticks, control characters escaped, at most
+/// [`MAX_ECHO_CHARS`] characters of it (then `…`). For text the user typed (an option's
+/// value), never for the content of a file.
+///
+/// ```
+/// use sidenotch_files::quote_input;
+/// assert_eq!(quote_input("Force (mN)"), "`Force (mN)`");
+/// assert_eq!(quote_input("a\nb"), "`a\\nb`");
+/// assert!(quote_input(&"x".repeat(500)).chars().count() <= 80 + 3);
+/// ```
+pub fn quote_input(s: &str) -> String {
+    format!("`{}`", escape_bounded(s, MAX_ECHO_CHARS))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

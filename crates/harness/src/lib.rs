@@ -77,29 +77,22 @@ pub fn config(data: &[u8]) {
     match Instrument::from_toml_str(&t, "fuzz.toml", Path::new("/nonexistent"), "fuzz") {
         Err(e) => refused(&e),
         Ok(inst) => {
-            finite("outer diameter", inst.outer_diameter_mm);
-            finite("inner diameter", inst.inner_diameter_mm);
-            assert!(inst.inner_diameter_mm < inst.outer_diameter_mm);
-            match inst.model() {
-                Err(e) => refused(&e),
-                Ok(m) => {
-                    finite("theta_max", m.theta_max_total());
-                    for n in &m.notches {
-                        finite("l_c", n.section.l_c_mm);
-                        finite("inertia", n.section.inertia_mm4);
-                        assert!(n.section.inertia_mm4 > 0.0 && n.theta_max > 0.0);
-                    }
-                    // What it writes, it reads back.
-                    let again = inst.to_toml_string();
-                    if let Err(e) = Instrument::from_toml_str(
-                        &again,
-                        "again.toml",
-                        Path::new("/nonexistent"),
-                        "fuzz",
-                    ) {
-                        panic!("a validated config does not read back: {e}\n{again}");
-                    }
-                }
+            finite("outer diameter", inst.outer_diameter_mm());
+            finite("inner diameter", inst.inner_diameter_mm());
+            assert!(inst.inner_diameter_mm() < inst.outer_diameter_mm());
+            let m = inst.model();
+            finite("theta_max", m.theta_max_total());
+            for n in &m.notches {
+                finite("l_c", n.section.l_c_mm);
+                finite("inertia", n.section.inertia_mm4);
+                assert!(n.section.inertia_mm4 > 0.0 && n.theta_max > 0.0);
+            }
+            // What it writes, it reads back.
+            let again = inst.to_toml_string();
+            if let Err(e) =
+                Instrument::from_toml_str(&again, "again.toml", Path::new("/nonexistent"), "fuzz")
+            {
+                panic!("a validated config does not read back: {e}\n{again}");
             }
         }
     }
@@ -256,10 +249,7 @@ pub fn solver_case(data: &[u8]) -> SolverCase {
         Ok(i) => i,
         Err(e) => panic!("a config inside the validated ranges is refused: {e}\n{toml}"),
     };
-    let model = match inst.model() {
-        Ok(m) => m,
-        Err(e) => panic!("a valid config builds no model: {e}\n{toml}"),
-    };
+    let model = inst.model().clone();
     let step = |k: usize| f_max * k as f64 / 50.0;
     let mut series: Vec<(Phase, f64)> = (0..=50).map(|k| (Phase::Load, step(k))).collect();
     series.extend((0..50).rev().map(|k| (Phase::Unload, step(k))));
@@ -495,7 +485,11 @@ pub fn calibrated(data: &[u8]) -> bool {
         };
         let mut instrument = sidenotch_model::samples::instrument(sample).expect("a sample");
         if flags & 0x40 != 0 {
-            instrument.name = format!("{sample}-{k}");
+            instrument = instrument
+                .to_builder()
+                .name(format!("{sample}-{k}"))
+                .build()
+                .expect("a sample renamed");
         }
         sets.push(Set {
             instrument,

@@ -36,10 +36,10 @@ fn dataset(truth: &Instrument) -> Measurements {
 
 fn setup() -> (Instrument, Instrument) {
     let truth = samples::instrument("sample-2").expect("sample").clone();
-    let mut truth_cfg = truth.clone();
-    ParamRef::parse(&truth_cfg, "friction.mu")
+    let truth_cfg = ParamRef::parse(&truth, "friction.mu")
         .expect("param")
-        .set(&mut truth_cfg, 0.3);
+        .with(&truth, 0.3)
+        .expect("valid");
     let text = samples::SAMPLE_2.replace("friction = { mu = 0.42 }\n", "");
     let base =
         Instrument::from_toml_str(&text, "base.toml", Path::new("."), "base").expect("valid");

@@ -63,7 +63,7 @@ fn main() {
             Ok(i) => i,
             Err(_) => continue,
         };
-        let model = inst.model().unwrap();
+        let model = inst.model().clone();
         let fmax: f64 = rng.random_range(0.5..6.0);
         let up: Vec<f64> = (0..=30).map(|k| fmax * k as f64 / 30.0).collect();
         let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();

@@ -24,7 +24,7 @@ use crate::lsq::{LeastSquares, Subset, minimize};
 use crate::metrics::{noise_floor, weighted};
 use crate::noise::{Noise, estimate};
 use crate::params::ParamRef;
-use crate::plausible::Typical;
+use crate::plausible::{Plausible, Typical};
 use crate::predict::predict;
 
 /// Most instruments one calibration takes (each adds its whole data set to every
@@ -146,11 +146,11 @@ fn refuse(what: &str, name: &str, message: impl Into<String>) -> MeasureError {
 /// The parameters `name` names on `inst`: a dotted name (a list name for all its
 /// entries), or an effect's name for every parameter of it.
 fn resolve(inst: &Instrument, name: &str, flag: &str) -> Result<Vec<ParamRef>> {
-    let relabel = |e: MeasureError| match e {
-        MeasureError::Request { message, .. } => {
-            refuse(flag, name, format!("{}: {message}", inst.source))
+    let relabel = |e: sidenotch_model::ModelError| match e {
+        sidenotch_model::ModelError::Request { message, .. } => {
+            refuse(flag, name, format!("{}: {message}", inst.source()))
         }
-        other => other,
+        other => other.into(),
     };
     if name.contains('.') {
         return ParamRef::parse_list(inst, name).map_err(relabel);
@@ -165,7 +165,7 @@ fn resolve(inst: &Instrument, name: &str, flag: &str) -> Result<Vec<ParamRef>> {
             ),
         )
     })?;
-    let params = (entry.make)(inst.notches.len()).params();
+    let params = (entry.make)(inst.notches().len()).params();
     if params.is_empty() {
         return Err(refuse(flag, name, "this effect has no parameter"));
     }
@@ -201,7 +201,7 @@ enum Each {
 }
 
 fn prepare(set: &Set, shared: &[String], each: &[String], mode: Each) -> Result<Prepared> {
-    set.data.check_notches(set.instrument.notches.len())?;
+    set.data.check_notches(set.instrument.notches().len())?;
     let mut sh = Vec::new();
     for name in shared {
         sh.extend(resolve(&set.instrument, name, "--shared")?);
@@ -217,15 +217,16 @@ fn prepare(set: &Set, shared: &[String], each: &[String], mode: Each) -> Result<
             "is also --shared: a parameter is either shared or each instrument's own",
         ));
     }
-    let mut base = set.instrument.clone();
+    let mut parts = set.instrument.to_builder();
     let (free, pinned) = match mode {
-        Each::Pin | Each::Read => crate::rest::pin(&mut base, &set.data, &all_each),
+        Each::Pin | Each::Read => crate::rest::pin(&mut parts, &set.data, &all_each),
         Each::Fit => {
             // The readings start the fit.
-            let _ = crate::rest::pin(&mut base, &set.data, &all_each);
+            let _ = crate::rest::pin(&mut parts, &set.data, &all_each);
             (all_each, Vec::new())
         }
     };
+    let base = parts.build()?;
     let n_residuals = set.data.groups.iter().map(|g| g.values.len()).sum();
     Ok(Prepared {
         base,
@@ -248,17 +249,17 @@ struct Joint<'a> {
 }
 
 impl Joint<'_> {
-    /// The instrument of set `i` at `p`.
-    fn instrument(&self, i: usize, p: &[f64]) -> Instrument {
+    /// The instrument of set `i` at `p` (an error where `p` leaves the valid region).
+    fn instrument(&self, i: usize, p: &[f64]) -> sidenotch_model::Result<Instrument> {
         let pr = &self.prepared[i];
-        let mut inst = pr.base.clone();
+        let mut inst = pr.base.to_builder();
         for (r, &v) in pr.shared.iter().zip(&p[..self.n_shared]) {
             r.set(&mut inst, v);
         }
         for (k, r) in pr.each.iter().enumerate() {
             r.set(&mut inst, p[self.offsets[i] + k]);
         }
-        inst
+        inst.build()
     }
 }
 
@@ -269,10 +270,9 @@ impl LeastSquares for Joint<'_> {
             .into_par_iter()
             .map(|i| {
                 let pr = &self.prepared[i];
-                let inst = self.instrument(i, p);
-                inst.model()
+                self.instrument(i, p)
                     .ok()
-                    .and_then(|m| predict(&m, &self.sets[i].data).ok())
+                    .and_then(|inst| predict(inst.model(), &self.sets[i].data).ok())
                     .map(|s| weighted(&self.sets[i].data, &s, &pr.noise))
                     .unwrap_or_else(|| vec![PENALTY; pr.n_residuals])
             })
@@ -287,7 +287,7 @@ impl LeastSquares for Joint<'_> {
         format!(
             "{} of {}",
             self.prepared[set].each[i - self.offsets[set]].name(),
-            self.sets[set].instrument.name
+            self.sets[set].instrument.name()
         )
     }
     fn n_residuals(&self) -> usize {
@@ -303,9 +303,9 @@ fn describe(
     each_source: BTreeMap<String, &'static str>,
 ) -> Result<InstrumentResult> {
     let noise = estimate(data);
-    let c = compare_model(&inst.model()?, data, &noise)?;
+    let c = compare_model(inst.model(), data, &noise)?;
     Ok(InstrumentResult {
-        name: inst.name.clone(),
+        name: inst.name().to_string(),
         angle_rmse_deg: c.metrics.all.angle_rmse_deg,
         angle_rmse_pct: c.metrics.all.angle_rmse_pct,
         position_rmse_mm: c.metrics.all.position_rmse_mm,
@@ -329,7 +329,7 @@ fn prediction_floor(
 ) -> Result<Option<f64>> {
     let noise = estimate(data);
     let theta = |i: &Instrument| -> Result<Vec<Option<f64>>> {
-        let states = predict(&i.model()?, data)?;
+        let states = predict(i.model(), data)?;
         Ok(states
             .iter()
             .zip(&data.groups)
@@ -374,9 +374,7 @@ fn prediction_floor(
             }
         };
         let r = ParamRef::parse(inst, &p.name)?;
-        let (mut lo, mut hi) = (inst.clone(), inst.clone());
-        r.set(&mut lo, p.value - se);
-        r.set(&mut hi, p.value + se);
+        let (lo, hi) = (r.with(inst, p.value - se)?, r.with(inst, p.value + se)?);
         let (a, b) = (theta(&lo)?, theta(&hi)?);
         for (k, v) in var.iter_mut().enumerate() {
             if let (Some(x), Some(y)) = (a[k], b[k]) {
@@ -420,12 +418,13 @@ fn predict_set(
     settings: &CalibrateSettings,
 ) -> Result<(Instrument, InstrumentResult)> {
     let pr = prepare(set, &settings.shared, &settings.each, Each::Read)?;
-    let mut inst = pr.base.clone();
+    let mut parts = pr.base.to_builder();
     for r in &pr.shared {
         if let Some(v) = shared.get(&r.name()) {
-            r.set(&mut inst, v.value);
+            r.set(&mut parts, v.value);
         }
     }
+    let inst = parts.build()?;
     let (each, source) = own_values(&pr, &inst, "config");
     let mut result = describe(&inst, &set.data, each, source)?;
     result.prediction_floor_deg = prediction_floor(&inst, &set.data, &pr.pinned)?;
@@ -472,9 +471,8 @@ fn calibrate_only(sets: &[Set], settings: &CalibrateSettings) -> Result<Stock> {
         let v0 = r0.get(&prepared[0].base);
         let mut range = (f64::NEG_INFINITY, f64::INFINITY);
         for pr in &prepared {
-            let mut probe = pr.base.clone();
-            let (_, _, lo, hi) = r0.ranges(&probe);
-            r0.set(&mut probe, v0.clamp(lo, hi));
+            let (_, _, lo, hi) = r0.ranges(&pr.base);
+            let probe = r0.with(&pr.base, v0.clamp(lo, hi))?;
             let (lo, hi) = pr.shared[k].feasible_range(&probe);
             range = (range.0.max(lo), range.1.min(hi));
         }
@@ -555,7 +553,7 @@ fn calibrate_only(sets: &[Set], settings: &CalibrateSettings) -> Result<Stock> {
     let mut instruments = Vec::with_capacity(sets.len());
     let mut results = Vec::with_capacity(sets.len());
     for (i, (set, pr)) in sets.iter().zip(&prepared).enumerate() {
-        let inst = joint.instrument(i, &m.p);
+        let inst = joint.instrument(i, &m.p)?;
         let (each, source) = own_values(pr, &inst, "fitted");
         results.push(describe(&inst, &set.data, each, source)?);
         instruments.push(inst);
@@ -578,7 +576,7 @@ fn check_sets(sets: &[Set], flag: &str) -> Result<()> {
             format!("{} instruments; at most {MAX_SETS}", sets.len()),
         ));
     }
-    let mut names: Vec<&str> = sets.iter().map(|s| s.instrument.name.as_str()).collect();
+    let mut names: Vec<&str> = sets.iter().map(|s| s.instrument.name()).collect();
     names.sort_unstable();
     if let Some(w) = names.windows(2).find(|w| w[0] == w[1]) {
         return Err(MeasureError::request(

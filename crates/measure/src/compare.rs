@@ -71,8 +71,8 @@ pub fn compare_model(model: &Model, data: &Measurements, noise: &Noise) -> Resul
 
 /// Compare `inst` with `data`, the noise estimated from the trials.
 pub fn compare(inst: &Instrument, data: &Measurements) -> Result<Comparison> {
-    let model = inst.model()?;
-    compare_model(&model, data, &estimate(data))
+    let model = inst.model();
+    compare_model(model, data, &estimate(data))
 }
 
 #[cfg(test)]
@@ -117,8 +117,8 @@ mod tests {
             Ok(c) => assert!(all_finite(&c), "{:?}", c.metrics),
             Err(e) => assert!(e.to_string().contains("residuals overflow"), "{e}"),
         }
-        let r = crate::metrics::residuals(&data, &predict(&inst.model().unwrap(), &data).unwrap());
-        let m = crate::metrics::metrics(&inst.model().unwrap(), &r);
+        let r = crate::metrics::residuals(&data, &predict(&inst.model().clone(), &data).unwrap());
+        let m = crate::metrics::metrics(&inst.model().clone(), &r);
         assert_eq!(m.all.angle_rmse_deg, None, "an overflowing RMSE is absent");
     }
 

@@ -108,23 +108,23 @@ impl<'a> Objective<'a> {
         }
     }
 
-    /// The instrument with parameter values `p`.
-    pub fn instrument(&self, p: &[f64]) -> Instrument {
-        let mut inst = self.base.clone();
+    /// The instrument with parameter values `p` (an error where `p` leaves the valid
+    /// region).
+    pub fn instrument(&self, p: &[f64]) -> sidenotch_model::Result<Instrument> {
+        let mut inst = self.base.to_builder();
         for (r, &v) in self.params.iter().zip(p) {
             r.set(&mut inst, v);
         }
-        inst
+        inst.build()
     }
 
     /// Weighted residuals at `p` (the penalty where the model fails).
     pub fn residuals(&self, p: &[f64]) -> Vec<f64> {
         self.evaluations.fetch_add(1, Ordering::Relaxed);
-        let inst = self.instrument(p);
-        let Ok(model) = inst.model() else {
+        let Ok(inst) = self.instrument(p) else {
             return vec![PENALTY; self.n_residuals];
         };
-        match predict(&model, self.data) {
+        match predict(inst.model(), self.data) {
             Ok(states) => weighted(self.data, &states, self.noise),
             Err(_) => vec![PENALTY; self.n_residuals],
         }
@@ -163,12 +163,13 @@ pub fn fit(
     params: &[ParamRef],
     settings: FitSettings,
 ) -> Result<FitResult> {
-    let mut pinned_base = base.clone();
+    let mut parts = base.to_builder();
     let (free, pinned) = if settings.pin_rest_angles {
-        crate::rest::pin(&mut pinned_base, data, params)
+        crate::rest::pin(&mut parts, data, params)
     } else {
         (params.to_vec(), Vec::new())
     };
+    let pinned_base = parts.build()?;
     let mut r = fit_free(&pinned_base, data, noise, &free, settings)?;
     let before = Objective::new(base, data, noise, &[]);
     r.chi2_start = before.chi2(&[]);
@@ -223,7 +224,7 @@ fn fit_free(
         })
         .collect();
     Ok(FitResult {
-        instrument: obj.instrument(&m.p),
+        instrument: obj.instrument(&m.p)?,
         params: fitted,
         chi2: m.chi2,
         chi2_start: m.chi2_start,

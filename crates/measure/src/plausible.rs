@@ -117,9 +117,16 @@ fn rest_reading(data: &Measurements, n: usize) -> Option<(f64, f64, bool)> {
     Some((theta / n as f64, se / n as f64, false))
 }
 
-impl ParamRef {
+/// What is physically typical of a fittable parameter ([`ParamRef`]).
+pub trait Plausible {
     /// The typical range of the parameter for `inst` measured as `data`.
-    pub fn typical(&self, inst: &Instrument, data: &Measurements) -> Option<Typical> {
+    fn typical(&self, inst: &Instrument, data: &Measurements) -> Option<Typical>;
+    /// The value at which the parameter's effect does nothing (None: no such value).
+    fn neutral(&self, inst: &Instrument) -> Option<f64>;
+}
+
+impl Plausible for ParamRef {
+    fn typical(&self, inst: &Instrument, data: &Measurements) -> Option<Typical> {
         let t = |r: (f64, f64), basis| {
             Some(Typical {
                 low: r.0,
@@ -131,7 +138,7 @@ impl ParamRef {
             ParamRef::Effect { effect, param } => {
                 let rest = (*effect == "initial_set" && param == "theta0_deg")
                     || (*effect == "notch_set" && param.starts_with("theta0_deg"));
-                if rest && let Some((m, se, per_notch)) = rest_reading(data, inst.notches.len()) {
+                if rest && let Some((m, se, per_notch)) = rest_reading(data, inst.notches().len()) {
                     // One notch of several, known only through their total: wider.
                     let least = if *effect == "notch_set" && !per_notch {
                         REST_SPREAD_DEG
@@ -142,7 +149,7 @@ impl ParamRef {
                     return t((m - tol, m + tol), "the data's zero-tension readings");
                 }
                 let p = effects::lookup(effect).and_then(|en| {
-                    (en.make)(inst.notches.len())
+                    (en.make)(inst.notches().len())
                         .params()
                         .into_iter()
                         .find(|p| p.name == param.as_str())
@@ -156,13 +163,12 @@ impl ParamRef {
         }
     }
 
-    /// The value at which the parameter's effect does nothing (None: no such value).
-    pub fn neutral(&self, inst: &Instrument) -> Option<f64> {
+    fn neutral(&self, inst: &Instrument) -> Option<f64> {
         match self {
             ParamRef::Effect { .. } => Some(0.0),
             ParamRef::PlateauScale => Some(1.0),
             ParamRef::CompressionRatio => Some(1.0),
-            ParamRef::Temperature => Some(inst.thermal.reference_c()),
+            ParamRef::Temperature => Some(inst.thermal().reference_c()),
             ParamRef::YoungsModulus => None,
         }
     }
@@ -208,7 +214,7 @@ pub fn switched_off(own: &[&FittedParam], inst: &Instrument) -> bool {
 /// Why the bench rules `effect` out, if it does.
 pub fn bench_excludes(effect: &str, inst: &Instrument) -> Option<String> {
     let e = effects::lookup(effect)?;
-    (!e.needs.met_by(&inst.bench)).then(|| {
+    (!e.needs.met_by(&inst.bench())).then(|| {
         format!(
             "{} ({} allows it)",
             e.needs.missing(),
@@ -237,7 +243,7 @@ mod tests {
     #[test]
     fn rest_angles_are_judged_by_the_zero_tension_readings() {
         let inst = samples::instrument("sample-2").unwrap();
-        let n = inst.notches.len() as f64;
+        let n = inst.notches().len() as f64;
         let mut text = String::from("phase,trial,force_N,quantity,notch,value\n");
         for t in 1..=3 {
             text += &format!("load,{t},0,theta_deg,,{}\n", 2.0 * n + 0.1 * t as f64);
@@ -278,16 +284,19 @@ mod tests {
 
     #[test]
     fn neutral_values_and_the_bench() {
-        let mut inst = samples::instrument("sample-2").unwrap();
+        let inst = samples::instrument("sample-2").unwrap();
         let off = fitted("insert_stiffness.ei_nmm2", 1e-5, [0.0, 150.0], true);
         let on = fitted("insert_stiffness.ei_nmm2", 12.0, [0.0, 150.0], false);
         assert!(switched_off(&[&off], &inst));
         assert!(!switched_off(&[&on], &inst));
         assert!(!switched_off(&[], &inst));
         let ratio = fitted("material.compression_ratio", 1.0, [0.8, 2.0], false);
-        inst.options.section_law = sidenotch_model::SectionLaw::Fiber;
-        inst.compression = sidenotch_model::Compression::Ratio(1.0);
-        assert!(switched_off(&[&ratio], &inst));
+        let fiber = inst
+            .to_builder()
+            .section_law(sidenotch_model::SectionLaw::Fiber)
+            .build()
+            .unwrap();
+        assert!(switched_off(&[&ratio], &fiber));
         let why = bench_excludes("insert_stiffness", &inst).unwrap();
         assert!(why.contains("[bench] insert = true"), "{why}");
         assert!(
@@ -296,7 +305,11 @@ mod tests {
                 .contains("tip_contact")
         );
         assert_eq!(bench_excludes("friction", &inst), None);
-        inst.bench.insert = true;
-        assert_eq!(bench_excludes("insert_stiffness", &inst), None);
+        let mut b = inst.to_builder();
+        b.bench.insert = true;
+        assert_eq!(
+            bench_excludes("insert_stiffness", &b.build().unwrap()),
+            None
+        );
     }
 }

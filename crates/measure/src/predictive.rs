@@ -215,8 +215,8 @@ fn fold(
     } else {
         fit(inst, train, noise, params, settings)?.instrument
     };
-    let model = fitted.model()?;
-    let states = predict(&model, data)?;
+    let model = fitted.model();
+    let states = predict(model, data)?;
     Ok(score(data, &states, noise, test))
 }
 
@@ -303,9 +303,8 @@ mod tests {
         let loo = p.leave_one_trial_out.unwrap();
         assert_eq!(loo.folds, 3);
         assert!(p.extrapolation.unwrap().readings > 0);
-        let mut wrong = truth.clone();
-        let mu = ParamRef::parse(&wrong, "friction.mu").unwrap();
-        mu.set(&mut wrong, 0.05);
+        let mu = ParamRef::parse(&truth, "friction.mu").unwrap();
+        let wrong = mu.with(&truth, 0.05).unwrap();
         let bad = predictive(&wrong, &[], &data, &noise, s).unwrap().unwrap();
         assert!(bad.score > 2.0, "{}", bad.describe());
         let refit = predictive(&wrong, &[mu], &data, &noise, s)

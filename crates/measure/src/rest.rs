@@ -2,7 +2,7 @@
 //! θ_j at zero tension, they pin the per-notch rest angles `notch_set.theta0_deg[j]`
 //! instead of leaving them to the fit.
 
-use sidenotch_model::{Instrument, Phase};
+use sidenotch_model::{InstrumentBuilder, Phase};
 
 use crate::data::{Measurements, Quantity};
 use crate::params::ParamRef;
@@ -42,7 +42,7 @@ pub fn zero_tension_angles(data: &Measurements, n: usize) -> Vec<Option<Reading>
 /// Split `params` into those to fit and the rest angles the data pin, setting the pinned
 /// ones on `inst`.
 pub fn pin(
-    inst: &mut Instrument,
+    inst: &mut InstrumentBuilder,
     data: &Measurements,
     params: &[ParamRef],
 ) -> (Vec<ParamRef>, Vec<Pinned>) {

@@ -273,8 +273,8 @@ pub fn synth(inst: &Instrument, s: &SynthSettings) -> Result<Measurements> {
 /// Synthesize measurements of `inst`: every row is one its reader accepts. Tensions
 /// without a solution are left out and counted; none left is an input error.
 pub fn synthesize(inst: &Instrument, s: &SynthSettings) -> Result<Synthesized> {
-    check_settings(s, inst.notches.len())?;
-    let model = inst.model()?;
+    check_settings(s, inst.notches().len())?;
+    let model = inst.model();
     let mut rng = Xoshiro256PlusPlus::seed_from_u64(s.seed);
     let pos = Normal::new(0.0, s.noise_mm)
         .map_err(|e| MeasureError::request("--noise-mm", e.to_string()))?;
@@ -337,7 +337,7 @@ pub fn synthesize(inst: &Instrument, s: &SynthSettings) -> Result<Synthesized> {
             series.push((Phase::Unload, peak));
             series.extend(back.into_iter().map(|f| (Phase::Unload, f)));
         }
-        let (path, dropped) = solve_series(&model, &series)?;
+        let (path, dropped) = solve_series(model, &series)?;
         asked += series.len();
         unsolved += dropped + path.iter().filter(|p| p.state.is_none()).count();
         points.push(path);
@@ -393,7 +393,7 @@ pub fn synthesize(inst: &Instrument, s: &SynthSettings) -> Result<Synthesized> {
             "--forces",
             format!(
                 "the model of {} has no solution at any of the {asked} tensions asked for: nothing to write",
-                inst.name
+                inst.name()
             ),
         ));
     }
@@ -404,7 +404,7 @@ pub fn synthesize(inst: &Instrument, s: &SynthSettings) -> Result<Synthesized> {
         (Phase::Unload, Phase::Unload) => b.force_n.total_cmp(&a.force_n),
     });
     let out = Measurements {
-        file: format!("synthetic data of {}", inst.name),
+        file: format!("synthetic data of {}", inst.name()),
         groups,
         ignored: Vec::new(),
         ignored_rest: Default::default(),
@@ -450,7 +450,7 @@ mod tests {
     #[test]
     fn budgets_are_checked_before_any_work() {
         let inst = samples::instrument("sample-1").unwrap();
-        let n = inst.notches.len();
+        let n = inst.notches().len();
         let mut s = settings(1);
         s.trials = 1_000_000;
         let e = synth(&inst, &s).unwrap_err().to_string();

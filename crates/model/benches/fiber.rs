@@ -41,7 +41,7 @@ fn benches(c: &mut Criterion) {
                 fiber(text)
             };
             let inst = instrument(&text, name);
-            let model: Model = inst.model().expect("valid");
+            let model: Model = inst.model().clone();
             let mut g = c.benchmark_group(format!("fiber/{name}/{law}"));
             g.sample_size(30);
             g.bench_function("curve_from_rest", |b| {
@@ -56,7 +56,7 @@ fn benches(c: &mut Criterion) {
                 b.iter(|| black_box(traced.loading_curve(black_box(&f)).expect("solves")))
             });
             g.bench_function("build_model", |b| {
-                b.iter(|| black_box(inst.model().expect("valid")))
+                b.iter(|| black_box(inst.model().clone()))
             });
             g.finish();
         }

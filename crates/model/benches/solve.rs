@@ -18,10 +18,7 @@ fn forces(fmax: f64) -> Vec<f64> {
 
 fn benches(c: &mut Criterion) {
     for (name, _, fmax) in samples::SAMPLES {
-        let model = samples::instrument(name)
-            .expect("sample")
-            .model()
-            .expect("valid");
+        let model = samples::instrument(name).expect("sample").model().clone();
         let f = forces(fmax);
         let mut g = c.benchmark_group(format!("model/{name}"));
         g.sample_size(30);

@@ -60,7 +60,7 @@ fn main() {
                 name,
             )
             .unwrap();
-            let m = inst.model().unwrap();
+            let m = inst.model().clone();
             Solver::new(&m).loading(f).unwrap().theta_deg()
         };
         let (a, b) = (at(text), at(&warm));

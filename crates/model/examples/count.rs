@@ -2,7 +2,7 @@
 use sidenotch_model::{Solver, samples};
 fn main() {
     for (name, _, _) in samples::SAMPLES {
-        let model = samples::instrument(name).unwrap().model().unwrap();
+        let model = samples::instrument(name).unwrap().model().clone();
         let mut s = Solver::new(&model);
         let p = s.loading_path().unwrap();
         let events = (0..p.len())

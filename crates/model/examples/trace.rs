@@ -12,7 +12,7 @@ fn main() {
             Instrument::load(std::path::Path::new(&name)).expect("a sample name or a config file")
         }
     };
-    let model = inst.model().expect("valid");
+    let model = inst.model().clone();
     let mut solver = Solver::new(&model);
     // `-- CONFIG unload:PEAK` prints the unloading path after a peak instead.
     let unload_peak: Option<f64> = std::env::args()

@@ -6,14 +6,32 @@
 //! strain-dependent equivalent modulus, capstan wire friction, tooth contact, loading and
 //! unloading with hysteresis, solved along the quasi-static equilibrium path.
 //!
+//! Build an instrument in code ([`Instrument::builder`], the effects of [`effects`] as
+//! plain structs) or read a config ([`Instrument::load`]); either way it is validated
+//! once, by [`InstrumentBuilder::build`], and owns its [`Model`]. A [`Solver`] answers
+//! tensions along the quasi-static path (`examples/embed.rs` is a complete program):
+//!
 //! ```
-//! use sidenotch_model::{Instrument, Solver};
-//! let inst = Instrument::from_toml_str(sidenotch_model::samples::SAMPLE_1, "sample-1.toml",
-//!     std::path::Path::new("."), "sample-1").unwrap();
-//! let model = inst.model().unwrap();
-//! let mut solver = Solver::new(&model);
-//! let state = solver.loading(1.0).unwrap();
+//! use sidenotch_model::effects::{Friction, Hysteresis};
+//! use sidenotch_model::{Instrument, MaterialChoice, Notch, Solver, Tube};
+//! let notches = [(2.14, 1.14, 2.19), (2.14, 1.14, 0.77), (2.14, 1.17, 0.75),
+//!                (2.15, 1.30, 0.79), (2.08, 1.29, 0.77), (1.97, 1.32, 0.81)];
+//! let inst = Instrument::builder(
+//!     Tube::new(2.3, 1.8),
+//!     notches.iter().map(|&(g, l, h)| Notch::new(g, l, h)).collect(),
+//!     MaterialChoice::niti_annealed(),
+//! )
+//! .name("sample-1")
+//! .effect(Friction { mu: 0.31 })
+//! .effect(Hysteresis {})
+//! .build()?;
+//! // The same instrument as the embedded config of sample 1.
+//! let toml = sidenotch_model::samples::instrument("sample-1").expect("embedded");
+//! assert_eq!(inst.to_file(), toml.to_file());
+//! let mut solver = Solver::new(inst.model());
+//! let state = solver.loading(1.0)?;
 //! assert!(state.theta_deg() > 30.0 && state.residuals.ok());
+//! # Ok::<(), sidenotch_model::ModelError>(())
 //! ```
 //!
 //! Units inside: mm, N, MPa, N·mm, rad.
@@ -31,11 +49,13 @@ pub mod error;
 pub mod external;
 pub mod fiber;
 pub mod friction;
+pub mod instrument;
 pub mod kinematics;
 pub mod linalg;
 pub mod material;
 pub mod model;
 pub mod outline;
+pub mod params;
 pub mod path;
 pub mod roots;
 pub mod samples;
@@ -50,15 +70,17 @@ pub mod stroke;
 #[doc = include_str!("../../../docs/adding-an-effect.md")]
 pub struct AddingAnEffectGuide;
 
-pub use config::{Bench, Compression, ConfigFile, Instrument, MaterialChoice, Thermal};
+pub use config::{Bench, Compression, ConfigFile, MaterialChoice, Thermal, WireFile};
 pub use effects::{Effect, EffectEntry, Param, REGISTRY};
 pub use error::{ModelError, Result};
 pub use external::{Coupling, ExternalLoad, Shape};
 pub use fiber::{FiberLaw, FiberTable};
 pub use friction::{BetaMode, Phase};
+pub use instrument::{Instrument, InstrumentBuilder, Notch, Tube};
 pub use material::Material;
 pub use model::{ContactMoment, Model, ModelOptions, ModelSpec, PullWire, SectionLaw, SolverKind};
 pub use outline::{LateralRange, Outline, Polygon, lateral_range};
+pub use params::ParamRef;
 pub use path::{Fold, Path, PathSettings, PointKind};
 pub use section::{Cut, Section, SectionInertia, SegmentSeries};
 pub use solve::{LoadPoint, LoadingProbe, Reach, SnapThrough, Solver, StrokePoint, StrokeProfile};

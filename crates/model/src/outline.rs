@@ -297,7 +297,7 @@ mod tests {
     #[test]
     fn straight_tube_spans_one_diameter_and_its_length() {
         let inst = crate::samples::instrument("sample-1").unwrap();
-        let model = inst.model().unwrap();
+        let model = inst.model().clone();
         let mut solver = Solver::new(&model);
         let rest = solver.loading(0.0).unwrap();
         let o = Outline::of(&model, &rest);
@@ -312,7 +312,7 @@ mod tests {
         let same = crate::samples::instrument("sample-2")
             .unwrap()
             .model()
-            .unwrap();
+            .clone();
         let _ = same;
         let (lo, hi) = o.bounds();
         assert!((hi[0] - model.backbone_height_mm()).abs() < 1e-9);
@@ -325,7 +325,7 @@ mod tests {
     #[test]
     fn lateral_range_equals_the_outline() {
         for name in ["sample-1", "sample-2", "sample-4"] {
-            let model = crate::samples::instrument(name).unwrap().model().unwrap();
+            let model = crate::samples::instrument(name).unwrap().model().clone();
             let mut solver = Solver::new(&model);
             for f in [0.0, 0.2, 0.5, 1.0, 2.0, 4.0] {
                 let s = solver.loading(f).unwrap();
@@ -355,7 +355,7 @@ mod tests {
     #[test]
     fn tooth_corners_of_the_outline_are_the_reported_points() {
         let inst = crate::samples::instrument("sample-3").unwrap();
-        let model = inst.model().unwrap();
+        let model = inst.model().clone();
         let mut solver = Solver::new(&model);
         let s = solver.loading(2.0).unwrap();
         let o = Outline::of(&model, &s);

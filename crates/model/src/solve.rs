@@ -77,11 +77,17 @@ fn check_force(f: f64) -> Result<()> {
 impl<'m> Solver<'m> {
     /// Solver of `model` with default path settings.
     pub fn new(model: &'m Model) -> Self {
-        Self::with_settings(model, PathSettings::default())
+        Self::checked(model, PathSettings::default())
     }
 
-    /// Solver with explicit continuation settings.
-    pub fn with_settings(model: &'m Model, settings: PathSettings) -> Self {
+    /// Solver with explicit continuation settings, checked first
+    /// ([`PathSettings::validate`]).
+    pub fn with_settings(model: &'m Model, settings: PathSettings) -> Result<Self> {
+        settings.validate()?;
+        Ok(Self::checked(model, settings))
+    }
+
+    fn checked(model: &'m Model, settings: PathSettings) -> Self {
         Solver {
             model,
             settings,

@@ -54,7 +54,7 @@ mod tests {
         let model = crate::samples::instrument("sample-1")
             .unwrap()
             .model()
-            .unwrap();
+            .clone();
         let n = model.len();
         // The corners of the straight tube, base first: (0, l_c,n), then O2_j, O3_j.
         let mut corners = vec![[0.0, model.notches[n - 1].section.l_c_mm]];

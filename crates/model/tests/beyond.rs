@@ -6,7 +6,7 @@ mod common;
 use common::{config, grid, instrument};
 
 fn model(text: &str) -> Model {
-    instrument(text).model().unwrap()
+    instrument(text).model().clone()
 }
 
 use std::path::Path;
@@ -357,7 +357,7 @@ fn a_measured_compression_curve_is_the_ratio_it_was_made_with() {
         Instrument::from_toml_str(&text, "c.toml", dir.path(), "c")
             .unwrap()
             .model()
-            .unwrap()
+            .clone()
     };
     let measured = with("compression_curve_csv = \"compression.csv\"");
     let ratio = with("compression_ratio = 1.4");

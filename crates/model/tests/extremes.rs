@@ -10,7 +10,7 @@ fn model(text: &str) -> Model {
     let inst =
         Instrument::from_toml_str(text, "extreme.toml", std::path::Path::new("."), "extreme")
             .unwrap_or_else(|e| panic!("{e}\n{text}"));
-    inst.model().unwrap()
+    inst.model().clone()
 }
 
 fn tube(od: f64, id: f64, notches: &[(f64, f64, f64)], rest: &str) -> String {
@@ -161,7 +161,7 @@ fn a_measured_curve_with_a_flat_plateau_solves() {
     );
     let path = dir.path().join("flat.toml");
     std::fs::write(&path, &text).unwrap();
-    let m = Instrument::load(&path).unwrap().model().unwrap();
+    let m = Instrument::load(&path).unwrap().model().clone();
     let states = load_and_unload(&m, 5.0, 100);
     assert!(states[100].theta_rad > 0.5, "bends past the plateau");
 }

@@ -11,7 +11,7 @@ use sidenotch_model::{ContactMoment, Instrument, Phase, PointKind, Solver, State
 
 fn sample_states(name: &str, fmax_factor: f64, steps: usize) -> Vec<State> {
     let (_, _, fmax) = samples::SAMPLES.iter().find(|s| s.0 == name).unwrap();
-    let model = samples::instrument(name).unwrap().model().unwrap();
+    let model = samples::instrument(name).unwrap().model().clone();
     let mut solver = Solver::new(&model);
     solver
         .loading_curve(&grid(fmax * fmax_factor, steps))
@@ -21,7 +21,7 @@ fn sample_states(name: &str, fmax_factor: f64, steps: usize) -> Vec<State> {
 #[test]
 fn zero_force_is_straight() {
     for (name, _, _) in samples::SAMPLES {
-        let model = samples::instrument(name).unwrap().model().unwrap();
+        let model = samples::instrument(name).unwrap().model().clone();
         let s = Solver::new(&model).loading(0.0).unwrap();
         let mut x = 0.0;
         for (j, n) in s.notches.iter().enumerate().rev() {
@@ -59,7 +59,7 @@ fn loading_angle_is_non_decreasing_for_the_samples() {
 #[test]
 fn every_state_meets_the_residual_bounds() {
     for (name, _, fmax) in samples::SAMPLES {
-        let model = samples::instrument(name).unwrap().model().unwrap();
+        let model = samples::instrument(name).unwrap().model().clone();
         let mut solver = Solver::new(&model);
         let up = grid(fmax, 97);
         let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
@@ -79,7 +79,7 @@ fn every_state_meets_the_residual_bounds() {
 #[test]
 fn frictionless_wire_transmits_the_full_tension() {
     let text = samples::SAMPLE_1.replace("friction = { mu = 0.31 }", "");
-    let model = instrument(&text).model().unwrap();
+    let model = instrument(&text).model().clone();
     let mut solver = Solver::new(&model);
     for s in solver.loading_curve(&grid(2.0, 40)).unwrap() {
         assert!((s.f_app1_n - s.force_n).abs() <= 1e-12 * (1.0 + s.force_n));
@@ -101,7 +101,7 @@ fn linear_material_single_notch_matches_an_independent_solve() {
         &[(2.0, 1.2, 0.8)],
         &format!("[material]\nkind = \"linear\"\nyoungs_modulus_mpa = {e}\n"),
     );
-    let model = instrument(&text).model().unwrap();
+    let model = instrument(&text).model().clone();
     let nm = &model.notches[0];
     let (i, l, lc, h) = (nm.section.inertia_mm4, 1.2, nm.section.l_c_mm, 0.8);
     let mut solver = Solver::new(&model);
@@ -143,7 +143,7 @@ fn linear_material_single_notch_matches_an_independent_solve() {
 #[test]
 fn closure_caps_every_angle() {
     for (name, _, _) in samples::SAMPLES {
-        let model = samples::instrument(name).unwrap().model().unwrap();
+        let model = samples::instrument(name).unwrap().model().clone();
         let states = sample_states(name, 2.5, 200);
         for s in &states {
             for (j, n) in s.notches.iter().enumerate() {
@@ -164,7 +164,7 @@ fn closure_caps_every_angle() {
 #[test]
 fn unloading_bends_at_least_as_much_as_loading() {
     for (name, _, fmax) in samples::SAMPLES {
-        let model = samples::instrument(name).unwrap().model().unwrap();
+        let model = samples::instrument(name).unwrap().model().clone();
         let mut solver = Solver::new(&model);
         let up = grid(fmax, 60);
         let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
@@ -205,7 +205,7 @@ fn without_friction_and_hysteresis_unloading_retraces_loading_except_across_snap
     let text = samples::SAMPLE_2
         .replace("friction = { mu = 0.42 }", "")
         .replace("hysteresis = {}", "");
-    let model = instrument(&text).model().unwrap();
+    let model = instrument(&text).model().clone();
     let mut solver = Solver::new(&model);
     let up = grid(1.2, 48);
     let forces: Vec<f64> = up.iter().chain(up.iter().rev().skip(1)).copied().collect();
@@ -245,7 +245,7 @@ fn wire_moment_grows_towards_the_base_under_loading() {
 }
 
 fn closure_order(text: &str) -> Vec<usize> {
-    let model = instrument(text).model().unwrap();
+    let model = instrument(text).model().clone();
     let mut solver = Solver::new(&model);
     let path = solver.loading_path().unwrap();
     (0..path.len())
@@ -276,7 +276,7 @@ fn identical_notches_close_base_first_and_tip_first_patterns_close_from_the_tip(
 #[test]
 fn path_state_equals_the_sequential_algorithm_where_it_has_a_solution() {
     for (name, _, fmax) in samples::SAMPLES {
-        let model = samples::instrument(name).unwrap().model().unwrap();
+        let model = samples::instrument(name).unwrap().model().clone();
         let mut solver = Solver::new(&model);
         let chain = Chain::loading(&model, Phase::Load);
         let mut missing = 0;
@@ -312,7 +312,7 @@ fn path_state_equals_the_sequential_algorithm_where_it_has_a_solution() {
 /// The snap-through force is a property of the path, not of the force grid.
 #[test]
 fn snap_through_is_found_at_the_same_force_whatever_the_grid() {
-    let model = samples::instrument("sample-1").unwrap().model().unwrap();
+    let model = samples::instrument("sample-1").unwrap().model().clone();
     let mut solver = Solver::new(&model);
     let snaps = solver.snap_throughs().unwrap();
     assert!(!snaps.is_empty());
@@ -347,7 +347,7 @@ fn snap_through_is_found_at_the_same_force_whatever_the_grid() {
 #[test]
 fn strong_friction_states_stay_on_the_traced_curve() {
     let text = samples::SAMPLE_1.replace("mu = 0.31", "mu = 0.6");
-    let model = instrument(&text).model().unwrap();
+    let model = instrument(&text).model().clone();
     let mut solver = Solver::new(&model);
     let up = grid(4.0, 80);
     let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
@@ -375,8 +375,8 @@ fn effects_change_the_model_as_defined() {
         .replace("depth_mm = 2.12", "depth_mm = 2.15")
         .replace("depth_mm = 2.14", "depth_mm = 2.17");
     let (a, b) = (
-        instrument(&offset).model().unwrap(),
-        instrument(&deeper).model().unwrap(),
+        instrument(&offset).model().clone(),
+        instrument(&deeper).model().clone(),
     );
     for (x, y) in a.notches.iter().zip(&b.notches) {
         assert!((x.spec.depth_mm - y.spec.depth_mm).abs() < 1e-12);
@@ -384,7 +384,7 @@ fn effects_change_the_model_as_defined() {
     let sa = Solver::new(&a).loading(1.5).unwrap();
     let sb = Solver::new(&b).loading(1.5).unwrap();
     assert!((sa.theta_rad - sb.theta_rad).abs() < 1e-12);
-    let base = Solver::new(&samples::instrument("sample-3").unwrap().model().unwrap())
+    let base = Solver::new(&samples::instrument("sample-3").unwrap().model().clone())
         .loading(1.5)
         .unwrap();
     assert!(sa.theta_rad > base.theta_rad, "deeper notches bend more");
@@ -394,7 +394,7 @@ fn effects_change_the_model_as_defined() {
         &samples::SAMPLE_1.replace("[effects]", "[effects]\ninitial_set = { theta0_deg = 2.0 }"),
     )
     .model()
-    .unwrap();
+    .clone();
     let rest = Solver::new(&set).loading(0.0).unwrap();
     for n in &rest.notches {
         assert!((n.theta_rad - 2f64.to_radians()).abs() < 1e-14);
@@ -402,7 +402,7 @@ fn effects_change_the_model_as_defined() {
     }
     // insert_stiffness stiffens, wire_offset shortens the lever arm: both bend less.
     let f = 0.6;
-    let plain = Solver::new(&samples::instrument("sample-1").unwrap().model().unwrap())
+    let plain = Solver::new(&samples::instrument("sample-1").unwrap().model().clone())
         .loading(f)
         .unwrap();
     for extra in [
@@ -411,7 +411,7 @@ fn effects_change_the_model_as_defined() {
     ] {
         let m = instrument(&samples::SAMPLE_1.replace("[effects]", &format!("[effects]\n{extra}")))
             .model()
-            .unwrap();
+            .clone();
         let s = Solver::new(&m).loading(f).unwrap();
         assert!(s.theta_rad < plain.theta_rad, "{extra}");
         assert!(s.residuals.ok());
@@ -422,7 +422,7 @@ fn effects_change_the_model_as_defined() {
         "[effects]\ninitial_set = { theta0_deg = 2.0 }\ninsert_stiffness = { ei_nmm2 = 40.0 }",
     ))
     .model()
-    .unwrap();
+    .clone();
     let rest = Solver::new(&both).loading(0.0).unwrap();
     for (j, n) in rest.notches.iter().enumerate() {
         assert!(n.theta_rad > 0.0 && n.theta_rad < 2f64.to_radians());
@@ -438,7 +438,7 @@ fn linear_material_states_report_the_constant_modulus() {
             "kind = \"linear\"\nyoungs_modulus_mpa = 34000",
         )
         .replace("hysteresis = {}", "");
-    let model = instrument(&text).model().unwrap();
+    let model = instrument(&text).model().clone();
     for s in Solver::new(&model).loading_curve(&grid(3.0, 30)).unwrap() {
         for n in &s.notches {
             assert!((n.e_eq_mpa - 34_000.0).abs() < 1e-9);
@@ -464,8 +464,8 @@ fn measured_curve_with_the_preset_points_reproduces_the_preset() {
     let measured = Instrument::from_toml_str(&text, "m.toml", dir.path(), "m")
         .unwrap()
         .model()
-        .unwrap();
-    let preset = samples::instrument("sample-2").unwrap().model().unwrap();
+        .clone();
+    let preset = samples::instrument("sample-2").unwrap().model().clone();
     let up = grid(1.2, 24);
     let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
     let a = Solver::new(&measured).history(&forces).unwrap();
@@ -486,7 +486,7 @@ fn measured_curve_with_the_preset_points_reproduces_the_preset() {
 #[test]
 fn tip_load_moments_and_derivatives() {
     let text = samples::SAMPLE_3.replace("[effects]", "[effects]\ntip_load = { force_n = 0.2 }");
-    let model = instrument(&text).model().unwrap();
+    let model = instrument(&text).model().clone();
     let chain = Chain::loading(&model, Phase::Load);
     let n = model.len();
     let theta: Vec<f64> = (0..n).map(|j| 0.1 + 0.07 * j as f64).collect();
@@ -513,7 +513,7 @@ fn tip_load_moments_and_derivatives() {
     let mut solver = Solver::new(&model);
     let rest = solver.loading(0.0).unwrap();
     assert!(rest.theta_rad < 0.0 && rest.residuals.ok());
-    let plain = Solver::new(&samples::instrument("sample-3").unwrap().model().unwrap())
+    let plain = Solver::new(&samples::instrument("sample-3").unwrap().model().clone())
         .loading(1.5)
         .unwrap();
     let loaded = solver.loading(1.5).unwrap();
@@ -540,7 +540,7 @@ fn tip_load_moments_and_derivatives() {
             "[material]\nkind = \"linear\"\nyoungs_modulus_mpa = {e}\n[effects]\ntip_load = {{ force_n = 0.05 }}\n"
         ),
     );
-    let m1 = instrument(&one).model().unwrap();
+    let m1 = instrument(&one).model().clone();
     let nm = &m1.notches[0];
     let (i, l, lc, h) = (nm.section.inertia_mm4, 1.2, nm.section.l_c_mm, 0.8);
     let s = Solver::new(&m1).loading(0.4).unwrap();
@@ -554,7 +554,7 @@ fn regression(name: &str) -> sidenotch_model::Model {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/regressions")
         .join(name);
-    Instrument::load(&p).unwrap().model().unwrap()
+    Instrument::load(&p).unwrap().model().clone()
 }
 
 /// A step of the path once jumped over a fold hidden between its ends (notch 1 of this
@@ -637,7 +637,7 @@ fn regression_no_spurious_reopening_at_the_noise_level() {
             tol_moment_nmm: tol,
             ..Default::default()
         };
-        let mut solver = Solver::with_settings(&model, settings);
+        let mut solver = Solver::with_settings(&model, settings).unwrap();
         let path = solver.loading_path().unwrap();
         assert!(path.is_complete(), "tol {tol}");
         forces.push(solver.force_to_reach(target).unwrap().unwrap().force_n);

@@ -72,7 +72,7 @@ impl Case {
         let text = self.toml();
         let inst = Instrument::from_toml_str(&text, "case.toml", std::path::Path::new("."), "case")
             .unwrap_or_else(|e| panic!("{e}\n{text}"));
-        inst.model().unwrap()
+        inst.model().clone()
     }
 }
 
@@ -472,7 +472,7 @@ proptest! {
             Err(e) if e.is_input_error() => return Err(TestCaseError::reject("refused config")),
             Err(e) => panic!("{e}\n{text}"),
         };
-        let model = inst.model().unwrap();
+        let model = inst.model().clone();
         let top = match force_range(&model) {
             Ok(t) => t,
             Err(e) if e.is_input_error() => return Err(TestCaseError::reject("refused at rest")),

@@ -23,7 +23,7 @@ fn problem() -> DesignProblem {
 fn sample_candidate(p: &DesignProblem) -> (Layout, Vec<f64>) {
     let s = sidenotch_model::samples::instrument("sample-2").expect("sample");
     let layout = Layout::new(p, 6, DepthRange::of(p).expect("depths"));
-    (layout, Layout::x_of(&s.notches))
+    (layout, Layout::x_of(s.notches()))
 }
 
 /// The exploration's candidates of one notch count.

@@ -41,9 +41,13 @@ fn main() {
             }
             let f = out.design();
             let layout = &out.layouts[f.layout];
-            let mut inst = problem.base.clone();
-            inst.notches = layout.notches(&f.evaluation.x);
-            for t in &inst.notches {
+            let inst = problem
+                .base
+                .to_builder()
+                .notches(layout.notches(&f.evaluation.x))
+                .build()
+                .unwrap();
+            for t in inst.notches() {
                 println!(
                     "  g {:.4} L {:.4} h {:.4}",
                     t.depth_mm, t.beam_length_mm, t.tooth_height_mm

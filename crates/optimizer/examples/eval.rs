@@ -41,8 +41,10 @@ fn main() {
         let t = Instant::now();
         let mut evals = 0;
         for x in &xs {
-            let model = ev.instrument(&layout, x).model().unwrap();
-            let mut s = Solver::with_settings(&model, settings);
+            let Ok(inst) = ev.instrument(&layout, x) else {
+                continue;
+            };
+            let mut s = Solver::with_settings(inst.model(), settings).expect("valid settings");
             if let Ok(p) = s.loading_path() {
                 evals += p.evaluations();
             }

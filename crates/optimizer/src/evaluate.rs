@@ -169,11 +169,14 @@ impl<'p> Evaluator<'p> {
         self.problem
     }
 
-    /// The instrument of dimensions `x` of `layout`.
-    pub fn instrument(&self, layout: &Layout, x: &[f64]) -> Instrument {
-        let mut inst = self.problem.base.clone();
-        inst.notches = layout.notches(x);
-        inst
+    /// The instrument of dimensions `x` of `layout` (an error where they are not a valid
+    /// instrument).
+    pub fn instrument(&self, layout: &Layout, x: &[f64]) -> sidenotch_model::Result<Instrument> {
+        self.problem
+            .base
+            .to_builder()
+            .notches(layout.notches(x))
+            .build()
     }
 
     /// Evaluate the candidate of dimensions `x` \[mm\].
@@ -188,11 +191,11 @@ impl<'p> Evaluator<'p> {
             objectives: [FAILED; 3],
             failure: Some(why),
         };
-        let model = match self.instrument(layout, x).model() {
-            Ok(m) => m,
+        let inst = match self.instrument(layout, x) {
+            Ok(inst) => inst,
             Err(e) => return fail(e.to_string()),
         };
-        match self.responses(&model, layout, x) {
+        match self.responses(inst.model(), layout, x) {
             Ok(r) => {
                 let (g, objectives) = self.constraints(layout, x, &r);
                 Evaluation {
@@ -218,7 +221,7 @@ impl<'p> Evaluator<'p> {
         let n = model.len();
         let target = p.target_rad;
         let ceiling = self.settings.force_ceiling_n;
-        let mut solver = Solver::with_settings(model, self.settings);
+        let mut solver = Solver::with_settings(model, self.settings)?;
         let reach = solver.force_to_reach(target)?;
         let mut probe = solver.loading_probe()?;
         let path = probe.path();

@@ -47,11 +47,11 @@ pub struct DepthRange {
 pub fn closure_strain(problem: &DesignProblem, g_mm: f64) -> f64 {
     let b = &problem.base;
     let s = Section::new(
-        0.5 * b.outer_diameter_mm,
-        0.5 * b.inner_diameter_mm,
+        0.5 * b.outer_diameter_mm(),
+        0.5 * b.inner_diameter_mm(),
         g_mm,
-        b.options.section_inertia,
-        b.options.segment_series,
+        b.options().section_inertia,
+        b.options().segment_series,
     );
     s.closure_strain()
 }
@@ -60,11 +60,11 @@ pub fn closure_strain(problem: &DesignProblem, g_mm: f64) -> f64 {
 pub fn lever_mm(problem: &DesignProblem, g_mm: f64) -> f64 {
     let b = &problem.base;
     Section::new(
-        0.5 * b.outer_diameter_mm,
-        0.5 * b.inner_diameter_mm,
+        0.5 * b.outer_diameter_mm(),
+        0.5 * b.inner_diameter_mm(),
         g_mm,
-        b.options.section_inertia,
-        b.options.segment_series,
+        b.options().section_inertia,
+        b.options().segment_series,
     )
     .l_c_mm
 }
@@ -73,8 +73,8 @@ impl DepthRange {
     /// The depths meeting the manufacturing limit and the strain limit (the strain at
     /// closure falls as the cut deepens: bisection on it), or the infeasibility.
     pub fn of(problem: &DesignProblem) -> Result<DepthRange> {
-        let od = problem.base.outer_diameter_mm;
-        let wall = 0.5 * (od - problem.base.inner_diameter_mm);
+        let od = problem.base.outer_diameter_mm();
+        let wall = 0.5 * (od - problem.base.inner_diameter_mm());
         let max_mm = od - problem.manufacturing.min_beam_mm;
         let limit = problem.strain_limit;
         let at_max = closure_strain(problem, max_mm);

@@ -1,7 +1,8 @@
 //! The design problem: what the instrument must do, what the shop can cut, how to search.
 
 use serde::Serialize;
-use sidenotch_model::{Instrument, MaterialChoice};
+use sidenotch_model::effects::{Friction, Hysteresis};
+use sidenotch_model::{Instrument, MaterialChoice, Notch, Tube};
 
 use crate::error::{DesignError, Result};
 
@@ -304,8 +305,8 @@ impl DesignProblem {
                 ),
             ));
         }
-        let od = self.base.outer_diameter_mm;
-        let wall = 0.5 * (od - self.base.inner_diameter_mm);
+        let od = self.base.outer_diameter_mm();
+        let wall = 0.5 * (od - self.base.inner_diameter_mm());
         if m.min_beam_mm >= od - wall {
             return Err(DesignError::input(
                 "--min-beam",
@@ -401,22 +402,14 @@ impl DesignProblem {
 
     /// Friction coefficient of the base instrument (0 without friction).
     pub fn mu(&self) -> f64 {
-        self.base
-            .effect("friction")
-            .and_then(|e| {
-                e.params()
-                    .into_iter()
-                    .find(|p| p.name == "mu")
-                    .map(|p| p.value)
-            })
-            .unwrap_or(0.0)
+        self.base.mu()
     }
 
     /// A one-line description of the material (and its temperature of use when it is not
     /// the law's reference).
     pub fn material_name(&self) -> String {
         let name = self.material_law_name();
-        let th = &self.base.thermal;
+        let th = &self.base.thermal();
         if th.delta_mpa() == 0.0 {
             name
         } else {
@@ -430,7 +423,7 @@ impl DesignProblem {
     }
 
     fn material_law_name(&self) -> String {
-        match &self.base.material {
+        match &self.base.material() {
             MaterialChoice::Linear { youngs_modulus_mpa } => {
                 format!("linear, E = {youngs_modulus_mpa} MPa")
             }
@@ -501,52 +494,33 @@ pub fn base_instrument(
         return Err(DesignError::input("--mu", format!("{mu} must be ≥ 0")));
     }
     let depth = 0.5 * (outer_diameter_mm + 0.5 * (outer_diameter_mm - inner_diameter_mm));
-    let (material_toml, hysteresis) = match material {
-        BaseMaterial::Preset(name) => (
-            format!("kind = \"superelastic\"\npreset = {}", toml_string(name)),
-            true,
-        ),
-        BaseMaterial::Curve(path) => (
-            format!(
-                "kind = \"superelastic\"\ncurve_csv = {}",
-                toml_string(&path.display().to_string())
-            ),
-            false,
-        ),
-        BaseMaterial::Linear(e) => (
-            format!("kind = \"linear\"\nyoungs_modulus_mpa = {e}"),
-            false,
-        ),
-    };
-    let mut effects = String::new();
-    if mu > 0.0 {
-        effects.push_str(&format!("friction = {{ mu = {mu} }}\n"));
-    }
-    let text = format!(
-        "name = \"design\"\n[tube]\nouter_diameter_mm = {outer_diameter_mm}\ninner_diameter_mm = {inner_diameter_mm}\n[[notches]]\ndepth_mm = {depth}\nbeam_length_mm = 1.0\ntooth_height_mm = 1.0\n[material]\n{material_toml}\n[effects]\n{effects}"
-    );
-    let mut inst = Instrument::from_toml_str(
-        &text,
-        "<design options>",
-        std::path::Path::new("."),
-        "design",
-    )?;
-    // Hysteresis is on for superelastic materials that have an unloading branch.
-    let with_hysteresis = hysteresis
-        || matches!(material, BaseMaterial::Curve(_))
-            && inst.material.material().has_unloading_branch();
-    if with_hysteresis {
-        let text = format!("{text}hysteresis = {{}}\n");
-        inst = Instrument::from_toml_str(
-            &text,
+    let choice = match material {
+        BaseMaterial::Preset(name) => MaterialChoice::preset(name),
+        BaseMaterial::Curve(path) => MaterialChoice::curve_csv_in(
             "<design options>",
             std::path::Path::new("."),
-            "design",
-        )?;
+            &path.display().to_string(),
+        )?,
+        BaseMaterial::Linear(e) => MaterialChoice::linear(*e),
+    };
+    // Hysteresis is on for superelastic materials that have an unloading branch.
+    let with_hysteresis = match material {
+        BaseMaterial::Preset(_) => true,
+        BaseMaterial::Curve(_) => choice.material()?.has_unloading_branch(),
+        BaseMaterial::Linear(_) => false,
+    };
+    let mut parts = Instrument::builder(
+        Tube::new(outer_diameter_mm, inner_diameter_mm),
+        vec![Notch::new(depth, 1.0, 1.0)],
+        choice,
+    )
+    .name("design")
+    .source("<design options>");
+    if mu > 0.0 {
+        parts = parts.effect(Friction { mu });
     }
-    Ok(inst)
-}
-
-fn toml_string(s: &str) -> String {
-    toml::Value::String(s.to_string()).to_string()
+    if with_hysteresis {
+        parts = parts.effect(Hysteresis {});
+    }
+    Ok(parts.build()?)
 }

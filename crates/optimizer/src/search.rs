@@ -122,7 +122,7 @@ pub fn weights_of(o: Objective) -> [f64; 3] {
 
 /// Necessary conditions that need no simulation, with the amount each misses by.
 fn presolve(problem: &DesignProblem, depth: &DepthRange) -> Result<()> {
-    let od = problem.base.outer_diameter_mm;
+    let od = problem.base.outer_diameter_mm();
     if problem.lumen_mm < od {
         return Err(DesignError::Infeasible {
             constraint: "envelope".into(),

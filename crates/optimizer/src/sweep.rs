@@ -14,8 +14,8 @@
 
 use rayon::prelude::*;
 use serde::Serialize;
-use sidenotch_measure::ParamRef;
-use sidenotch_model::{Instrument, Outline, PointKind, Solver};
+use sidenotch_model::ParamRef;
+use sidenotch_model::{Instrument, InstrumentBuilder, Outline, PointKind, Solver};
 
 use crate::error::{DesignError, Result};
 use crate::observer::Observer;
@@ -105,10 +105,10 @@ impl SweepParam {
                 .trim()
                 .parse()
                 .map_err(|_| bad(format!("`{idx}` is not a notch number")))?;
-            if j == 0 || j > inst.notches.len() {
+            if j == 0 || j > inst.notches().len() {
                 return Err(bad(format!(
                     "notch {j} does not exist: the config has notches 1..{}",
-                    inst.notches.len()
+                    inst.notches().len()
                 )));
             }
             let d = dim(key).ok_or_else(|| {
@@ -121,9 +121,9 @@ impl SweepParam {
             .map_err(|e| bad(format!("{e}; geometry: notch.depth_gradient, notch.opening_gradient, notch.tooth_gradient, notches.<key>, notches[J].<key>, tube.outer_diameter_mm, tube.inner_diameter_mm")))
     }
 
-    /// The instrument with this parameter at `value` (geometry is checked by the model
-    /// when the point is solved).
-    pub fn apply(&self, inst: &mut Instrument, value: f64) {
+    /// The parts of an instrument with this parameter at `value` (checked when the
+    /// point's instrument is built).
+    pub fn apply(&self, inst: &mut InstrumentBuilder, value: f64) {
         let n = inst.notches.len();
         match self {
             SweepParam::Gradient(d) => {
@@ -142,8 +142,8 @@ impl SweepParam {
                 }
             }
             SweepParam::Notch(j, d) => *d.slot(&mut inst.notches[*j]) = value,
-            SweepParam::OuterDiameter => inst.outer_diameter_mm = value,
-            SweepParam::InnerDiameter => inst.inner_diameter_mm = value,
+            SweepParam::OuterDiameter => inst.tube.outer_diameter_mm = value,
+            SweepParam::InnerDiameter => inst.tube.inner_diameter_mm = value,
             SweepParam::Config(p) => p.set(inst, value),
         }
     }
@@ -152,10 +152,10 @@ impl SweepParam {
     pub fn base_value(&self, inst: &Instrument) -> f64 {
         match self {
             SweepParam::Gradient(_) => 0.0,
-            SweepParam::AllNotches(d) => inst.notches.first().map_or(0.0, |t| d.get(t)),
-            SweepParam::Notch(j, d) => d.get(&inst.notches[*j]),
-            SweepParam::OuterDiameter => inst.outer_diameter_mm,
-            SweepParam::InnerDiameter => inst.inner_diameter_mm,
+            SweepParam::AllNotches(d) => inst.notches().first().map_or(0.0, |t| d.get(t)),
+            SweepParam::Notch(j, d) => d.get(&inst.notches()[*j]),
+            SweepParam::OuterDiameter => inst.outer_diameter_mm(),
+            SweepParam::InnerDiameter => inst.inner_diameter_mm(),
             SweepParam::Config(p) => p.get(inst),
         }
     }
@@ -214,9 +214,13 @@ pub struct SweepPoint {
     pub snap_throughs: usize,
 }
 
-fn solve_point(inst: &Instrument, target_rad: f64) -> std::result::Result<SweepPoint, String> {
-    let model = inst.model().map_err(|e| e.to_string())?;
-    let mut solver = Solver::new(&model);
+fn solve_point(
+    inst: InstrumentBuilder,
+    target_rad: f64,
+) -> std::result::Result<SweepPoint, String> {
+    let inst = inst.build().map_err(|e| e.to_string())?;
+    let model = inst.model();
+    let mut solver = Solver::new(model);
     let n = model.len();
     let path = solver.loading_path().map_err(|e| e.to_string())?;
     let mut closing_force_n = vec![f64::INFINITY; n];
@@ -250,7 +254,7 @@ fn solve_point(inst: &Instrument, target_rad: f64) -> std::result::Result<SweepP
             };
             let s = solver.loading(f).map_err(|e| e.to_string())?;
             let strain = s.notches.iter().map(|x| x.strain).fold(0.0, f64::max);
-            let extent = Outline::of(&model, &s).lateral_extent_mm();
+            let extent = Outline::of(model, &s).lateral_extent_mm();
             let n_snaps = snaps.iter().filter(|x| x.force_n <= r.force_n).count();
             (
                 Some(r.force_n),
@@ -312,7 +316,7 @@ pub fn sweep(
                 format!("the grid has more than {MAX_POINTS} points; use coarser steps"),
             )
         })?;
-    let notches = base.notches.len().max(1);
+    let notches = base.notches().len().max(1);
     if total.saturating_mul(notches) > MAX_NOTCH_POINTS {
         return Err(DesignError::input(
             "--vary",
@@ -338,11 +342,11 @@ pub fn sweep(
                 values[k] = a.values[rest % a.values.len()];
                 rest /= a.values.len();
             }
-            let mut inst = base.clone();
+            let mut inst = base.to_builder();
             for (a, &v) in axes.iter().zip(&values) {
                 a.param.apply(&mut inst, v);
             }
-            let p = match solve_point(&inst, target_rad) {
+            let p = match solve_point(inst, target_rad) {
                 Ok(mut p) => {
                     p.values = values;
                     p
@@ -383,11 +387,11 @@ mod tests {
     fn depth_gradient_cuts_the_tip_deeper_and_keeps_the_mean() {
         let base = sample("sample-4");
         let p = SweepParam::parse(&base, "notch.depth_gradient").unwrap();
-        let mut inst = base.clone();
+        let mut inst = base.to_builder();
         p.apply(&mut inst, 0.1);
         let n = inst.notches.len();
         let d: Vec<f64> = (0..n)
-            .map(|j| inst.notches[j].depth_mm - base.notches[j].depth_mm)
+            .map(|j| inst.notches[j].depth_mm - base.notches()[j].depth_mm)
             .collect();
         assert!((d[0] - 0.05).abs() < 1e-12 && (d[n - 1] + 0.05).abs() < 1e-12);
         assert!(d.iter().sum::<f64>().abs() < 1e-12);
@@ -423,9 +427,10 @@ mod tests {
     #[test]
     fn a_positive_depth_gradient_turns_base_first_into_tip_first() {
         // Six identical notches (sample 2's second notch), μ = 0.42.
-        let mut base = sample("sample-2");
-        let t = base.notches[1];
-        base.notches.iter_mut().for_each(|n| *n = t);
+        let mut parts = sample("sample-2").to_builder();
+        let t = parts.notches[1];
+        parts.notches.iter_mut().for_each(|n| *n = t);
+        let base = parts.build().unwrap();
         let axis = Axis {
             param: SweepParam::Gradient(NotchDim::Depth),
             values: vec![0.0, 0.25],

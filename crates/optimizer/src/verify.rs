@@ -94,8 +94,8 @@ pub struct Verification {
 /// Re-simulate `inst` against `problem` on `grid` forces from 0 to the force that reaches
 /// the target (or to the force limit when it is not reached).
 pub fn verify(problem: &DesignProblem, inst: &Instrument, grid: usize) -> Result<Verification> {
-    let model = inst.model()?;
-    let mut solver = Solver::new(&model);
+    let model = inst.model();
+    let mut solver = Solver::new(model);
     let target = problem.target_rad;
     let f_max = problem.max_force_n;
     let theta_at_max = solver.loading(f_max)?.theta_rad;
@@ -125,7 +125,7 @@ pub fn verify(problem: &DesignProblem, inst: &Instrument, grid: usize) -> Result
         (f64::NEG_INFINITY, 0.0),
     );
     for s in &states {
-        let e = Outline::of(&model, s).lateral_extent_mm();
+        let e = Outline::of(model, s).lateral_extent_mm();
         let y = s
             .notches
             .iter()
@@ -164,13 +164,13 @@ pub fn verify(problem: &DesignProblem, inst: &Instrument, grid: usize) -> Result
         .map(|nm| nm.peak_strain(nm.theta_max))
         .fold(0.0, f64::max);
     let m = &problem.manufacturing;
-    let od = inst.outer_diameter_mm;
-    let wall = 0.5 * (od - inst.inner_diameter_mm);
+    let od = inst.outer_diameter_mm();
+    let wall = 0.5 * (od - inst.inner_diameter_mm());
     let min_of = |f: &dyn Fn(&sidenotch_model::config::NotchFile) -> f64| {
-        inst.notches.iter().map(f).fold(f64::INFINITY, f64::min)
+        inst.notches().iter().map(f).fold(f64::INFINITY, f64::min)
     };
     let length: f64 = inst
-        .notches
+        .notches()
         .iter()
         .map(|t| t.beam_length_mm + t.tooth_height_mm)
         .sum();
@@ -273,7 +273,7 @@ pub fn verify(problem: &DesignProblem, inst: &Instrument, grid: usize) -> Result
         ));
     }
     if problem.tip_first {
-        let in_order = closing_order == (1..=inst.notches.len()).collect::<Vec<_>>();
+        let in_order = closing_order == (1..=inst.notches().len()).collect::<Vec<_>>();
         let misplaced = closing_order
             .iter()
             .enumerate()

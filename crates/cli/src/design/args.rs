@@ -323,7 +323,7 @@ impl DesignArgs {
         let lumen = parse_length(&self.lumen, "--lumen")?;
         let base = match &self.like {
             Some(path) => {
-                let mut inst = Instrument::load(path)?;
+                let inst = Instrument::load(path)?;
                 // An effect with one value per notch (rest angles) belongs to that
                 // instrument's notches, not to the stock: a new design starts without it.
                 let per_notch = |name: &str| {
@@ -331,12 +331,15 @@ impl DesignArgs {
                         .is_some_and(|e| (e.make)(1).params().len() != (e.make)(2).params().len())
                 };
                 let dropped: Vec<&'static str> = inst
-                    .effects
+                    .effects()
                     .iter()
                     .map(|e| e.name())
                     .filter(|n| per_notch(n))
                     .collect();
-                inst.effects.retain(|e| !per_notch(e.name()));
+                let inst = inst
+                    .to_builder()
+                    .without_effects(|e| per_notch(e.name()))
+                    .build()?;
                 if !dropped.is_empty() {
                     eprintln!(
                         "--like {}: {} left out (one value per notch of that instrument, not a property of the stock)",
@@ -354,13 +357,15 @@ impl DesignArgs {
         let mut base = base;
         if let Some(t) = &self.temperature {
             let t = parse_temperature(t)?;
-            if !base.material.is_preset() {
+            if !base.material().is_preset() {
                 return Err(input(
                     "--temperature: only a built-in preset moves with temperature (a measured curve belongs to the temperature it was measured at; a linear material has no plateau)",
                 ));
             }
-            base.thermal.temperature_c = Some(t);
-            base.model()
+            base = base
+                .to_builder()
+                .temperature_c(t)
+                .build()
                 .map_err(|e| input(format!("--temperature: {e}")))?;
         }
         let mut p = DesignProblem::new(target, lumen, base);

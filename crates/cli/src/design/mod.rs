@@ -122,9 +122,12 @@ fn run_design(a: &DesignArgs) -> Result<()> {
     observer.clear();
     let chosen = outcome.design();
     let layout = &outcome.layouts[chosen.layout];
-    let mut inst = problem.base.clone();
-    inst.notches = layout.notches(&chosen.evaluation.x);
-    inst.name = name.clone();
+    let inst = problem
+        .base
+        .to_builder()
+        .notches(layout.notches(&chosen.evaluation.x))
+        .name(name.clone())
+        .build()?;
     create_dir(&dir)?;
     let toml_path = dir.join("design.toml");
     let text = write_config(&inst, &toml_path)?;
@@ -132,7 +135,7 @@ fn run_design(a: &DesignArgs) -> Result<()> {
     let written =
         Instrument::from_toml_str(&text, &toml_path.display().to_string(), &dir, "design")?;
     let verification = verify(&problem, &written, 400)?;
-    let model = written.model()?;
+    let model = written.model();
     let mut files = vec![toml_path.clone()];
     // The cut files, with the wire and spark gap the design was made for.
     let cut_settings = sidenotch_export::CutSettings {
@@ -178,13 +181,13 @@ fn run_design(a: &DesignArgs) -> Result<()> {
         files.extend(design_figure(
             &dir.join("design"),
             &problem,
-            &model,
+            model,
             &verification,
         )?);
         files.extend(envelope_figure(
             &dir.join("envelope"),
             &problem,
-            &model,
+            model,
             &verification,
         )?);
         if let Some(front) = &outcome.pareto {

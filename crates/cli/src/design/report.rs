@@ -20,20 +20,20 @@ pub(super) fn print_report(
         "sidenotch-design: {:.1}° in a {} mm lumen; tube {} × {} mm, {}, μ = {}",
         problem.target_rad.to_degrees(),
         num(problem.lumen_mm),
-        num(problem.base.outer_diameter_mm),
-        num(problem.base.inner_diameter_mm),
+        num(problem.base.outer_diameter_mm()),
+        num(problem.base.inner_diameter_mm()),
         problem.material_name(),
         num((problem.mu() * 1e4).round() / 1e4)
     );
     let length: f64 = inst
-        .notches
+        .notches()
         .iter()
         .map(|t| t.beam_length_mm + t.tooth_height_mm)
         .sum();
     match v.force_n {
         Some(f) => println!(
             "design: {} notches, bending length {:.2} mm, reaches {:.1}° at {:.3} N (limit {} N)",
-            inst.notches.len(),
+            inst.notches().len(),
             length,
             problem.target_rad.to_degrees(),
             f,
@@ -41,20 +41,20 @@ pub(super) fn print_report(
         ),
         None => println!(
             "design: {} notches, bending length {:.2} mm, does not reach the target below {} N",
-            inst.notches.len(),
+            inst.notches().len(),
             length,
             num(problem.max_force_n)
         ),
     }
     println!("   j   depth g   opening L   tooth h   beam OD−g   [mm]");
-    for (j, t) in inst.notches.iter().enumerate() {
+    for (j, t) in inst.notches().iter().enumerate() {
         println!(
             "  {:>2}   {:>7.4}   {:>9.4}   {:>7.4}   {:>9.4}",
             j + 1,
             t.depth_mm,
             t.beam_length_mm,
             t.tooth_height_mm,
-            inst.outer_diameter_mm - t.depth_mm
+            inst.outer_diameter_mm() - t.depth_mm
         );
     }
     println!(

@@ -116,9 +116,9 @@ pub(super) fn summary_json(
 ) -> String {
     let chosen = outcome.design();
     let r = chosen.evaluation.responses.as_ref();
-    let model = inst.model().ok();
+    let model = Some(inst.model());
     let notches = inst
-        .notches
+        .notches()
         .iter()
         .enumerate()
         .map(|(j, t)| NotchOut {
@@ -126,7 +126,7 @@ pub(super) fn summary_json(
             depth_mm: t.depth_mm,
             beam_length_mm: t.beam_length_mm,
             tooth_height_mm: t.tooth_height_mm,
-            beam_thickness_mm: inst.outer_diameter_mm - t.depth_mm,
+            beam_thickness_mm: inst.outer_diameter_mm() - t.depth_mm,
             theta_max_deg: model
                 .as_ref()
                 .map_or(f64::NAN, |m| m.notches[j].theta_max.to_degrees()),
@@ -141,11 +141,11 @@ pub(super) fn summary_json(
         inputs: Inputs {
             target_deg: round9(problem.target_rad.to_degrees()),
             lumen_mm: problem.lumen_mm,
-            outer_diameter_mm: problem.base.outer_diameter_mm,
-            inner_diameter_mm: problem.base.inner_diameter_mm,
+            outer_diameter_mm: problem.base.outer_diameter_mm(),
+            inner_diameter_mm: problem.base.inner_diameter_mm(),
             material: problem.material_name(),
             base_config: a.like.as_ref().map(|p| p.display().to_string()),
-            effects: problem.base.effects.iter().map(|e| e.name()).collect(),
+            effects: problem.base.effects().iter().map(|e| e.name()).collect(),
             mu: problem.mu(),
             max_force_n: problem.max_force_n,
             strain_limit: problem.strain_limit,
@@ -164,7 +164,7 @@ pub(super) fn summary_json(
         design: DesignOut {
             name: name.to_string(),
             file: "design.toml".into(),
-            n: inst.notches.len(),
+            n: inst.notches().len(),
             theta_max_deg: model
                 .as_ref()
                 .map_or(f64::NAN, |m| m.theta_max_total().to_degrees()),

@@ -2,7 +2,9 @@
 //! material candidates (`superelastic`, `asymmetry`, `temperature`), each with the
 //! parameters to fit; and the check of `--exclude` names.
 
-use sidenotch_model::{Compression, Instrument, MaterialChoice, SectionLaw, effects, material};
+use sidenotch_model::{
+    Compression, Instrument, InstrumentBuilder, MaterialChoice, SectionLaw, effects, material,
+};
 
 use super::{
     ASYMMETRY, ASYMMETRY_SIGNATURE, SUPERELASTIC, Skipped, TEMPERATURE, TEMPERATURE_SIGNATURE,
@@ -69,13 +71,13 @@ pub(super) fn specs(
                 skip(entry.name, "the data have no unloading series");
                 continue;
             }
-            if !base.material.material().has_unloading_branch() {
+            if !base.tension_material().has_unloading_branch() {
                 skip(entry.name, "the material has no unloading branch");
                 continue;
             }
         }
-        let mut inst = base.clone();
-        let effect = (entry.make)(base.notches.len());
+        let mut inst = base.to_builder();
+        let effect = (entry.make)(base.notches().len());
         let all: Vec<ParamRef> = effect
             .params()
             .iter()
@@ -92,10 +94,13 @@ pub(super) fn specs(
         } else {
             (all, Vec::new())
         };
-        if let Err(e) = inst.model() {
-            skip(entry.name, &format!("cannot be added: {e}"));
-            continue;
-        }
+        let inst = match inst.build() {
+            Ok(inst) => inst,
+            Err(e) => {
+                skip(entry.name, &format!("cannot be added: {e}"));
+                continue;
+            }
+        };
         out.push(Spec {
             name: entry.name.to_string(),
             instrument: inst,
@@ -106,7 +111,7 @@ pub(super) fn specs(
     }
     let mut material = |name: &str,
                         why_not: Option<&str>,
-                        make: &dyn Fn(&mut Instrument),
+                        make: &dyn Fn(&mut InstrumentBuilder),
                         param: ParamRef,
                         signature: &str| {
         if exclude.iter().any(|e| e == name) {
@@ -123,10 +128,10 @@ pub(super) fn specs(
             });
             return;
         }
-        let mut inst = base.clone();
+        let mut inst = base.to_builder();
         make(&mut inst);
-        match inst.model() {
-            Ok(_) => out.push(Spec {
+        match inst.build() {
+            Ok(inst) => out.push(Spec {
                 name: name.to_string(),
                 instrument: inst,
                 params: vec![param],
@@ -139,7 +144,7 @@ pub(super) fn specs(
             }),
         }
     };
-    let linear = matches!(base.material, MaterialChoice::Linear { .. });
+    let linear = matches!(base.material(), MaterialChoice::Linear { .. });
     if linear {
         material(
             SUPERELASTIC,
@@ -154,7 +159,7 @@ pub(super) fn specs(
             "a linear law cannot follow the plateau: the tube bends far more than the model once the beams reach the plateau strain",
         );
     }
-    let fiber = base.options.section_law == SectionLaw::Fiber;
+    let fiber = base.options().section_law == SectionLaw::Fiber;
     material(
         ASYMMETRY,
         if linear {
@@ -173,11 +178,11 @@ pub(super) fn specs(
     );
     material(
         TEMPERATURE,
-        if !base.material.is_preset() {
+        if !base.material().is_preset() {
             Some(
                 "only a built-in preset moves with temperature (a measured curve belongs to its own temperature; a linear material has no plateau)",
             )
-        } else if base.thermal.temperature_c.is_some() {
+        } else if base.thermal().temperature_c.is_some() {
             Some("the config already gives material.temperature_c")
         } else {
             None

@@ -135,8 +135,8 @@ pub fn greedy(
             plausibility: best.plausibility.clone(),
         });
     };
-    let model = current.model()?;
-    let c = compare_model(&model, data, &noise)?;
+    let model = current.model();
+    let c = compare_model(model, data, &noise)?;
     let final_verdict = if ladder.is_empty() {
         first.verdict.clone()
     } else {

@@ -279,8 +279,8 @@ fn evaluate(
     pinned.sort();
     pinned.dedup();
     let k = fitted.iter().filter(|p| !p.pinned).count();
-    let model = inst.model()?;
-    let c = compare_model(&model, data, noise)?;
+    let model = inst.model();
+    let c = compare_model(model, data, noise)?;
     let b = bic(c.chi2, k, c.residual_count);
     let significant = b - base_bic < SIGNIFICANT_DELTA_BIC;
     // The effect's own parameters (fitted or pinned) decide whether it does anything.
@@ -528,13 +528,13 @@ pub fn diagnose(
     let mut refs: Vec<ParamRef> = Vec::new();
     for name in &settings.refit {
         for p in ParamRef::parse_list(base, name).map_err(|e| match e {
-            crate::error::MeasureError::Request { message, .. } => {
+            sidenotch_model::ModelError::Request { message, .. } => {
                 crate::error::MeasureError::Request {
                     what: format!("--refit {}", crate::quote::escape_bounded(name, 80)),
                     message,
                 }
             }
-            other => other,
+            other => other.into(),
         })? {
             if !refs.contains(&p) {
                 refs.push(p);
@@ -550,8 +550,8 @@ pub fn diagnose(
         let values = r.params.iter().map(|p| (p.name.clone(), p.value)).collect();
         (r.instrument, values)
     };
-    let model = start.model()?;
-    let c0 = compare_model(&model, data, &noise)?;
+    let model = start.model();
+    let c0 = compare_model(model, data, &noise)?;
     let mut b0 = baseline(&c0, refs.len());
     let (mut cands, skipped) = rank(
         &start,
@@ -576,9 +576,8 @@ pub fn diagnose(
         }
     }
     let remaining = |inst: &Instrument| {
-        inst.model()
+        compare_model(inst.model(), data, &noise)
             .ok()
-            .and_then(|m| compare_model(&m, data, &noise).ok())
             .map(|c| c.summary.text)
             .unwrap_or_default()
     };

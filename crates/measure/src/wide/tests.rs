@@ -42,7 +42,7 @@ fn wide_tables_round_trip_in_both_notch_orders() {
         assert_eq!(got.csv, data.to_csv());
         assert_eq!(got.report.trials, 3);
         assert!(got.report.tensions_repeat);
-        assert_eq!(got.report.notches, inst.notches.len());
+        assert_eq!(got.report.notches, inst.notches().len());
         assert_eq!(got.report.phase_rows, [27, 27]);
     }
     // Read in the wrong order, the notches come out reversed.
@@ -53,7 +53,7 @@ fn wide_tables_round_trip_in_both_notch_orders() {
         &settings(&mapping, Some(NotchOrder::DistalFirst)),
     )
     .unwrap();
-    let n = inst.notches.len();
+    let n = inst.notches().len();
     let g = &data.groups[5];
     let w = &wrong.data.groups[5];
     assert_eq!(

@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use super::file::{MaterialFile, MaterialKindFile};
-use crate::error::{ModelError, Result, short};
+use crate::error::{ModelError, Result};
 use crate::material::{self, CurveData, Material};
 
 /// The material of a validated instrument.
@@ -36,29 +36,80 @@ pub enum MaterialChoice {
 }
 
 impl MaterialChoice {
+    /// The superelastic preset `niti-annealed` of the paper (plateau scale 1).
+    pub fn niti_annealed() -> MaterialChoice {
+        MaterialChoice::preset(material::PRESET_NITI_ANNEALED)
+    }
+
+    /// The built-in superelastic preset `name` (plateau scale 1; one of
+    /// [`material::PRESETS`], checked when the instrument is built).
+    pub fn preset(name: &str) -> MaterialChoice {
+        MaterialChoice::Preset {
+            name: name.to_string(),
+            plateau_scale: 1.0,
+        }
+    }
+
+    /// A linear elastic material of Young's modulus `youngs_modulus_mpa`.
+    pub fn linear(youngs_modulus_mpa: f64) -> MaterialChoice {
+        MaterialChoice::Linear { youngs_modulus_mpa }
+    }
+
+    /// A measured superelastic curve read from `path` (docs/formats.md §1, `curve_csv`).
+    pub fn curve_csv(path: &Path) -> Result<MaterialChoice> {
+        MaterialChoice::curve_csv_in("<memory>", Path::new(""), &path.display().to_string())
+    }
+
+    /// A measured superelastic curve `path` relative to `base_dir`, as `curve_csv` of a
+    /// config `source` names it (errors name `source` and `material.curve_csv`).
+    pub fn curve_csv_in(source: &str, base_dir: &Path, path: &str) -> Result<MaterialChoice> {
+        let (resolved, data) = read_curve(source, "material.curve_csv", base_dir, path)?;
+        Ok(MaterialChoice::Curve {
+            path: path.to_string(),
+            resolved,
+            data,
+            plateau_scale: 1.0,
+        })
+    }
+
+    /// The same material with every stress times `plateau_scale` (superelastic laws; a
+    /// linear material is returned as it is).
+    pub fn with_plateau_scale(mut self, plateau_scale: f64) -> MaterialChoice {
+        self.set_plateau_scale(plateau_scale);
+        self
+    }
+
     /// The material law at its reference temperature.
-    pub fn material(&self) -> Material {
+    pub fn material(&self) -> Result<Material> {
         self.material_at(0.0)
     }
 
     /// The material law with its plateaus `delta_mpa` above the reference temperature's
     /// (presets only; the other laws take `delta_mpa = 0`, checked by the validation).
-    pub fn material_at(&self, delta_mpa: f64) -> Material {
-        match self {
+    pub fn material_at(&self, delta_mpa: f64) -> Result<Material> {
+        Ok(match self {
             MaterialChoice::Linear { youngs_modulus_mpa } => Material::linear(*youngs_modulus_mpa),
             MaterialChoice::Preset {
                 name,
                 plateau_scale,
-            } => {
-                Material::preset_at(name, *plateau_scale, delta_mpa).expect("validated preset name")
-            }
+            } => Material::preset_at(name, *plateau_scale, delta_mpa).ok_or_else(|| {
+                ModelError::config(
+                    "<memory>",
+                    "material.preset",
+                    format!(
+                        "unknown preset `{}`; known: {}",
+                        crate::error::echo(name),
+                        material::PRESETS.join(", ")
+                    ),
+                )
+            })?,
             MaterialChoice::Curve {
                 resolved,
                 data,
                 plateau_scale,
                 ..
             } => Material::from_curve(resolved.display().to_string(), data, *plateau_scale),
-        }
+        })
     }
 
     /// The plateau scale of a superelastic material.
@@ -205,51 +256,17 @@ fn read_curve(
     Ok((resolved, data))
 }
 
-fn check_range(source: &str, field: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<()> {
-    if !(v.is_finite() && v >= lo && v <= hi) {
-        return Err(ModelError::config(
-            source,
-            field,
-            format!("{v} must lie in [{lo}, {hi}] {unit}"),
-        ));
-    }
-    Ok(())
-}
-
-/// The loading branch of a curve must rise from (0, 0): a beam whose stress stays 0 over
-/// the first segment carries no moment at rest, so that every small angle is an
-/// equilibrium at zero tension and the path from rest is not defined (the solver would
-/// meet a singular system there).
-fn check_rises(source: &str, field: &str, resolved: &Path, data: &CurveData) -> Result<()> {
-    if data.loading.get(1).is_none_or(|p| p.1 > 0.0) {
-        return Ok(());
-    }
-    let file = sidenotch_files::shown(resolved);
-    let why = match data.loading.iter().position(|p| p.1 > 0.0) {
-        None => format!(
-            "{file}: every stress of the loading branch is 0 MPa, so the beams would carry no moment; give the measured stresses in MPa (column stress_mpa)"
-        ),
-        Some(k) => format!(
-            "{file}: the loading branch stays at 0 MPa from strain 0 to {}, so the beams carry no moment at rest; the curve must rise from (0, 0) with a positive slope",
-            short(data.loading[k - 1].0)
-        ),
-    };
-    Err(ModelError::config(source, field, why))
-}
-
-/// Validate `[material]` (absent: the preset `niti-annealed`).
+/// Read `[material]` (absent: the preset `niti-annealed`): which keys go together and
+/// the curves it names; the values are checked with the rest of the instrument.
 pub(super) fn validate(
     m: Option<&MaterialFile>,
     source: &str,
     base_dir: &Path,
 ) -> Result<MaterialSetting> {
-    let bad = |field: &str, message: String| ModelError::config(source, field, message);
+    let bad = |field: &str, message: &str| ModelError::config(source, field, message);
     let Some(m) = m else {
         return Ok(MaterialSetting {
-            choice: MaterialChoice::Preset {
-                name: material::PRESET_NITI_ANNEALED.to_string(),
-                plateau_scale: 1.0,
-            },
+            choice: MaterialChoice::niti_annealed(),
             compression: Compression::default(),
             thermal: Thermal::default(),
         });
@@ -259,21 +276,15 @@ pub(super) fn validate(
             if m.preset.is_some() || m.curve_csv.is_some() || m.plateau_scale.is_some() {
                 return Err(bad(
                     "material",
-                    "kind = \"linear\" takes only youngs_modulus_mpa (preset, curve_csv and plateau_scale are superelastic)".into(),
+                    "kind = \"linear\" takes only youngs_modulus_mpa (preset, curve_csv and plateau_scale are superelastic)",
                 ));
             }
             let e = m.youngs_modulus_mpa.ok_or_else(|| {
                 bad(
                     "material.youngs_modulus_mpa",
-                    "required for kind = \"linear\"".into(),
+                    "required for kind = \"linear\"",
                 )
             })?;
-            if !(e.is_finite() && e > 0.0) {
-                return Err(bad(
-                    "material.youngs_modulus_mpa",
-                    format!("{e} must be a positive number of MPa"),
-                ));
-            }
             MaterialChoice::Linear {
                 youngs_modulus_mpa: e,
             }
@@ -282,47 +293,24 @@ pub(super) fn validate(
             if m.youngs_modulus_mpa.is_some() {
                 return Err(bad(
                     "material.youngs_modulus_mpa",
-                    "only for kind = \"linear\"; a superelastic material takes preset or curve_csv"
-                        .into(),
+                    "only for kind = \"linear\"; a superelastic material takes preset or curve_csv",
                 ));
             }
             let scale = m.plateau_scale.unwrap_or(1.0);
-            if !(scale.is_finite() && scale > 0.0 && scale <= 10.0) {
-                return Err(bad(
-                    "material.plateau_scale",
-                    format!("{scale} must lie in (0, 10]"),
-                ));
-            }
             match (&m.preset, &m.curve_csv) {
                 (Some(_), Some(_)) => {
-                    return Err(bad(
-                        "material",
-                        "give either preset or curve_csv, not both".into(),
-                    ));
+                    return Err(bad("material", "give either preset or curve_csv, not both"));
                 }
                 (None, None) => MaterialChoice::Preset {
                     name: material::PRESET_NITI_ANNEALED.to_string(),
                     plateau_scale: scale,
                 },
-                (Some(p), None) => {
-                    if !material::PRESETS.contains(&p.as_str()) {
-                        return Err(bad(
-                            "material.preset",
-                            format!(
-                                "unknown preset `{}`; known: {}",
-                                crate::error::echo(p),
-                                material::PRESETS.join(", ")
-                            ),
-                        ));
-                    }
-                    MaterialChoice::Preset {
-                        name: p.clone(),
-                        plateau_scale: scale,
-                    }
-                }
+                (Some(p), None) => MaterialChoice::Preset {
+                    name: p.clone(),
+                    plateau_scale: scale,
+                },
                 (None, Some(c)) => {
                     let (resolved, data) = read_curve(source, "material.curve_csv", base_dir, c)?;
-                    check_rises(source, "material.curve_csv", &resolved, &data)?;
                     MaterialChoice::Curve {
                         path: c.clone(),
                         resolved,
@@ -333,39 +321,16 @@ pub(super) fn validate(
             }
         }
     };
-    let linear = matches!(choice, MaterialChoice::Linear { .. });
     let compression = match (m.compression_ratio, &m.compression_curve_csv) {
         (Some(_), Some(_)) => {
             return Err(bad(
                 "material",
-                "give either compression_ratio or compression_curve_csv, not both".into(),
+                "give either compression_ratio or compression_curve_csv, not both",
             ));
         }
         (None, None) => Compression::default(),
-        (Some(r), None) => {
-            if !(r.is_finite() && r > 0.0 && r <= 10.0) {
-                return Err(bad(
-                    "material.compression_ratio",
-                    format!(
-                        "{r} must lie in (0, 10] (compressive over tensile transformation stress; NiTi 1.2–1.6)"
-                    ),
-                ));
-            }
-            if linear && r != 1.0 {
-                return Err(bad(
-                    "material.compression_ratio",
-                    "a linear material is the same in tension and compression; compression_ratio applies to superelastic laws".into(),
-                ));
-            }
-            Compression::Ratio(r)
-        }
+        (Some(r), None) => Compression::Ratio(r),
         (None, Some(c)) => {
-            if linear {
-                return Err(bad(
-                    "material.compression_curve_csv",
-                    "applies to superelastic laws (a linear material is symmetric)".into(),
-                ));
-            }
             let (resolved, data) =
                 read_curve(source, "material.compression_curve_csv", base_dir, c)?;
             Compression::Curve {
@@ -375,62 +340,14 @@ pub(super) fn validate(
             }
         }
     };
-    let thermal = Thermal {
-        temperature_c: m.temperature_c,
-        reference_temperature_c: m.reference_temperature_c,
-        stress_rate_mpa_per_k: m.stress_rate_mpa_per_k,
-    };
-    for (field, v) in [
-        ("material.temperature_c", m.temperature_c),
-        (
-            "material.reference_temperature_c",
-            m.reference_temperature_c,
-        ),
-    ] {
-        if let Some(v) = v {
-            check_range(source, field, v, Thermal::RANGE_C, "°C")?;
-        }
-    }
-    if let Some(r) = m.stress_rate_mpa_per_k {
-        check_range(
-            source,
-            "material.stress_rate_mpa_per_k",
-            r,
-            Thermal::RATE_RANGE,
-            "MPa/K",
-        )?;
-    }
-    if thermal.delta_mpa() != 0.0 {
-        match &choice {
-            MaterialChoice::Curve { .. } => {
-                return Err(bad(
-                    "material.temperature_c",
-                    format!(
-                        "{} °C differs from the reference {} °C, but a measured curve belongs to the temperature it was measured at: measure it there, or leave temperature_c out",
-                        short(thermal.temperature_c()),
-                        short(thermal.reference_c())
-                    ),
-                ));
-            }
-            MaterialChoice::Linear { .. } => {
-                return Err(bad(
-                    "material.temperature_c",
-                    "a linear material has no transformation plateau for the temperature to move; leave temperature_c out".into(),
-                ));
-            }
-            MaterialChoice::Preset { .. } => {}
-        }
-        if matches!(compression, Compression::Curve { .. }) {
-            return Err(bad(
-                "material.temperature_c",
-                "a measured compression curve belongs to the temperature it was measured at; leave temperature_c out".into(),
-            ));
-        }
-    }
     Ok(MaterialSetting {
         choice,
         compression,
-        thermal,
+        thermal: Thermal {
+            temperature_c: m.temperature_c,
+            reference_temperature_c: m.reference_temperature_c,
+            stress_rate_mpa_per_k: m.stress_rate_mpa_per_k,
+        },
     })
 }
 

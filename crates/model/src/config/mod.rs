@@ -1,6 +1,7 @@
 //! The instrument config (TOML, docs/formats.md §1 and §5): a serde mirror with unknown keys
-//! refused ([`file`]), validated into an [`Instrument`], which builds the [`Model`] and
-//! writes itself back as a config that every command reads.
+//! refused ([`file`]), read into the parts of an [`Instrument`] (validated by
+//! [`InstrumentBuilder::build`]), and an instrument written back as a config that every
+//! command reads.
 
 pub mod file;
 mod material;
@@ -14,48 +15,14 @@ pub use file::{
 pub use material::{Compression, MaterialChoice, Thermal};
 
 use crate::effects::{self, Effect};
-use crate::error::{ModelError, Result, short};
-use crate::material::Material;
-use crate::model::{
-    ContactMoment, Model, ModelOptions, ModelSpec, NotchSpec, PullWire, SectionLaw, SolverKind,
-    WireSpec,
-};
-use crate::section::{Cut, SectionInertia, SegmentSeries};
+use crate::error::{ModelError, Result};
+use crate::instrument::{Instrument, InstrumentBuilder, Tube};
+use crate::model::{ContactMoment, ModelOptions, SolverKind};
+use crate::section::Cut;
 
 /// Largest config file read \[bytes\] (checked before reading; a config of the largest
 /// supported notch count is a few tens of kB).
 pub const MAX_CONFIG_BYTES: u64 = 4 << 20;
-
-/// A validated instrument config.
-#[derive(Debug, Clone)]
-pub struct Instrument {
-    /// Name.
-    pub name: String,
-    /// Where it was read from (for messages), `<memory>` otherwise.
-    pub source: String,
-    /// Outer diameter \[mm\].
-    pub outer_diameter_mm: f64,
-    /// Inner diameter \[mm\].
-    pub inner_diameter_mm: f64,
-    /// How the notches are cut (`[tube] cut`).
-    pub cut: Cut,
-    /// Notches as given (before effects).
-    pub notches: Vec<NotchFile>,
-    /// Material (the tension law at its reference temperature).
-    pub material: MaterialChoice,
-    /// Compression side of the fiber law.
-    pub compression: Compression,
-    /// Temperature of use and reference.
-    pub thermal: Thermal,
-    /// The pull wire (`[wire]`), as given.
-    pub wire: Option<WireFile>,
-    /// Options.
-    pub options: ModelOptions,
-    /// Effects in the order of the file.
-    pub effects: Vec<Box<dyn Effect>>,
-    /// The bench the instrument was measured on (`[bench]`).
-    pub bench: Bench,
-}
 
 /// Line and column (1-based) of a byte offset.
 fn line_col(text: &str, offset: usize) -> (usize, usize) {
@@ -150,17 +117,12 @@ impl Instrument {
         base_dir: &Path,
         default_name: &str,
     ) -> Result<Instrument> {
-        let bad = |field: &str, message: String| ModelError::config(source, field, message);
         let mat = material::validate(file.material.as_ref(), source, base_dir)?;
         let mf = file.model.unwrap_or_default();
         let contact_moment: ContactMoment = mf.contact_moment.map(Into::into).unwrap_or_default();
+        // `algorithm1` implies the sequential solver; with `solver = "path"` the
+        // instrument's checks refuse it.
         let solver = match (mf.solver.map(SolverKind::from), contact_moment) {
-            (Some(SolverKind::Path), ContactMoment::Algorithm1) => {
-                return Err(bad(
-                    "model.solver",
-                    "contact_moment = \"algorithm1\" is a rule of the sequential algorithm; use solver = \"sequential\" (or leave solver out)".into(),
-                ));
-            }
             (None, ContactMoment::Algorithm1) => SolverKind::Sequential,
             (Some(s), _) => s,
             (None, _) => SolverKind::Path,
@@ -173,11 +135,6 @@ impl Instrument {
             solver,
             segment_series: mf.eq12_series.map(Into::into).unwrap_or_default(),
         };
-        let cut: Cut = file.tube.cut.map(Into::into).unwrap_or_default();
-        check_combinations(source, &options, cut, &mat.compression)?;
-        if let Some(w) = &file.wire {
-            PullWire::validate(w, source)?;
-        }
         let n = file.notches.len();
         let mut effects_list: Vec<Box<dyn Effect>> = Vec::new();
         if let Some(table) = &file.effects {
@@ -185,15 +142,17 @@ impl Instrument {
                 effects_list.push(effects::from_toml(source, name, value, n)?);
             }
         }
-        let inst = Instrument {
+        InstrumentBuilder {
             name: file
                 .name
                 .clone()
                 .unwrap_or_else(|| default_name.to_string()),
             source: source.to_string(),
-            outer_diameter_mm: file.tube.outer_diameter_mm,
-            inner_diameter_mm: file.tube.inner_diameter_mm,
-            cut,
+            tube: Tube {
+                outer_diameter_mm: file.tube.outer_diameter_mm,
+                inner_diameter_mm: file.tube.inner_diameter_mm,
+                cut: file.tube.cut.map(Into::into).unwrap_or_default(),
+            },
             notches: file.notches.clone(),
             material: mat.choice,
             compression: mat.compression,
@@ -202,128 +161,18 @@ impl Instrument {
             options,
             effects: effects_list,
             bench: file.bench.unwrap_or_default(),
-        };
-        // Build once: every geometric rule is checked by the model itself.
-        inst.model()?;
-        Ok(inst)
-    }
-
-    /// The tension law at the temperature of use (docs/model.md §10 B2).
-    pub fn tension_material(&self) -> Result<Material> {
-        let delta = self.thermal.delta_mpa();
-        if delta != 0.0
-            && let MaterialChoice::Preset { plateau_scale, .. } = &self.material
-        {
-            let (strain, lower) = Material::niti_annealed_lower_start(*plateau_scale, delta);
-            if !(lower > 0.0 && strain > 0.0) {
-                return Err(ModelError::config(
-                    &self.source,
-                    "material.temperature_c",
-                    format!(
-                        "{} °C moves the plateaus by {} MPa, which puts the start of the lower plateau at {} MPa ≤ 0: the alloy is not superelastic there (below its A_f)",
-                        short(self.thermal.temperature_c()),
-                        short(delta),
-                        short(lower)
-                    ),
-                ));
-            }
         }
-        Ok(self.material.material_at(delta))
-    }
-
-    /// The compression law of the fiber law (None: the tension law itself).
-    pub fn compression_material(&self, tension: &Material) -> Option<Material> {
-        let scale = self.material.plateau_scale().unwrap_or(1.0);
-        match &self.compression {
-            Compression::Ratio(r) if *r == 1.0 => None,
-            Compression::Ratio(r) => Some(tension.compression_scaled(*r)),
-            Compression::Curve { resolved, data, .. } => Some(Material::from_curve(
-                resolved.display().to_string(),
-                data,
-                scale,
-            )),
-        }
-    }
-
-    /// The spec of the model, with every effect applied in order.
-    pub fn spec(&self) -> Result<ModelSpec> {
-        let material = self.tension_material()?;
-        let compression = self.compression_material(&material);
-        let mut spec = ModelSpec {
-            source: self.source.clone(),
-            name: self.name.clone(),
-            outer_radius_mm: 0.5 * self.outer_diameter_mm,
-            inner_radius_mm: 0.5 * self.inner_diameter_mm,
-            cut: self.cut,
-            notches: self
-                .notches
-                .iter()
-                .map(|n| NotchSpec {
-                    depth_mm: n.depth_mm,
-                    beam_length_mm: n.beam_length_mm,
-                    tooth_height_mm: n.tooth_height_mm,
-                    kappa0_per_mm: 0.0,
-                    insert_ei_nmm2: 0.0,
-                })
-                .collect(),
-            material,
-            compression,
-            wire: WireSpec::default(),
-            pull_wire: self
-                .wire
-                .map(|w| PullWire::from_file(&w))
-                .unwrap_or_default(),
-            hysteresis: false,
-            loads: crate::external::Loads::default(),
-            options: self.options,
-            rest_keys: Vec::new(),
-        };
-        for e in &self.effects {
-            e.apply(&mut spec)?;
-        }
-        // Geometry after effects, named after the effect that moved it.
-        if self.effects.iter().any(|e| e.name() == "depth_offset") {
-            let wall = spec.outer_radius_mm - spec.inner_radius_mm;
-            for (j, n) in spec.notches.iter().enumerate() {
-                if !(n.depth_mm > wall && n.depth_mm < 2.0 * spec.outer_radius_mm) {
-                    return Err(ModelError::config(
-                        &self.source,
-                        "effects.depth_offset.dg_mm",
-                        format!(
-                            "moves notch {} to a depth of {} mm, outside ({}, {}) mm",
-                            j + 1,
-                            short(n.depth_mm),
-                            short(wall),
-                            short(2.0 * spec.outer_radius_mm)
-                        ),
-                    ));
-                }
-            }
-        }
-        Ok(spec)
-    }
-
-    /// The validated model.
-    pub fn model(&self) -> Result<Model> {
-        Model::new(self.spec()?)
-    }
-
-    /// The effect named `name`, if the config has it.
-    pub fn effect(&self, name: &str) -> Option<&dyn Effect> {
-        self.effects
-            .iter()
-            .find(|e| e.name() == name)
-            .map(|b| b.as_ref())
+        .build()
     }
 
     /// The config file this instrument writes.
     pub fn to_file(&self) -> ConfigFile {
         let material = Some(material::to_file(
-            &self.material,
-            &self.compression,
-            &self.thermal,
+            self.material(),
+            self.compression(),
+            &self.thermal(),
         ));
-        let o = self.options;
+        let o = self.options();
         let defaults = ModelOptions::default();
         let model = ModelFile {
             section_law: (o.section_law != defaults.section_law).then(|| o.section_law.into()),
@@ -338,23 +187,23 @@ impl Instrument {
                 .then(|| o.segment_series.into()),
         };
         let effects: toml::Table = self
-            .effects
+            .effects()
             .iter()
             .map(|e| (e.name().to_string(), toml::Value::Table(e.to_table())))
             .collect();
         ConfigFile {
-            name: Some(self.name.clone()),
+            name: Some(self.name().to_string()),
             tube: TubeFile {
-                outer_diameter_mm: self.outer_diameter_mm,
-                inner_diameter_mm: self.inner_diameter_mm,
-                cut: (self.cut != Cut::default()).then(|| self.cut.into()),
+                outer_diameter_mm: self.outer_diameter_mm(),
+                inner_diameter_mm: self.inner_diameter_mm(),
+                cut: (self.cut() != Cut::default()).then(|| self.cut().into()),
             },
-            notches: self.notches.clone(),
+            notches: self.notches().to_vec(),
             material,
             model: (model != ModelFile::default()).then_some(model),
-            wire: self.wire,
+            wire: self.wire(),
             effects: (!effects.is_empty()).then_some(effects),
-            bench: (self.bench != Bench::default()).then_some(self.bench),
+            bench: (self.bench() != Bench::default()).then_some(self.bench()),
         }
     }
 
@@ -362,54 +211,6 @@ impl Instrument {
     pub fn to_toml_string(&self) -> String {
         toml::to_string(&self.to_file()).expect("a config always serializes")
     }
-}
-
-/// Options that do not go together, refused naming the key that does not apply.
-fn check_combinations(
-    source: &str,
-    o: &ModelOptions,
-    cut: Cut,
-    compression: &Compression,
-) -> Result<()> {
-    let bad = |field: &str, message: &str| Err(ModelError::config(source, field, message));
-    if o.section_law == SectionLaw::Paper {
-        match compression {
-            Compression::Ratio(r) if *r != 1.0 => {
-                return bad(
-                    "material.compression_ratio",
-                    "needs [model] section_law = \"fiber\": the paper's law (Eq. 24) assumes tension = compression",
-                );
-            }
-            Compression::Curve { .. } => {
-                return bad(
-                    "material.compression_curve_csv",
-                    "needs [model] section_law = \"fiber\": the paper's law (Eq. 24) assumes tension = compression",
-                );
-            }
-            _ => {}
-        }
-    }
-    let paper_only = o.section_law == SectionLaw::Fiber || cut == Cut::OnAxis;
-    let why = if o.section_law == SectionLaw::Fiber {
-        "the fiber law integrates the section itself"
-    } else {
-        "an on-axis cut leaves an annular sector, not the segments of Eqs. 12–15"
-    };
-    if paper_only && o.section_inertia != SectionInertia::default() {
-        return Err(ModelError::config(
-            source,
-            "model.section_inertia",
-            format!("\"paper-eq15\" is a rule of the paper's planar segments; {why}"),
-        ));
-    }
-    if paper_only && o.segment_series != SegmentSeries::default() {
-        return Err(ModelError::config(
-            source,
-            "model.eq12_series",
-            format!("\"paper-fit\" is a rule of the paper's planar segments; {why}"),
-        ));
-    }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -448,9 +249,9 @@ hysteresis = {}
     #[test]
     fn reads_the_interface_example_and_round_trips() {
         let i = parse(SAMPLE).unwrap();
-        assert_eq!(i.notches.len(), 2);
-        assert_eq!(i.effects.len(), 2);
-        let m = i.model().unwrap();
+        assert_eq!(i.notches().len(), 2);
+        assert_eq!(i.effects().len(), 2);
+        let m = i.model().clone();
         assert_eq!(m.spec.wire.mu, 0.31);
         assert!(m.spec.hysteresis);
         let back = parse(&i.to_toml_string()).unwrap();
@@ -530,7 +331,7 @@ hysteresis = {}
             "{e}"
         );
         let ok = parse(&text.replace("hysteresis = {}\n", "")).unwrap();
-        assert!(matches!(ok.material, MaterialChoice::Linear { .. }));
+        assert!(matches!(ok.material(), MaterialChoice::Linear { .. }));
     }
 
     #[test]
@@ -539,7 +340,10 @@ hysteresis = {}
             "[material]",
             "[model]\ncontact_moment = \"algorithm1\"\n[material]",
         );
-        assert_eq!(parse(&text).unwrap().options.solver, SolverKind::Sequential);
+        assert_eq!(
+            parse(&text).unwrap().options().solver,
+            SolverKind::Sequential
+        );
         let e = err(&text.replace("contact_moment", "solver = \"path\"\ncontact_moment"));
         assert!(e.contains("model.solver"), "{e}");
     }
@@ -561,11 +365,11 @@ hysteresis = {}
                 "hysteresis = {}\nnotch_set = { theta0_deg = [1.5, 2.0] }\ntip_wrench = { fx_n = 0.1, fy_n = -0.2, m_nmm = 0.5 }",
             );
         let i = parse(&text).unwrap();
-        assert_eq!(i.cut, Cut::OnAxis);
-        assert_eq!(i.options.section_law, SectionLaw::Fiber);
-        assert_eq!(i.compression, Compression::Ratio(1.3));
-        assert_eq!(i.thermal.delta_mpa(), 7.0 * 16.0);
-        let m = i.model().unwrap();
+        assert_eq!(i.cut(), Cut::OnAxis);
+        assert_eq!(i.options().section_law, crate::SectionLaw::Fiber);
+        assert_eq!(i.compression(), &Compression::Ratio(1.3));
+        assert_eq!(i.thermal().delta_mpa(), 7.0 * 16.0);
+        let m = i.model().clone();
         assert!(m.wire_compliance_mm_per_n() > 0.0);
         assert_eq!(m.spec.loads.0.len(), 1);
         let back = parse(&i.to_toml_string()).unwrap();

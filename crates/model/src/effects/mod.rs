@@ -154,11 +154,21 @@ macro_rules! effect_params {
 
 macro_rules! registry {
     ($($module:ident),* $(,)?) => {
-        $(mod $module;)*
+        $(pub mod $module;)*
         /// Every effect of the library, in listing order.
         pub static REGISTRY: &[EffectEntry] = &[$($module::ENTRY),*];
     };
 }
+
+pub use depth_offset::DepthOffset;
+pub use friction::Friction;
+pub use hysteresis::Hysteresis;
+pub use initial_set::InitialSet;
+pub use insert_stiffness::InsertStiffness;
+pub use notch_set::NotchSet;
+pub use tip_load::TipLoad;
+pub use tip_wrench::TipWrench;
+pub use wire_offset::WireOffset;
 
 // One word per effect: the module name (= its key in `[effects]`).
 registry!(
@@ -187,10 +197,21 @@ pub fn names() -> Vec<&'static str> {
 pub fn from_toml(file: &str, name: &str, value: &toml::Value, n: usize) -> Result<Box<dyn Effect>> {
     let field = format!("effects.{name}");
     let entry = lookup(name).ok_or_else(|| {
+        // The closest library name, when it is close (a typo such as `frictoin`).
+        let hint = names()
+            .into_iter()
+            .map(|known| (strsim::jaro_winkler(name, known), known))
+            .filter(|(score, _)| *score > 0.8)
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .map(|(_, known)| format!("; did you mean `{known}`?"))
+            .unwrap_or_default();
         ModelError::config(
             file,
             &field,
-            format!("unknown effect; the library has {}", names().join(", ")),
+            format!(
+                "unknown effect; the library has {}{hint}",
+                names().join(", ")
+            ),
         )
     })?;
     let table = value.as_table().ok_or_else(|| {
@@ -229,13 +250,21 @@ pub fn read_scalars<E: Effect + ?Sized>(
     for (key, v) in table {
         let Some(p) = params.iter().find(|p| p.name == key.as_str()) else {
             let known: Vec<_> = params.iter().map(|p| p.name.as_ref()).collect();
+            // The closest parameter name, when it is close (a typo such as `m_u`).
+            let hint = known
+                .iter()
+                .map(|k| (strsim::jaro_winkler(key, k), *k))
+                .filter(|(score, _)| *score > 0.8)
+                .max_by(|a, b| a.0.total_cmp(&b.0))
+                .map(|(_, k)| format!("; did you mean `{k}`?"))
+                .unwrap_or_default();
             return Err(ModelError::config(
                 file,
                 format!("{field}.{key}"),
                 if known.is_empty() {
                     "unknown parameter; this effect has none".to_string()
                 } else {
-                    format!("unknown parameter; expected {}", known.join(", "))
+                    format!("unknown parameter; expected {}{hint}", known.join(", "))
                 },
             ));
         };

@@ -37,11 +37,11 @@ pub const FORCE_CEILING_FLOOR_N: f64 = 1e4;
 pub struct PathSettings {
     /// First arclength step (scaled units: F/F_ref and rad). Default 0.02.
     pub step_initial: f64,
-    /// Largest step. Default 0.15.
+    /// Largest step. Default 0.5.
     pub step_max: f64,
     /// Smallest step before giving up. Default 1e-9.
     pub step_min: f64,
-    /// Largest turn of the tangent per step \[rad\]. Default 0.2.
+    /// Largest turn of the tangent per step \[rad\]. Default 0.4.
     pub max_turn_rad: f64,
     /// Newton iterations per corrector. Default 10.
     pub newton_max_iter: usize,
@@ -92,6 +92,82 @@ impl Default for PathSettings {
             force_ceiling_rel: 1e3,
             angle_ceiling_rad: f64::INFINITY,
         }
+    }
+}
+
+impl PathSettings {
+    /// Check every setting, naming the first one out of range
+    /// (`ModelError::Request` with `what` = `PathSettings.<field>`).
+    pub fn validate(&self) -> crate::Result<()> {
+        let bad = |field: &str, value: String, rule: &str| {
+            Err(crate::ModelError::request(
+                format!("PathSettings.{field}"),
+                format!("{value} {rule}"),
+            ))
+        };
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !positive(self.step_max) {
+            return bad(
+                "step_max",
+                self.step_max.to_string(),
+                "must be a positive number",
+            );
+        }
+        if !(positive(self.step_initial) && self.step_initial <= self.step_max) {
+            return bad(
+                "step_initial",
+                self.step_initial.to_string(),
+                "must be positive and at most step_max",
+            );
+        }
+        if !(positive(self.step_min) && self.step_min <= self.step_initial) {
+            return bad(
+                "step_min",
+                self.step_min.to_string(),
+                "must be positive and at most step_initial",
+            );
+        }
+        if !(positive(self.max_turn_rad) && self.max_turn_rad <= std::f64::consts::FRAC_PI_2) {
+            return bad(
+                "max_turn_rad",
+                self.max_turn_rad.to_string(),
+                "must lie in (0, π/2] rad",
+            );
+        }
+        if !(1..=100).contains(&self.newton_max_iter) {
+            return bad(
+                "newton_max_iter",
+                self.newton_max_iter.to_string(),
+                "must lie in 1..=100",
+            );
+        }
+        for (field, v) in [
+            ("tol_moment_nmm", self.tol_moment_nmm),
+            ("tol_moment_rel", self.tol_moment_rel),
+            ("tol_force_n", self.tol_force_n),
+            ("tol_force_rel", self.tol_force_rel),
+            ("force_ceiling_rel", self.force_ceiling_rel),
+        ] {
+            if !positive(v) {
+                return bad(field, v.to_string(), "must be a positive number");
+            }
+        }
+        if !(1..=10_000_000).contains(&self.max_steps) {
+            return bad(
+                "max_steps",
+                self.max_steps.to_string(),
+                "must lie in 1..=10000000",
+            );
+        }
+        for (field, v) in [
+            ("force_ceiling_n", self.force_ceiling_n),
+            ("angle_ceiling_rad", self.angle_ceiling_rad),
+        ] {
+            if !(v > 0.0) {
+                return bad(field, v.to_string(), "must be positive (∞ for none)");
+            }
+        }
+        Ok(())
     }
 }
 

@@ -68,7 +68,7 @@ mod tests {
         let model = crate::samples::instrument("sample-3")
             .unwrap()
             .model()
-            .unwrap();
+            .clone();
         let mut reference = Solver::new(&model);
         let states = reference.loading_curve(&[0.0, 0.3, 0.9, 2.0, 3.5]).unwrap();
         let mut solver = Solver::new(&model);

@@ -129,7 +129,7 @@ mod tests {
     #[test]
     fn force_to_reach_inverts_the_loading_curve() {
         for name in ["sample-1", "sample-2", "sample-3", "sample-4"] {
-            let model = crate::samples::instrument(name).unwrap().model().unwrap();
+            let model = crate::samples::instrument(name).unwrap().model().clone();
             let mut solver = Solver::new(&model);
             let max = model.theta_max_total();
             for frac in [0.1, 0.3, 0.6, 0.9, 0.99] {
@@ -170,7 +170,7 @@ mod tests {
             "snap-lands-short",
         )
         .unwrap();
-        let model = inst.model().unwrap();
+        let model = inst.model().clone();
         let mut solver = Solver::new(&model);
         let target = std::f64::consts::PI;
         let r = solver.force_to_reach(target).unwrap().unwrap();

@@ -1,14 +1,14 @@
-use crate::{Instrument, ModelError, Residuals, Solver};
+use crate::{Instrument, ModelError, PathSettings, Residuals, Solver};
 
 fn model_of(text: &str) -> crate::Model {
     Instrument::from_toml_str(text, "case.toml", std::path::Path::new("."), "case")
         .unwrap()
         .model()
-        .unwrap()
+        .clone()
 }
 
 fn sample(name: &str) -> crate::Model {
-    crate::samples::instrument(name).unwrap().model().unwrap()
+    crate::samples::instrument(name).unwrap().model().clone()
 }
 
 /// Sample 1's geometry with another `[material]`/`[effects]` tail.
@@ -141,4 +141,55 @@ fn a_tension_beyond_a_path_that_stops_early_names_the_config_and_the_top() {
         .unwrap_or_else(|| panic!("{m}"));
     assert!(bound <= top && bound > 0.9999 * top, "{bound} vs {top}");
     assert!(solver.loading(bound).unwrap().residuals.ok());
+}
+
+/// Continuation settings are checked when a solver takes them, naming the first one out
+/// of range; the defaults pass.
+#[test]
+fn path_settings_are_checked_naming_the_field() {
+    let model = sample("sample-1");
+    assert!(Solver::with_settings(&model, PathSettings::default()).is_ok());
+    for (settings, needle) in [
+        (
+            PathSettings {
+                step_initial: 0.6,
+                ..PathSettings::default()
+            },
+            "PathSettings.step_initial: 0.6 must be positive and at most step_max",
+        ),
+        (
+            PathSettings {
+                max_turn_rad: 2.0,
+                ..PathSettings::default()
+            },
+            "PathSettings.max_turn_rad: 2 must lie in (0, π/2] rad",
+        ),
+        (
+            PathSettings {
+                tol_force_rel: f64::NAN,
+                ..PathSettings::default()
+            },
+            "PathSettings.tol_force_rel: NaN must be a positive number",
+        ),
+        (
+            PathSettings {
+                newton_max_iter: 0,
+                ..PathSettings::default()
+            },
+            "PathSettings.newton_max_iter: 0 must lie in 1..=100",
+        ),
+        (
+            PathSettings {
+                force_ceiling_n: 0.0,
+                ..PathSettings::default()
+            },
+            "PathSettings.force_ceiling_n: 0 must be positive",
+        ),
+    ] {
+        let e = Solver::with_settings(&model, settings)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.starts_with(needle), "{e}");
+    }
 }
