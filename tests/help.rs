@@ -52,11 +52,14 @@ fn the_top_help_names_every_command_and_the_design_binary() {
     let header: String = help.lines().take_while(|l| !l.is_empty()).collect();
     assert!(header.contains("`sidenotch-design`"), "{header}");
     assert!(!header.contains("diagnose, design"), "{header}");
-    // sidenotch-design has no command of its own; its header is not sidenotch's list alone.
+    // sidenotch-design's header says what it does, not the crate's list of commands.
     let o = sidenotch_design(tmp.path(), &["--help"]);
     assert_eq!(o.status.code(), Some(0));
     let first = stdout(&o).lines().next().unwrap_or_default().to_string();
-    assert!(first.contains("sidenotch-design"), "{first}");
+    assert!(
+        first.starts_with("Design a side-notched tube instrument") && !first.contains("simulate"),
+        "{first}"
+    );
 }
 
 #[test]

@@ -35,7 +35,7 @@ pub enum ObjectiveArg {
 /// Design a side-notched tube instrument: notch depths, openings and tooth heights that
 /// reach a bending angle inside a lumen, proven by the forward model.
 #[derive(Parser, Debug)]
-#[command(name = "sidenotch-design", version, about, long_about = None)]
+#[command(name = "sidenotch-design", version, long_about = None)]
 pub struct DesignArgs {
     /// Total bending angle to reach, e.g. 180deg, 3.14rad (a bare number is degrees).
     #[arg(long, value_name = "ANGLE", allow_hyphen_values = true)]
