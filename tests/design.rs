@@ -31,7 +31,7 @@ const DEFAULTS: Requirement = Requirement {
 /// reaches the target and the closing order up to full closure.
 fn check_design(dir: &Path, req: &Requirement) -> (f64, Vec<usize>) {
     let inst = Instrument::load(&dir.join("design.toml")).expect("design.toml reads back");
-    let model = inst.model().clone();
+    let model = inst.model();
     let target = req.target_deg.to_radians();
     // Capacity, Eq. (44).
     assert!(
@@ -41,7 +41,7 @@ fn check_design(dir: &Path, req: &Requirement) -> (f64, Vec<usize>) {
     );
     // The target is reached under loading within the force limit: bisection on the
     // ordinary loading states.
-    let mut solver = Solver::new(&model);
+    let mut solver = Solver::new(model);
     assert!(solver.loading(req.max_force_n).unwrap().theta_rad >= target);
     let (mut lo, mut hi) = (0.0, req.max_force_n);
     for _ in 0..60 {
@@ -57,7 +57,7 @@ fn check_design(dir: &Path, req: &Requirement) -> (f64, Vec<usize>) {
     let forces: Vec<f64> = (0..=500).map(|k| f_req * k as f64 / 500.0).collect();
     for s in solver.loading_curve(&forces).unwrap() {
         assert!(s.residuals.ok());
-        let e = Outline::of(&model, &s).lateral_extent_mm();
+        let e = Outline::of(model, &s).lateral_extent_mm();
         assert!(e <= req.lumen_mm, "extent {e} mm at {} N", s.force_n);
     }
     // Strain at closure, every notch.

@@ -11,12 +11,9 @@ pub fn write_config(inst: &Instrument, path: &Path) -> Result<String> {
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         crate::files::create_dir(dir)?;
     }
-    let mut parts = inst.to_builder();
-    if let MaterialChoice::Curve {
-        path: rel,
-        resolved,
-        ..
-    } = &mut parts.material
+    let mut file = inst.to_file();
+    if let MaterialChoice::Curve { resolved, .. } = inst.material()
+        && let Some(material) = &mut file.material
     {
         let abs = resolved.canonicalize().unwrap_or_else(|_| resolved.clone());
         let dir: PathBuf = path
@@ -25,19 +22,17 @@ pub fn write_config(inst: &Instrument, path: &Path) -> Result<String> {
             .map(|d| d.to_path_buf())
             .unwrap_or_else(|| PathBuf::from("."));
         let dir = dir.canonicalize().unwrap_or(dir);
-        *rel = match abs.strip_prefix(&dir) {
+        material.curve_csv = Some(match abs.strip_prefix(&dir) {
             Ok(r) => r.display().to_string(),
             Err(_) => abs.display().to_string(),
-        };
+        });
     }
-    // Only the path as written changes: the instrument is the same.
-    let inst = parts.build()?;
     // The source may hold any character (a newline in a path would end the comment).
     let text = format!(
         "# Written by sidenotch {} from {}.\n{}",
         env!("CARGO_PKG_VERSION"),
         sidenotch_files::quoted(inst.source()),
-        inst.to_toml_string()
+        file.to_toml_string()
     );
     crate::files::write(path, &text)?;
     Ok(text)

@@ -420,6 +420,19 @@ fn a_beam_of_a_kilometre_is_refused_naming_its_field() {
     );
     let e = edited("sample-2", |p| p.tube.outer_diameter_mm = 1e6).unwrap_err();
     assert!(e.to_string().contains("notches[1].depth_mm"), "{e}");
+    // A tube the model takes but no wire-EDM fixture holds: refused by the export.
+    let inst = edited("sample-2", |p| {
+        p.tube.outer_diameter_mm = 60.0;
+        p.tube.inner_diameter_mm = 59.6;
+        for n in &mut p.notches {
+            n.depth_mm = 59.8;
+        }
+    })
+    .unwrap();
+    assert_refused_cheaply(
+        || Profile::new(&inst, &CutSettings::default()),
+        &["tube.outer_diameter_mm: a 60 mm tube: at most 50 mm"],
+    );
     // Each piece within the limit, the part not.
     let inst = edited("sample-2", |p| {
         for n in &mut p.notches {

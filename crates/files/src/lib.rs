@@ -9,5 +9,7 @@ mod transaction;
 
 pub use error::FileError;
 pub use read::{read_bytes, read_text};
-pub use shown::{MAX_ECHO_CHARS, escape_bounded, is_unsafe, quote_input, quoted, shown};
+pub use shown::{
+    MAX_ECHO_CHARS, escape_bounded, is_unsafe, quote_input, quoted, short_number, shown,
+};
 pub use transaction::{Family, MAX_FOLDER_ENTRIES, Outputs};

@@ -97,6 +97,19 @@ pub fn quote_input(s: &str) -> String {
     format!("`{}`", escape_bounded(s, MAX_ECHO_CHARS))
 }
 
+/// A number read from a file, for a message: its shortest form, never longer than 24
+/// characters (`1e300` is not written out in 301 digits). Messages never repeat a cell's text: the file
+/// may be anything, so a number the reader parsed is shown this way.
+pub fn short_number(x: f64) -> String {
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-4..1e9).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -63,11 +63,11 @@ fn main() {
             Ok(i) => i,
             Err(_) => continue,
         };
-        let model = inst.model().clone();
+        let model = inst.model();
         let fmax: f64 = rng.random_range(0.5..6.0);
         let up: Vec<f64> = (0..=30).map(|k| fmax * k as f64 / 30.0).collect();
         let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
-        match Solver::new(&model).history(&forces) {
+        match Solver::new(model).history(&forces) {
             Ok(h) => {
                 for p in h {
                     let s = p.state.unwrap();

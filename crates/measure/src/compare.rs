@@ -117,8 +117,8 @@ mod tests {
             Ok(c) => assert!(all_finite(&c), "{:?}", c.metrics),
             Err(e) => assert!(e.to_string().contains("residuals overflow"), "{e}"),
         }
-        let r = crate::metrics::residuals(&data, &predict(&inst.model().clone(), &data).unwrap());
-        let m = crate::metrics::metrics(&inst.model().clone(), &r);
+        let r = crate::metrics::residuals(&data, &predict(inst.model(), &data).unwrap());
+        let m = crate::metrics::metrics(inst.model(), &r);
         assert_eq!(m.all.angle_rmse_deg, None, "an overflowing RMSE is absent");
     }
 

@@ -22,17 +22,7 @@ pub(crate) fn file_name(s: &str) -> String {
     }
 }
 
-/// A number read from a file, for a message: its shortest form, never longer than 24
-/// characters (`1e300` is not written out in 301 digits).
-pub(crate) fn short_number(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
-    } else if (1e-4..1e9).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
-}
+pub use sidenotch_files::short_number;
 
 #[cfg(test)]
 mod tests {

@@ -60,8 +60,8 @@ fn main() {
                 name,
             )
             .unwrap();
-            let m = inst.model().clone();
-            Solver::new(&m).loading(f).unwrap().theta_deg()
+            let m = inst.model();
+            Solver::new(m).loading(f).unwrap().theta_deg()
         };
         let (a, b) = (at(text), at(&warm));
         println!("  {name} at {f:.2} N: {a:.1}° → {b:.1}° ({:+.1}°)", b - a);

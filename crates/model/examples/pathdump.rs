@@ -3,8 +3,8 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let inst = sidenotch_model::Instrument::load(std::path::Path::new(&a[1])).unwrap();
     let from: usize = a.get(2).and_then(|s| s.parse().ok()).unwrap_or(0);
-    let model = inst.model().clone();
-    let mut s = sidenotch_model::Solver::new(&model);
+    let model = inst.model();
+    let mut s = sidenotch_model::Solver::new(model);
     let p = s.loading_path().unwrap();
     println!("complete {} points {}", p.is_complete(), p.len());
     for k in from..p.len() {

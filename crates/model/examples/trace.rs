@@ -12,8 +12,8 @@ fn main() {
             Instrument::load(std::path::Path::new(&name)).expect("a sample name or a config file")
         }
     };
-    let model = inst.model().clone();
-    let mut solver = Solver::new(&model);
+    let model = inst.model();
+    let mut solver = Solver::new(model);
     // `-- CONFIG unload:PEAK` prints the unloading path after a peak instead.
     let unload_peak: Option<f64> = std::env::args()
         .nth(2)
@@ -29,8 +29,7 @@ fn main() {
             } else {
                 Law::Loading
             };
-            let chain =
-                Chain::new(&model, Phase::Unload, law).expect("the unloading law tabulates");
+            let chain = Chain::new(model, Phase::Unload, law).expect("the unloading law tabulates");
             unload_path = Continuation::new(&chain, PathSettings::default()).trace();
             unload_path.as_ref().map_err(|e| e.to_string())
         }

@@ -297,10 +297,10 @@ mod tests {
     #[test]
     fn straight_tube_spans_one_diameter_and_its_length() {
         let inst = crate::samples::instrument("sample-1").unwrap();
-        let model = inst.model().clone();
-        let mut solver = Solver::new(&model);
+        let model = inst.model();
+        let mut solver = Solver::new(model);
         let rest = solver.loading(0.0).unwrap();
-        let o = Outline::of(&model, &rest);
+        let o = Outline::of(model, &rest);
         let lc: Vec<f64> = model.notches.iter().map(|n| n.section.l_c_mm).collect();
         let spread = lc.iter().cloned().fold(f64::MIN, f64::max)
             - lc.iter().cloned().fold(f64::MAX, f64::min);
@@ -355,10 +355,10 @@ mod tests {
     #[test]
     fn tooth_corners_of_the_outline_are_the_reported_points() {
         let inst = crate::samples::instrument("sample-3").unwrap();
-        let model = inst.model().clone();
-        let mut solver = Solver::new(&model);
+        let model = inst.model();
+        let mut solver = Solver::new(model);
         let s = solver.loading(2.0).unwrap();
-        let o = Outline::of(&model, &s);
+        let o = Outline::of(model, &s);
         for (j, ns) in s.notches.iter().enumerate() {
             let tooth = o
                 .polygons

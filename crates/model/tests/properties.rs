@@ -472,8 +472,8 @@ proptest! {
             Err(e) if e.is_input_error() => return Err(TestCaseError::reject("refused config")),
             Err(e) => panic!("{e}\n{text}"),
         };
-        let model = inst.model().clone();
-        let top = match force_range(&model) {
+        let model = inst.model();
+        let top = match force_range(model) {
             Ok(t) => t,
             Err(e) if e.is_input_error() => return Err(TestCaseError::reject("refused at rest")),
             Err(e) if e.is_unsolved() => { let _ = e; return Err(TestCaseError::reject("non-convergence reported")) }
@@ -483,17 +483,17 @@ proptest! {
         let ups: Vec<f64> = (0..=16).map(|k| f_peak * k as f64 / 16.0).collect();
         let mut series: Vec<(Phase, f64)> = ups.iter().map(|&f| (Phase::Load, f)).collect();
         series.extend(ups.iter().rev().skip(1).map(|&f| (Phase::Unload, f)));
-        let mut solver = Solver::new(&model);
+        let mut solver = Solver::new(model);
         let points = solved!(solver.history_phased(&series));
         for p in &points {
             if let Some(s) = &p.state {
-                check_state(&model, s, p.phase.as_str())?;
+                check_state(model, s, p.phase.as_str())?;
             }
         }
         let last = points[ups.len() - 1].state.as_ref().unwrap();
-        let rest = sidenotch_model::stroke::wire_path_mm(&model, &solved!(solver.loading(0.0)).notches.iter().map(|n| n.theta_rad).collect::<Vec<_>>());
+        let rest = sidenotch_model::stroke::wire_path_mm(model, &solved!(solver.loading(0.0)).notches.iter().map(|n| n.theta_rad).collect::<Vec<_>>());
         let theta: Vec<f64> = last.notches.iter().map(|n| n.theta_rad).collect();
-        let u = sidenotch_model::stroke::stroke_mm(&model, rest, &theta, last.force_n);
+        let u = sidenotch_model::stroke::stroke_mm(model, rest, &theta, last.force_n);
         if u > 0.0 && !last.multiple_equilibria {
             let at = match solver.stroke_curve(&[u]) {
                 Ok(v) => v,
@@ -501,9 +501,9 @@ proptest! {
                 Err(e) => { eprintln!("CASE {e}\n{text}\nforce {} theta {:?}", last.force_n, theta); panic!("{e}") }
             };
             let th: Vec<f64> = at[0].state.notches.iter().map(|n| n.theta_rad).collect();
-            let back = sidenotch_model::stroke::stroke_mm(&model, rest, &th, at[0].state.force_n);
+            let back = sidenotch_model::stroke::stroke_mm(model, rest, &th, at[0].state.force_n);
             prop_assert!((back - u).abs() <= 1e-8 * u.max(1.0), "stroke {u} → state of stroke {back}\n{text}");
-            check_state(&model, &at[0].state, "stroke")?;
+            check_state(model, &at[0].state, "stroke")?;
         }
     }
 }

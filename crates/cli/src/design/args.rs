@@ -336,18 +336,18 @@ impl DesignArgs {
                     .map(|e| e.name())
                     .filter(|n| per_notch(n))
                     .collect();
-                let inst = inst
-                    .to_builder()
-                    .without_effects(|e| per_notch(e.name()))
-                    .build()?;
-                if !dropped.is_empty() {
+                if dropped.is_empty() {
+                    inst
+                } else {
                     eprintln!(
                         "--like {}: {} left out (one value per notch of that instrument, not a property of the stock)",
                         path.display(),
                         dropped.join(", ")
                     );
+                    inst.to_builder()
+                        .without_effects(|e| per_notch(e.name()))
+                        .build()?
                 }
-                inst
             }
             None => {
                 let (od, id) = parse_tube(&self.tube)?;

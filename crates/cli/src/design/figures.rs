@@ -3,16 +3,24 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use sidenotch_model::{Outline, Solver, lateral_range};
+use sidenotch_model::{Outline, Solver, State, lateral_range};
 use sidenotch_optimizer::{DesignOutcome, DesignProblem, Verification};
 
 use super::args::short;
 use crate::figures::shape_of;
 use crate::output::num;
 
-/// Forces from rest to the end force at which the figures draw the tube.
-fn figure_forces(v: &Verification, problem: &DesignProblem) -> f64 {
-    v.force_n.unwrap_or(problem.max_force_n)
+/// The loading states at `steps + 1` tensions from rest to the end force the figures draw
+/// (the verified force to the target, or the force limit), and that end force.
+fn figure_states(
+    solver: &mut Solver,
+    v: &Verification,
+    problem: &DesignProblem,
+    steps: usize,
+) -> Result<(f64, Vec<State>)> {
+    let end = v.force_n.unwrap_or(problem.max_force_n);
+    let forces: Vec<f64> = (0..=steps).map(|k| end * k as f64 / steps as f64).collect();
+    Ok((end, solver.loading_curve(&forces)?))
 }
 
 /// Shapes at several loads inside the lumen walls, and Θ(F).
@@ -24,9 +32,7 @@ pub(super) fn design_figure(
 ) -> Result<Vec<PathBuf>> {
     use sidenotch_plot::{Chart, Series, Style};
     let mut solver = Solver::new(model);
-    let end = figure_forces(v, problem);
-    let forces: Vec<f64> = (0..=5).map(|k| end * k as f64 / 5.0).collect();
-    let states = solver.loading_curve(&forces)?;
+    let (end, states) = figure_states(&mut solver, v, problem, 5)?;
     let shapes = states
         .iter()
         .map(|s| {
@@ -123,10 +129,7 @@ pub(super) fn envelope_figure(
     v: &Verification,
 ) -> Result<Vec<PathBuf>> {
     use sidenotch_plot::{Chart, Series, Style};
-    let mut solver = Solver::new(model);
-    let end = figure_forces(v, problem);
-    let forces: Vec<f64> = (0..=300).map(|k| end * k as f64 / 300.0).collect();
-    let states = solver.loading_curve(&forces)?;
+    let (_, states) = figure_states(&mut Solver::new(model), v, problem, 300)?;
     let extent: Vec<(f64, f64)> = states
         .iter()
         .map(|s| (s.force_n, Outline::of(model, s).lateral_extent_mm()))

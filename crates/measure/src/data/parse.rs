@@ -7,7 +7,7 @@ use sidenotch_model::Phase;
 use super::*;
 use crate::error::{MeasureError, Result};
 use crate::quote::short_number;
-use sidenotch_model::material::csv_cause;
+use sidenotch_model::material::{csv_cause, csv_reader};
 
 impl Measurements {
     /// Parse measurement CSV text; `file` names it in errors.
@@ -22,11 +22,7 @@ impl Measurements {
             column: column.map(str::to_string),
             message,
         };
-        let mut rdr = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .comment(Some(b'#'))
-            .flexible(false)
-            .from_reader(text.as_bytes());
+        let mut rdr = csv_reader(text);
         let headers = rdr
             .headers()
             .map_err(|e| {

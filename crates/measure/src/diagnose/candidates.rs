@@ -71,7 +71,7 @@ pub(super) fn specs(
                 skip(entry.name, "the data have no unloading series");
                 continue;
             }
-            if !base.tension_material().has_unloading_branch() {
+            if !base.spec().material.has_unloading_branch() {
                 skip(entry.name, "the material has no unloading branch");
                 continue;
             }

@@ -85,8 +85,8 @@ pub fn instrument(text: &str, name: &str) -> Instrument {
 /// 75 % of its closure angle Θ_max, and back, 21 tensions, 5 trials, 0.03 mm / 0.3° noise,
 /// per-notch angles too.
 pub fn bench_data(truth: &Instrument, seed: u64) -> Measurements {
-    let model = truth.model().clone();
-    let reach = Solver::new(&model)
+    let model = truth.model();
+    let reach = Solver::new(model)
         .force_to_reach(0.75 * model.theta_max_total())
         .expect("solves")
         .expect("reaches 75 % of Θ_max");

@@ -72,13 +72,6 @@ impl MaterialChoice {
         })
     }
 
-    /// The same material with every stress times `plateau_scale` (superelastic laws; a
-    /// linear material is returned as it is).
-    pub fn with_plateau_scale(mut self, plateau_scale: f64) -> MaterialChoice {
-        self.set_plateau_scale(plateau_scale);
-        self
-    }
-
     /// The material law at its reference temperature.
     pub fn material(&self) -> Result<Material> {
         self.material_at(0.0)

@@ -209,7 +209,14 @@ impl Instrument {
 
     /// The config as TOML text (read back identically by [`Instrument::from_toml_str`]).
     pub fn to_toml_string(&self) -> String {
-        toml::to_string(&self.to_file()).expect("a config always serializes")
+        self.to_file().to_toml_string()
+    }
+}
+
+impl ConfigFile {
+    /// The config as TOML text.
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("a config always serializes")
     }
 }
 
@@ -251,7 +258,7 @@ hysteresis = {}
         let i = parse(SAMPLE).unwrap();
         assert_eq!(i.notches().len(), 2);
         assert_eq!(i.effects().len(), 2);
-        let m = i.model().clone();
+        let m = i.model();
         assert_eq!(m.spec.wire.mu, 0.31);
         assert!(m.spec.hysteresis);
         let back = parse(&i.to_toml_string()).unwrap();
@@ -369,7 +376,7 @@ hysteresis = {}
         assert_eq!(i.options().section_law, crate::SectionLaw::Fiber);
         assert_eq!(i.compression(), &Compression::Ratio(1.3));
         assert_eq!(i.thermal().delta_mpa(), 7.0 * 16.0);
-        let m = i.model().clone();
+        let m = i.model();
         assert!(m.wire_compliance_mm_per_n() > 0.0);
         assert_eq!(m.spec.loads.0.len(), 1);
         let back = parse(&i.to_toml_string()).unwrap();

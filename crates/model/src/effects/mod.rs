@@ -49,7 +49,8 @@ pub trait Effect: Send + Sync + std::fmt::Debug {
     /// A boxed copy.
     fn box_clone(&self) -> Box<dyn Effect>;
     /// Read the effect's TOML table (`field` = `effects.<name>` for messages). The default
-    /// reads every scalar parameter: each given once, as a number, within its range.
+    /// reads every scalar parameter: each given, as a number. The ranges are checked with
+    /// the rest of the instrument, by [`crate::InstrumentBuilder::build`].
     fn read_table(&mut self, file: &str, field: &str, table: &toml::Table) -> Result<()> {
         read_scalars(self, file, field, table)
     }
@@ -239,7 +240,7 @@ pub fn number(file: &str, key: &str, v: &toml::Value) -> Result<f64> {
     }
 }
 
-/// The default [`Effect::read_table`]: every scalar parameter given, once, in range.
+/// The default [`Effect::read_table`]: every scalar parameter given, as a number.
 pub fn read_scalars<E: Effect + ?Sized>(
     effect: &mut E,
     file: &str,
@@ -248,7 +249,7 @@ pub fn read_scalars<E: Effect + ?Sized>(
 ) -> Result<()> {
     let params = effect.params();
     for (key, v) in table {
-        let Some(p) = params.iter().find(|p| p.name == key.as_str()) else {
+        if !params.iter().any(|p| p.name == key.as_str()) {
             let known: Vec<_> = params.iter().map(|p| p.name.as_ref()).collect();
             // The closest parameter name, when it is close (a typo such as `m_u`).
             let hint = known
@@ -267,9 +268,8 @@ pub fn read_scalars<E: Effect + ?Sized>(
                     format!("unknown parameter; expected {}{hint}", known.join(", "))
                 },
             ));
-        };
+        }
         let x = number(file, &format!("{field}.{key}"), v)?;
-        check_param(file, field.trim_start_matches("effects."), p, x)?;
         effect.set_param(key, x);
     }
     for p in &params {
@@ -321,13 +321,22 @@ mod tests {
         }
     }
 
+    /// Why sample 1 cut to `n` notches, read from `c.toml`, with `effect` added is no
+    /// instrument (the ranges are checked when the instrument is built).
+    pub(crate) fn refusal_with(effect: Box<dyn Effect>, n: usize) -> String {
+        let mut parts = crate::samples::instrument("sample-1").unwrap().to_builder();
+        parts.source = "c.toml".into();
+        parts.notches.truncate(n);
+        parts.effects.retain(|e| e.name() != effect.name());
+        parts.effects.push(effect);
+        parts.build().unwrap_err().to_string()
+    }
+
     #[test]
     fn errors_name_the_field() {
         let v: toml::Value =
             toml::from_str::<toml::Table>("x = { mu = -0.1 }").unwrap()["x"].clone();
-        let e = from_toml("c.toml", "friction", &v, 2)
-            .unwrap_err()
-            .to_string();
+        let e = refusal_with(from_toml("c.toml", "friction", &v, 2).unwrap(), 2);
         assert!(
             e.starts_with("c.toml: effects.friction.mu: -0.1 is outside"),
             "{e}"

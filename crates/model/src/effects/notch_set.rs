@@ -6,7 +6,7 @@
 
 use std::borrow::Cow;
 
-use super::{Effect, EffectEntry, Param, check_param, number};
+use super::{Effect, EffectEntry, Param, number};
 use crate::error::{ModelError, Result};
 use crate::model::ModelSpec;
 
@@ -125,23 +125,13 @@ impl Effect for NotchSet {
                 ),
             )
         })?;
-        if list.len() != self.theta0_deg.len() {
-            return Err(ModelError::config(
-                file,
-                &key,
-                format!(
-                    "{} values for {} notches: give one rest angle per notch, distal first",
-                    list.len(),
-                    self.theta0_deg.len()
-                ),
-            ));
-        }
-        let params = self.params();
-        for (j, item) in list.iter().enumerate() {
-            let x = number(file, &format!("{key}[{}]", j + 1), item)?;
-            check_param(file, ENTRY.name, &params[j], x)?;
-            self.theta0_deg[j] = x;
-        }
+        // One angle per notch and each in range: checked with the instrument (`apply`,
+        // `InstrumentBuilder::build`).
+        self.theta0_deg = list
+            .iter()
+            .enumerate()
+            .map(|(j, item)| number(file, &format!("{key}[{}]", j + 1), item))
+            .collect::<Result<_>>()?;
         Ok(())
     }
 
@@ -169,13 +159,12 @@ mod tests {
         assert_eq!(e.params().len(), 3);
         assert_eq!(e.params()[2].value, 2.0);
         assert_eq!(e.params()[1].name, "theta0_deg[2]");
-        let bad = from_toml("c.toml", "notch_set", &table("x = { theta0_deg = [1.1, 3.1] }"), 3)
-            .unwrap_err()
-            .to_string();
+        let refusal = |text: &str| {
+            crate::effects::tests::refusal_with(from_toml("c.toml", "notch_set", &table(text), 3).unwrap(), 3)
+        };
+        let bad = refusal("x = { theta0_deg = [1.1, 3.1] }");
         assert!(bad.starts_with("c.toml: effects.notch_set.theta0_deg: 2 values for 3 notches"), "{bad}");
-        let bad = from_toml("c.toml", "notch_set", &table("x = { theta0_deg = [1, 12, 0] }"), 3)
-            .unwrap_err()
-            .to_string();
+        let bad = refusal("x = { theta0_deg = [1, 12, 0] }");
         assert!(bad.contains("effects.notch_set.theta0_deg[2]: 12 is outside"), "{bad}");
         let bad = from_toml("c.toml", "notch_set", &table("x = { theta0_deg = 2 }"), 3)
             .unwrap_err()

@@ -156,24 +156,9 @@ impl Instrument {
         &self.model
     }
 
-    /// The model, shared.
-    pub fn shared_model(&self) -> Arc<Model> {
-        Arc::clone(&self.model)
-    }
-
     /// The spec of the model, with every effect applied in order.
     pub fn spec(&self) -> &ModelSpec {
         &self.model.spec
-    }
-
-    /// The tension law at the temperature of use (docs/model.md §10 B2).
-    pub fn tension_material(&self) -> Material {
-        self.model.spec.material.clone()
-    }
-
-    /// The compression law of the fiber law (None: the tension law itself).
-    pub fn compression_material(&self) -> Option<Material> {
-        self.model.spec.compression.clone()
     }
 }
 

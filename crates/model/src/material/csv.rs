@@ -13,6 +13,7 @@
 use std::path::Path;
 
 use crate::error::{ModelError, Result};
+use sidenotch_files::short_number;
 
 /// A curve as read: both branches ordered by increasing strain.
 #[derive(Debug, Clone, PartialEq)]
@@ -49,11 +50,7 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
         column: column.map(str::to_string),
         message,
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .flexible(false)
-        .from_reader(text.as_bytes());
+    let mut reader = csv_reader(text);
     let headers = reader
         .headers()
         .map_err(|e| {
@@ -144,7 +141,10 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
             return Err(err(
                 line,
                 Some(strain_name),
-                format!("negative strain {}: strain must be ≥ 0", short(strain)),
+                format!(
+                    "negative strain {}: strain must be ≥ 0",
+                    short_number(strain)
+                ),
             ));
         }
         if strain > 1.0 {
@@ -153,7 +153,7 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
                 Some(strain_name),
                 format!(
                     "strain {} is above 1: `strain` is a fraction (0.05 = 5 %); use `strain_pct` for percent",
-                    short(strain)
+                    short_number(strain)
                 ),
             ));
         }
@@ -161,7 +161,10 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
             return Err(err(
                 line,
                 Some("stress_mpa"),
-                format!("negative stress {} MPa: stress must be ≥ 0", short(stress)),
+                format!(
+                    "negative stress {} MPa: stress must be ≥ 0",
+                    short_number(stress)
+                ),
             ));
         }
         let branch = match branch_col {
@@ -212,7 +215,7 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
             Some("stress_mpa"),
             format!(
                 "stress at zero strain must be 0, got {} MPa",
-                short(first.2)
+                short_number(first.2)
             ),
         ));
     }
@@ -244,17 +247,14 @@ pub fn parse_curve_csv(file: &str, text: &str) -> Result<CurveData> {
     Ok(CurveData { loading, unloading })
 }
 
-/// A number read from the file, for a message: its shortest form, never longer than 24
-/// characters (`1e300` is not written out in 301 digits). Messages never repeat a cell's
-/// text: the file may be anything.
-fn short(x: f64) -> String {
-    if x == 0.0 {
-        "0".into()
-    } else if (1e-4..1e9).contains(&x.abs()) {
-        format!("{x}")
-    } else {
-        format!("{x:e}")
-    }
+/// The reader of the workspace's CSV files (curves, measurements): fields trimmed, `#`
+/// comment lines skipped, every row as long as the header.
+pub fn csv_reader(text: &str) -> csv::Reader<&[u8]> {
+    csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .flexible(false)
+        .from_reader(text.as_bytes())
 }
 
 /// The cause of a CSV error in words, without the content of the file (the `csv`
@@ -291,8 +291,8 @@ fn check_monotone(
                 Some(strain_name),
                 format!(
                     "strain {} after {}: strain must strictly {dir} along the {branch} branch",
-                    short(w[1].1),
-                    short(w[0].1)
+                    short_number(w[1].1),
+                    short_number(w[0].1)
                 ),
             ));
         }

@@ -9,7 +9,7 @@ mod csv;
 mod curve;
 mod unloading;
 
-pub use self::csv::{CurveData, csv_cause, parse_curve_csv, read_curve_csv};
+pub use self::csv::{CurveData, csv_cause, csv_reader, parse_curve_csv, read_curve_csv};
 pub use curve::Pwl;
 
 /// Name of the built-in superelastic preset.

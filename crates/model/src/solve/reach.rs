@@ -170,8 +170,8 @@ mod tests {
             "snap-lands-short",
         )
         .unwrap();
-        let model = inst.model().clone();
-        let mut solver = Solver::new(&model);
+        let model = inst.model();
+        let mut solver = Solver::new(model);
         let target = std::f64::consts::PI;
         let r = solver.force_to_reach(target).unwrap().unwrap();
         let f = r.force_n;
