@@ -2,9 +2,10 @@
 
 use clap::{CommandFactory, Parser, Subcommand};
 
+use crate::files::Session;
 use crate::{
     calibrate, compare, completions, diagnose, error, export, fit, import, info, manpages,
-    simulate, sweep, synth,
+    quantity, simulate, sweep, synth,
 };
 
 /// Model superelastic (NiTi) side-notched tube instruments, check them against bench
@@ -58,28 +59,35 @@ pub fn run() -> anyhow::Result<()> {
         Ok(cli) => cli,
         Err(e) => return clap_exit(e),
     };
-    crate::files::begin(cli.force);
+    let session = Session::new(cli.force);
+    session.remove_on_interrupt();
+    let s = &session;
     let result = match cli.command {
-        Command::Simulate(a) => simulate::run(a),
-        Command::Compare(a) => compare::run(a),
-        Command::Fit(a) => fit::run(a),
-        Command::Diagnose(a) => diagnose::run(a),
-        Command::Calibrate(a) => calibrate::run(a),
-        Command::Synth(a) => synth::run(a),
-        Command::Import(a) => import::run(a),
+        Command::Simulate(a) => simulate::run(a, s),
+        Command::Compare(a) => compare::run(a, s),
+        Command::Fit(a) => fit::run(a, s),
+        Command::Diagnose(a) => diagnose::run(a, s),
+        Command::Calibrate(a) => calibrate::run(a, s),
+        Command::Synth(a) => synth::run(a, s),
+        Command::Import(a) => import::run(a, s),
         Command::Info(a) => info::run(a),
-        Command::Sweep(a) => sweep::run(a),
-        Command::Export(a) => export::run(a),
+        Command::Sweep(a) => sweep::run(a, s),
+        Command::Export(a) => export::run(a, s),
         Command::Completions(a) => completions::run(a),
-        Command::Man(a) => manpages::run(a),
+        Command::Man(a) => manpages::run(a, s),
     };
-    crate::files::finish(result)
+    session.finish(result)
 }
 
 /// What to do with a clap parse failure: help and version are printed (exit 0, or 2
-/// when the arguments were missing), a real mistake becomes one input-error line.
+/// when the arguments were missing), a real mistake becomes one input-error line; a
+/// refused quantity reads `--option: cause` (e.g.
+/// ``--lumen: `12xx` is not a number (units: mm, cm, um, µm)``).
 pub fn clap_exit(e: clap::Error) -> anyhow::Result<()> {
     use clap::error::ErrorKind;
+    if let Some(message) = quantity_message(&e) {
+        return Err(error::input(message));
+    }
     if matches!(
         e.kind(),
         ErrorKind::DisplayHelp
@@ -115,4 +123,63 @@ pub fn clap_exit(e: clap::Error) -> anyhow::Result<()> {
         first = format!("{first}; {tip}");
     }
     Err(error::input(format!("{first} (see --help)")))
+}
+
+/// The message of a value refused by a [`quantity`] type: the option, then the cause.
+fn quantity_message(e: &clap::Error) -> Option<String> {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if e.kind() != ErrorKind::ValueValidation {
+        return None;
+    }
+    let cause = std::error::Error::source(e)?.downcast_ref::<quantity::QuantityError>()?;
+    // clap names the argument with its value name (`--lumen <DIAMETER>`).
+    let option = match e.get(ContextKind::InvalidArg)? {
+        ContextValue::String(arg) => arg.split_whitespace().next().unwrap_or(arg).to_string(),
+        _ => return None,
+    };
+    Some(quantity::option_message(&option, cause))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The one-line message `sidenotch` prints for `args`.
+    fn refusal(args: &[&str]) -> String {
+        let e = Cli::try_parse_from(std::iter::once("sidenotch").chain(args.iter().copied()))
+            .unwrap_err();
+        let e = clap_exit(e).unwrap_err();
+        assert_eq!(error::exit_code(&e), 2, "{e}");
+        e.to_string()
+    }
+
+    #[test]
+    fn a_refused_quantity_names_the_option_and_the_units() {
+        assert_eq!(
+            refusal(&["simulate", "--forces", "two"]),
+            "--forces: `two` is not a number (units: N, mN)"
+        );
+        assert_eq!(
+            refusal(&["simulate", "--stroke", "0:1:-1"]),
+            "--stroke: STEP = -1 mm must be > 0"
+        );
+        assert_eq!(
+            refusal(&["export", "--wire", "0.25in"]),
+            "--wire: `0.25in` is not a number (units: mm, cm, um, µm)"
+        );
+        assert_eq!(
+            refusal(&["sweep", "--vary", "friction.mu=0:1:0"]),
+            "--vary: friction.mu: STEP = 0 must be > 0"
+        );
+        assert_eq!(
+            refusal(&["sweep", "--vary", "friction.mu=0:1", "--target", "90grad"]),
+            "--vary: friction.mu: `0:1` must be A:B:STEP (e.g. -0.2:0.2:0.02) or a list 1,2,3"
+        );
+        // Other values keep clap's own message.
+        let e = refusal(&["synth", "--trials", "many"]);
+        assert!(
+            e.starts_with("invalid value 'many' for '--trials <TRIALS>'"),
+            "{e}"
+        );
+    }
 }

@@ -13,6 +13,7 @@ use sidenotch_model::Instrument;
 
 use crate::args::sanitize;
 use crate::error::input;
+use crate::files::Session;
 use crate::progress::bar;
 
 /// Arguments of `calibrate`.
@@ -162,7 +163,9 @@ pub fn text(c: &Calibration) -> String {
     s
 }
 
-pub fn run(a: CalibrateArgs) -> Result<()> {
+/// Run `calibrate`: shared and per-instrument parameters over every `--set`, the
+/// predictions, the calibrated configs (`--out`).
+pub fn run(a: CalibrateArgs, session: &Session) -> Result<()> {
     if a.leave_one_out && a.sets.len() < 2 {
         return Err(input(
             "--leave-one-out: needs at least two --set (each is predicted from a calibration on the others)",
@@ -187,7 +190,7 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
             .collect(),
         None => Vec::new(),
     };
-    crate::files::plan_all(&targets)?;
+    session.plan_all(&targets)?;
     let settings = CalibrateSettings {
         shared: a.shared.iter().map(|s| s.trim().to_string()).collect(),
         each: a.each.iter().map(|s| s.trim().to_string()).collect(),
@@ -206,9 +209,9 @@ pub fn run(a: CalibrateArgs) -> Result<()> {
     pb.finish_and_clear();
     let seconds = t.elapsed().as_secs_f64();
     if let Some(dir) = &a.out {
-        crate::args::create_dir(dir)?;
+        session.create_dir(dir)?;
         for (inst, path) in c.calibrated.iter().chain(&c.predicted).zip(&targets) {
-            crate::config_out::write_config(inst, path)?;
+            crate::config_out::write_config(session, inst, path)?;
         }
     }
     if a.json {

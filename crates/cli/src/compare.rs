@@ -8,9 +8,10 @@ use clap::Args;
 use sidenotch_measure::metrics::PhaseMetrics;
 use sidenotch_measure::{Comparison, Measurements, compare};
 
-use crate::args::{ConfigData, create_dir, output_dir};
-use crate::output::num;
+use crate::args::{ConfigData, output_dir};
+use crate::files::Session;
 use crate::{diagnose, figures, report};
+use sidenotch_measure::data::num;
 
 /// Arguments of `compare`.
 #[derive(Args, Debug)]
@@ -126,42 +127,42 @@ fn residual_tables(c: &Comparison) -> (String, String) {
     (pts, ang)
 }
 
-pub fn run(a: CompareArgs) -> Result<()> {
+/// Run `compare`: the metrics, the residual tables, the figures and the report.
+pub fn run(a: CompareArgs, session: &Session) -> Result<()> {
     let (inst, data) = a.input.load()?;
     let dir = output_dir(a.out.as_deref(), "compare", inst.name());
     // Every output refused before any work.
-    crate::files::plan_all(&[dir.join("residuals.csv"), dir.join("angles.csv")])?;
+    session.plan_all(&[dir.join("residuals.csv"), dir.join("angles.csv")])?;
     if !a.no_plot || a.report.is_some() {
-        crate::files::check_figure(&dir.join("compare"))?;
-        crate::files::check_figure(&dir.join("residual-map"))?;
+        session.check_figure(&dir.join("compare"))?;
+        session.check_figure(&dir.join("residual-map"))?;
     }
     if let Some(path) = &a.report {
-        crate::files::check_new(path)?;
+        session.check_new(path)?;
     }
     let c = compare(&inst, &data)?;
     let model = inst.model();
-    create_dir(&dir)?;
+    session.create_dir(&dir)?;
     let (pts, ang) = residual_tables(&c);
     let mut written = Vec::new();
     for (name, text) in [("residuals.csv", &pts), ("angles.csv", &ang)] {
         let p = dir.join(name);
-        crate::files::write(&p, text)?;
+        session.write(&p, text)?;
         written.push(p);
     }
     let mut figs = Vec::new();
     if !a.no_plot || a.report.is_some() {
-        figs.extend(figures::compare_figure(
-            &dir.join("compare"),
-            model,
-            &data,
-            &c,
-        )?);
-        figs.extend(figures::residual_map(&dir.join("residual-map"), &data, &c)?);
+        figs.extend(session.figure(&dir.join("compare"), |b| {
+            figures::compare_figure(b, model, &data, &c)
+        })?);
+        figs.extend(session.figure(&dir.join("residual-map"), |b| {
+            figures::residual_map(b, &data, &c)
+        })?);
         written.extend(figs.iter().cloned());
     }
     if let Some(path) = &a.report {
         let d = diagnose::run_diagnosis(&inst, &data, &[], &[], diagnose::Mode::default())?;
-        report::write(path, &inst, &data, &c, &d.first, &figs)?;
+        report::write(session, path, &inst, &data, &c, &d.first, &figs)?;
         written.push(path.clone());
     }
     if a.json {

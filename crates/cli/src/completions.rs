@@ -44,6 +44,7 @@ pub fn script(shell: Shell, bin: Binary) -> Vec<u8> {
     out
 }
 
+/// Run `completions`: the script on standard output.
 pub fn run(a: CompletionsArgs) -> Result<()> {
     let text = script(a.shell, a.bin);
     // A closed pipe (e.g. `| head`) is not an error.

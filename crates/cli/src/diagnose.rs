@@ -8,10 +8,11 @@ use sidenotch_measure::diagnose::Candidate;
 use sidenotch_measure::{DiagnoseSettings, Diagnosis, Greedy, Measurements, diagnose, greedy};
 use sidenotch_model::Instrument;
 
-use crate::args::{ConfigData, create_dir, output_dir};
+use crate::args::{ConfigData, output_dir};
 use crate::compare::ignored_text;
 use crate::config_out::write_config;
 use crate::figures;
+use crate::files::Session;
 use crate::progress::bar;
 
 /// Arguments of `diagnose`.
@@ -300,7 +301,9 @@ pub fn ladder_text(g: &Greedy) -> String {
     s
 }
 
-pub fn run(a: DiagnoseArgs) -> Result<()> {
+/// Run `diagnose`: every candidate effect fitted and ranked (`--greedy`: the ladder and its
+/// figure), the final config (`--out`).
+pub fn run(a: DiagnoseArgs, session: &Session) -> Result<()> {
     let (inst, data) = a.input.load()?;
     let inst = declare_bench(inst, &a.bench)?;
     sidenotch_measure::diagnose::check_exclude(&a.exclude)?;
@@ -313,17 +316,17 @@ pub fn run(a: DiagnoseArgs) -> Result<()> {
     // Every output refused before any work.
     if a.greedy {
         let dir = output_dir(a.plot_dir.as_deref(), "diagnose", inst.name());
-        crate::files::check_figure(&dir.join("ladder"))?;
+        session.check_figure(&dir.join("ladder"))?;
     }
     if let Some(out) = &a.out {
-        crate::files::check_new(out)?;
+        session.check_new(out)?;
     }
     let g = run_diagnosis(&inst, &data, &a.exclude, &a.refit, mode)?;
     let seconds = t.elapsed().as_secs_f64();
     let mut written = Vec::new();
     if a.greedy && !g.ladder.is_empty() {
         let dir = output_dir(a.plot_dir.as_deref(), "diagnose", inst.name());
-        create_dir(&dir)?;
+        session.create_dir(&dir)?;
         // Angles-only data: the ladder of the Θ RMSE.
         let by_angle = g.first.baseline.metrics.all.position_rmse_mm.is_none();
         let value = |m: &sidenotch_measure::Metrics| {
@@ -344,15 +347,12 @@ pub fn run(a: DiagnoseArgs) -> Result<()> {
         } else {
             (g.first.noise_floor[1], "position RMSE [mm]")
         };
-        written.extend(figures::ladder_figure(
-            &dir.join("ladder"),
-            &steps,
-            floor,
-            label,
-        )?);
+        written.extend(session.figure(&dir.join("ladder"), |b| {
+            figures::ladder_figure(b, &steps, floor, label)
+        })?);
     }
     if let Some(out) = &a.out {
-        write_config(&g.instrument, out)?;
+        write_config(session, &g.instrument, out)?;
         written.push(out.clone());
     }
     if a.json {

@@ -25,6 +25,9 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
         if cause.downcast_ref::<InputError>().is_some() {
             return 2;
         }
+        if let Some(f) = cause.downcast_ref::<crate::files::FigureError>() {
+            return if f.input { 2 } else { 1 };
+        }
         if let Some(m) = cause.downcast_ref::<sidenotch_files::FileError>() {
             return if m.is_input_error() { 2 } else { 1 };
         }
@@ -38,6 +41,9 @@ pub fn exit_code(err: &anyhow::Error) -> i32 {
             return if m.is_input_error() { 2 } else { 1 };
         }
         if let Some(m) = cause.downcast_ref::<sidenotch_export::ExportError>() {
+            return if m.is_input_error() { 2 } else { 1 };
+        }
+        if let Some(m) = cause.downcast_ref::<sidenotch::Error>() {
             return if m.is_input_error() { 2 } else { 1 };
         }
     }
@@ -75,4 +81,25 @@ pub fn main_with_exit_code(prog: &'static str, f: fn() -> anyhow::Result<()>) ->
 
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sidenotch_model::ModelError;
+
+    #[test]
+    fn a_workflow_error_keeps_the_exit_code_of_its_cause() {
+        let input = sidenotch::Error::Model(ModelError::Config {
+            file: "w.toml".into(),
+            field: "effects.friction.mu".into(),
+            message: "-1 must be ≥ 0".into(),
+        });
+        assert_eq!(exit_code(&anyhow::Error::new(input)), 2);
+        let bug = sidenotch::Error::Model(ModelError::NonConvergence {
+            context: "corrector".into(),
+            state: None,
+        });
+        assert_eq!(exit_code(&anyhow::Error::new(bug)), 1);
+    }
 }

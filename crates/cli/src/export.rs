@@ -5,12 +5,14 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Args;
-use serde::Serialize;
-use sidenotch_export::{Compensation, CutSettings, Dialect, Format, Profile, export};
+use sidenotch::cut::{CutFiles, CutSummary, cut_files};
+use sidenotch_export::{Compensation, CutSettings, Dialect, Format};
 use sidenotch_model::Instrument;
 
-use crate::args::{create_dir, load_instrument, output_dir, parse_length};
+use crate::args::{load_instrument, output_dir};
 use crate::error::input;
+use crate::files::Session;
+use crate::quantity::LengthMm;
 
 /// Arguments of `export`.
 #[derive(Args, Debug, Clone)]
@@ -41,7 +43,7 @@ pub struct CutArgs {
         value_name = "LENGTH",
         allow_hyphen_values = true
     )]
-    pub wire: String,
+    pub wire: LengthMm,
     /// Spark gap (overcut per side).
     #[arg(
         long = "spark-gap",
@@ -49,7 +51,7 @@ pub struct CutArgs {
         value_name = "LENGTH",
         allow_hyphen_values = true
     )]
-    pub spark_gap: String,
+    pub spark_gap: LengthMm,
     /// Approach from the start point down to the air level above the tube.
     #[arg(
         long = "lead-in",
@@ -57,7 +59,7 @@ pub struct CutArgs {
         value_name = "LENGTH",
         allow_hyphen_values = true
     )]
-    pub lead_in: String,
+    pub lead_in: LengthMm,
     /// Retreat from the air level to the end point.
     #[arg(
         long = "lead-out",
@@ -65,16 +67,16 @@ pub struct CutArgs {
         value_name = "LENGTH",
         allow_hyphen_values = true
     )]
-    pub lead_out: String,
+    pub lead_out: LengthMm,
     /// Height of the air moves between notches above the wire-side wall.
     #[arg(long, default_value = "0.5mm", value_name = "LENGTH")]
-    pub clearance: String,
+    pub clearance: LengthMm,
     /// Plain tube kept proximal of the last notch for clamping (base length).
     #[arg(long, default_value = "10mm", value_name = "LENGTH")]
-    pub clamp: String,
+    pub clamp: LengthMm,
     /// Notch-bottom corner radius (default: wire radius + spark gap, the smallest).
     #[arg(long = "corner-radius", value_name = "LENGTH")]
-    pub corner_radius: Option<String>,
+    pub corner_radius: Option<LengthMm>,
     /// Wire compensation: path (computed into the coordinates), g41 or g42 (controller).
     #[arg(long, default_value = "path", value_name = "MODE")]
     pub compensation: String,
@@ -90,30 +92,26 @@ pub struct CutArgs {
         default_value = "0.01mm",
         value_name = "LENGTH"
     )]
-    pub tolerance: String,
+    pub tolerance: LengthMm,
 }
 
 /// The largest machine dialect file read (a few hundred bytes in practice).
 pub const MAX_DIALECT_BYTES: u64 = 64 << 10;
 
 impl CutArgs {
-    /// The settings, every length parsed with its unit.
+    /// The settings (the lengths were parsed with their units by the command line).
     pub fn settings(&self) -> Result<CutSettings> {
         Ok(CutSettings {
-            wire_diameter_mm: parse_length(&self.wire, "--wire")?,
-            spark_gap_mm: parse_length(&self.spark_gap, "--spark-gap")?,
-            lead_in_mm: parse_length(&self.lead_in, "--lead-in")?,
-            lead_out_mm: parse_length(&self.lead_out, "--lead-out")?,
-            clearance_mm: parse_length(&self.clearance, "--clearance")?,
-            clamp_length_mm: parse_length(&self.clamp, "--clamp")?,
-            corner_radius_mm: self
-                .corner_radius
-                .as_deref()
-                .map(|c| parse_length(c, "--corner-radius"))
-                .transpose()?,
+            wire_diameter_mm: self.wire.mm(),
+            spark_gap_mm: self.spark_gap.mm(),
+            lead_in_mm: self.lead_in.mm(),
+            lead_out_mm: self.lead_out.mm(),
+            clearance_mm: self.clearance.mm(),
+            clamp_length_mm: self.clamp.mm(),
+            corner_radius_mm: self.corner_radius.map(LengthMm::mm),
             compensation: Compensation::parse(&self.compensation)?,
             offset_register: self.offset_register,
-            tolerance_mm: parse_length(&self.tolerance, "--cut-tolerance")?,
+            tolerance_mm: self.tolerance.mm(),
         })
     }
 
@@ -135,87 +133,47 @@ impl CutArgs {
     }
 }
 
-/// What one export wrote.
-#[derive(Serialize)]
-pub struct ExportSummary {
-    /// Instrument name.
-    pub name: String,
-    /// Files written.
-    pub files: Vec<String>,
-    /// Notches cut.
-    pub notches: usize,
-    /// Kerf radius = wire radius + spark gap \[mm\].
-    pub kerf_radius_mm: f64,
-    /// Corner radius at the notch bottoms \[mm\].
-    pub corner_radius_mm: f64,
-    /// Compensation mode.
-    pub compensation: &'static str,
-    /// Cutting length of the program \[mm\].
-    pub cut_length_mm: f64,
-    /// Rapid length \[mm\].
-    pub rapid_length_mm: f64,
-    /// Largest deviation of the read-back cut from the config (positions, openings, depths) \[mm\].
-    pub max_deviation_mm: f64,
-    /// Geometry id (matches the program, drawing and sheet).
-    pub geometry_id: String,
-    /// User text written with characters replaced (outside printable ASCII, or reserved
-    /// by the file at that place); absent when there were none.
-    #[serde(skip_serializing_if = "Vec::is_empty")]
-    pub warnings: Vec<String>,
-}
-
-/// Build and write the cut files of `inst` into `dir`; file names from the instrument's name.
+/// Build and write the cut files of `inst` into `dir`; file names from the instrument's
+/// name. Every file is refused (if it must be) before the first is written.
 pub fn write_cut_files(
+    session: &Session,
     inst: &Instrument,
     settings: &CutSettings,
     dialect: &Dialect,
     formats: &[Format],
     dir: &Path,
-) -> Result<ExportSummary> {
-    let profile = Profile::new(inst, settings)?;
-    let stem = crate::args::sanitize(inst.name());
-    let e = export(&profile, dialect, formats, &stem)?;
-    // Every file refused before the first is written.
-    crate::files::plan_all(
-        &e.files
+) -> Result<CutSummary> {
+    write_cut(session, cut_files(inst, settings, dialect, formats)?, dir)
+}
+
+/// Write cut files made in memory into `dir`; the summary names the files written.
+pub fn write_cut(session: &Session, cut: CutFiles, dir: &Path) -> Result<CutSummary> {
+    session.plan_all(
+        &cut.files
             .iter()
             .map(|f| dir.join(&f.name))
             .collect::<Vec<_>>(),
     )?;
-    create_dir(dir)?;
-    let mut files = Vec::new();
-    for f in &e.files {
+    session.create_dir(dir)?;
+    let mut summary = cut.summary;
+    for f in &cut.files {
         let path = dir.join(&f.name);
-        crate::files::write(&path, &f.bytes)?;
-        files.push(path.display().to_string());
+        session.write(&path, &f.bytes)?;
+        summary.files.push(path.display().to_string());
     }
-    let d = &e.deviation;
-    let warnings = e.warnings();
-    for w in &warnings {
+    for w in &summary.warnings {
         eprintln!("warning: cut files: {w}");
     }
-    Ok(ExportSummary {
-        name: inst.name().to_string(),
-        files,
-        notches: profile.notches.len(),
-        kerf_radius_mm: profile.kerf_radius_mm(),
-        corner_radius_mm: profile.corner_radius_mm(),
-        compensation: settings.compensation.as_str(),
-        cut_length_mm: e.inspection.cut_length_mm,
-        rapid_length_mm: e.inspection.rapid_length_mm,
-        max_deviation_mm: d.position_mm.max(d.opening_mm).max(d.depth_mm),
-        geometry_id: sidenotch_export::sheet::geometry_id(&profile),
-        warnings,
-    })
+    Ok(summary)
 }
 
-pub fn run(a: ExportArgs) -> Result<()> {
+pub fn run(a: ExportArgs, session: &Session) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
     let formats = Format::parse_list(&a.format)?;
     let settings = a.cut.settings()?;
     let dialect = a.cut.dialect()?;
     let dir = output_dir(a.out.as_deref(), "export", inst.name());
-    let s = write_cut_files(&inst, &settings, &dialect, &formats, &dir)?;
+    let s = write_cut_files(session, &inst, &settings, &dialect, &formats, &dir)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&s)?);
         return Ok(());

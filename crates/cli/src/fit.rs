@@ -15,6 +15,7 @@ use crate::args::ConfigData;
 use crate::compare::metrics_text;
 use crate::config_out::write_config;
 use crate::error::input;
+use crate::files::Session;
 
 /// Arguments of `fit`.
 #[derive(Args, Debug)]
@@ -56,7 +57,8 @@ struct FitReport {
     predictive: Option<Predictive>,
 }
 
-pub fn run(a: FitArgs) -> Result<()> {
+/// Run `fit`: the named parameters calibrated, the calibrated config written.
+pub fn run(a: FitArgs, session: &Session) -> Result<()> {
     let (inst, data) = a.input.load()?;
     let mut refs = Vec::new();
     for name in &a.params {
@@ -67,7 +69,7 @@ pub fn run(a: FitArgs) -> Result<()> {
             refs.push(p);
         }
     }
-    crate::files::check_new(&a.out)?;
+    session.check_new(&a.out)?;
     let noise = estimate(&data);
     let before = compare(&inst, &data)?;
     let settings = FitSettings {
@@ -82,7 +84,7 @@ pub fn run(a: FitArgs) -> Result<()> {
         predictive(&inst, &refs, &data, &noise, settings)?
     };
     let plausibility = judge(&r.params, &r.instrument, &data);
-    write_config(&r.instrument, &a.out)?;
+    write_config(session, &r.instrument, &a.out)?;
     if a.json {
         let rep = FitReport {
             params: r.params.clone(),

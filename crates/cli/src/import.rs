@@ -12,6 +12,7 @@ use sidenotch_measure::wide::{
 };
 
 use crate::error::input;
+use crate::files::Session;
 
 /// Arguments of `import`.
 #[derive(Args, Debug)]
@@ -71,7 +72,8 @@ fn read_table(path: &std::path::Path) -> Result<String> {
     }
 }
 
-pub fn run(a: ImportArgs) -> Result<()> {
+/// Run `import`: a wide bench table written as the measurement CSV.
+pub fn run(a: ImportArgs, session: &Session) -> Result<()> {
     let notches = match &a.config {
         Some(p) => Some(sidenotch_model::Instrument::load(p)?.notches().len()),
         None => None,
@@ -110,10 +112,10 @@ pub fn run(a: ImportArgs) -> Result<()> {
         phase,
         notches,
     };
-    crate::files::check_new(&a.out)?;
+    session.check_new(&a.out)?;
     let text = read_table(&a.wide)?;
     let got = import(&a.wide.display().to_string(), &text, &settings)?;
-    crate::files::write(&a.out, &got.csv)?;
+    session.write(&a.out, &got.csv)?;
     if a.json {
         let r = Report {
             input: a.wide.display().to_string(),

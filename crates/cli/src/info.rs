@@ -61,6 +61,7 @@ struct Info {
     notches: Vec<NotchInfo>,
 }
 
+/// Run `info`: the derived geometry of the config, as text or JSON.
 pub fn run(a: InfoArgs) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
     let model = inst.model();

@@ -7,6 +7,8 @@ use anyhow::Result;
 use clap::{Args, CommandFactory};
 use clap_mangen::Man;
 
+use crate::files::Session;
+
 /// Arguments of `man`.
 #[derive(Args, Debug)]
 #[command(
@@ -44,14 +46,15 @@ fn collect(cmd: &clap::Command, out: &mut Vec<(String, Vec<u8>)>) -> Result<()> 
     Ok(())
 }
 
-pub fn run(a: ManArgs) -> Result<()> {
+/// Run `man`: every manual page into the folder.
+pub fn run(a: ManArgs, session: &Session) -> Result<()> {
     let dir = a.out.unwrap_or_else(|| Path::new("out").join("man"));
     let pages = pages()?;
     let paths: Vec<PathBuf> = pages.iter().map(|(name, _)| dir.join(name)).collect();
-    crate::files::plan_all(&paths)?;
-    crate::files::create_dir(&dir)?;
+    session.plan_all(&paths)?;
+    session.create_dir(&dir)?;
     for (path, (_, text)) in paths.iter().zip(&pages) {
-        crate::files::write(path, text)?;
+        session.write(path, text)?;
     }
     let shown: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
     eprintln!("wrote {}", shown.join(", "));

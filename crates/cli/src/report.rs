@@ -8,6 +8,7 @@ use sidenotch_measure::{Comparison, Diagnosis, Measurements};
 use sidenotch_model::Instrument;
 
 use crate::compare::{ignored_text, metrics_text};
+use crate::files::Session;
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
@@ -16,8 +17,8 @@ fn esc(s: &str) -> String {
 }
 
 /// An SVG file's content, to be placed inline.
-fn inline_svg(path: &Path) -> String {
-    let text = std::fs::read_to_string(crate::files::current(path)).unwrap_or_default();
+fn inline_svg(session: &Session, path: &Path) -> String {
+    let text = std::fs::read_to_string(session.current(path)).unwrap_or_default();
     match text.find("<svg") {
         Some(k) => text[k..].to_string(),
         None => String::new(),
@@ -26,6 +27,7 @@ fn inline_svg(path: &Path) -> String {
 
 /// Write the report: metrics, plots (inline SVG), residual map, diagnosis.
 pub fn write(
+    session: &Session,
     path: &Path,
     inst: &Instrument,
     data: &Measurements,
@@ -67,7 +69,7 @@ pub fn write(
             "residual-map-angle" => "Residual map (notch × bend angle Θ)",
             _ => "Shapes and Θ(F)",
         };
-        let _ = write!(h, "<h2>{caption}</h2>\n{}\n", inline_svg(svg));
+        let _ = write!(h, "<h2>{caption}</h2>\n{}\n", inline_svg(session, svg));
     }
     for p in [&d.features.vs_tension, &d.features.vs_angle]
         .into_iter()
@@ -161,5 +163,5 @@ pub fn write(
         );
     }
     h += "</body></html>\n";
-    crate::files::write(path, h)
+    session.write(path, h)
 }

@@ -9,9 +9,11 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use sidenotch_model::{LoadPoint, Phase, Solver};
 
-use crate::args::{create_dir, load_instrument, output_dir, parse_forces, parse_strokes};
+use crate::args::{load_instrument, output_dir};
 use crate::error::input;
-use crate::{figures, output};
+use crate::figures;
+use crate::files::Session;
+use crate::quantity::{ForceSeries, StrokeSeries};
 
 /// Table layouts of `simulate`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -42,12 +44,12 @@ pub struct SimulateArgs {
     /// Wire tensions: A:B:STEP (B included) or a list 0,0.5,1; `N`/`mN` accepted.
     /// Default: from 0 to the tension that closes every notch, 40 steps.
     #[arg(long, value_name = "A:B:STEP", allow_hyphen_values = true)]
-    pub forces: Option<String>,
+    pub forces: Option<ForceSeries>,
     /// Wire strokes instead of tensions (position control): A:B:STEP or a list, in mm
     /// (`mm`/`um`/`cm` accepted). Each row gives the stroke, the tension it needs and the
     /// shape; the pull wire's stretch comes from `[wire]` of the config.
     #[arg(long, value_name = "A:B:STEP", allow_hyphen_values = true, conflicts_with_all = ["forces", "unload"])]
-    pub stroke: Option<String>,
+    pub stroke: Option<StrokeSeries>,
     /// Append the unloading series from B back to A (after the loading series).
     #[arg(long)]
     pub unload: bool,
@@ -70,16 +72,17 @@ pub struct SimulateArgs {
     pub no_plot: bool,
 }
 
-pub fn run(a: SimulateArgs) -> Result<()> {
-    if a.stroke.is_some() {
-        return run_stroke(a);
+/// Run `simulate`: the table at every tension (or stroke) and the figure of the shapes.
+pub fn run(a: SimulateArgs, session: &Session) -> Result<()> {
+    if let Some(strokes) = &a.stroke {
+        return run_stroke(&a, strokes.mm(), session);
     }
     let inst = load_instrument(a.config.as_deref())?;
     let model = inst.model();
-    plan_outputs(&a, &model.spec.name)?;
+    plan_outputs(session, &a, &model.spec.name)?;
     let mut solver = Solver::new(model);
     let load_forces = match &a.forces {
-        Some(text) => parse_forces(text)?,
+        Some(forces) => forces.newtons().to_vec(),
         None => default_forces(&mut solver)?,
     };
     let mut series: Vec<(Phase, f64)> = load_forces.iter().map(|&f| (Phase::Load, f)).collect();
@@ -99,14 +102,11 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     }
     .with_context(|| format!("{}: solving", inst.source()))?;
     let snaps = solver.snap_throughs().unwrap_or_default();
-    let (text, dir, mut written) = write_table(&a, model, &snaps, &points, None)?;
+    let (text, dir, mut written) = write_table(session, &a, model, &snaps, &points, None)?;
     if !a.no_plot {
-        written.extend(figures::simulate_figure(
-            &dir.join("shapes"),
-            model,
-            &mut solver,
-            &points,
-        )?);
+        written.extend(session.figure(&dir.join("shapes"), |b| {
+            figures::simulate_figure(b, model, &mut solver, &points)
+        })?);
     }
     if print_mode(&a) == Print::Summary {
         print(&summary::forces(model, &points, &snaps, &written));
@@ -136,15 +136,14 @@ fn print(text: &str) {
 }
 
 /// `simulate --stroke`: the loading path under position control.
-fn run_stroke(a: SimulateArgs) -> Result<()> {
+fn run_stroke(a: &SimulateArgs, strokes: &[f64], session: &Session) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
     let model = inst.model();
-    plan_outputs(&a, &model.spec.name)?;
+    plan_outputs(session, a, &model.spec.name)?;
     let mut solver = Solver::new(model);
-    let strokes = parse_strokes(a.stroke.as_deref().unwrap_or_default())?;
-    check_budget(&a, strokes.len(), model.len())?;
+    check_budget(a, strokes.len(), model.len())?;
     let solved = solver
-        .stroke_curve(&strokes)
+        .stroke_curve(strokes)
         .with_context(|| inst.source().to_string())?;
     let profile = solver
         .stroke_profile()
@@ -159,17 +158,13 @@ fn run_stroke(a: SimulateArgs) -> Result<()> {
             note: None,
         })
         .collect();
-    let (text, dir, mut written) = write_table(&a, model, &snaps, &points, Some(&strokes))?;
+    let (text, dir, mut written) = write_table(session, a, model, &snaps, &points, Some(strokes))?;
     if !a.no_plot {
-        written.extend(figures::stroke_figure(
-            &dir.join("shapes"),
-            model,
-            &profile,
-            &snaps,
-            &solved,
-        )?);
+        written.extend(session.figure(&dir.join("shapes"), |b| {
+            figures::stroke_figure(b, model, &profile, &snaps, &solved)
+        })?);
     }
-    if print_mode(&a) == Print::Summary {
+    if print_mode(a) == Print::Summary {
         print(&summary::strokes(model, &solved, &profile, &written));
         return Ok(());
     }
@@ -244,11 +239,11 @@ fn table_target(a: &SimulateArgs, name: &str) -> (PathBuf, &'static str) {
 }
 
 /// Every output refused before any work.
-fn plan_outputs(a: &SimulateArgs, name: &str) -> Result<()> {
+fn plan_outputs(session: &Session, a: &SimulateArgs, name: &str) -> Result<()> {
     let (dir, file) = table_target(a, name);
-    crate::files::check_new(&dir.join(file))?;
+    session.check_new(&dir.join(file))?;
     if !a.no_plot {
-        crate::files::check_figure(&dir.join("shapes"))?;
+        session.check_figure(&dir.join("shapes"))?;
     }
     Ok(())
 }
@@ -257,6 +252,7 @@ fn plan_outputs(a: &SimulateArgs, name: &str) -> Result<()> {
 /// written to the output folder: `(text to print, folder, files written)`. The text is the
 /// file's, or the other layout when `--print` asks for it.
 fn write_table(
+    session: &Session,
     a: &SimulateArgs,
     model: &sidenotch_model::Model,
     snaps: &[sidenotch_model::SnapThrough],
@@ -270,19 +266,19 @@ fn write_table(
         .unwrap_or_else(|| "<embedded sample-1>".into());
     let render = |json: bool| {
         if json {
-            output::table_json(model, &source, snaps, points, strokes)
+            sidenotch::tables::table_json(model, &source, snaps, points, strokes)
         } else {
             match a.format {
-                Format::Table => output::table_csv(model, points, strokes),
-                Format::Measurements => output::measurements_csv(points),
+                Format::Table => sidenotch::tables::table_csv(model, points, strokes),
+                Format::Measurements => sidenotch::tables::measurements_csv(points),
             }
         }
     };
     let text = render(a.json);
     let (dir, file) = table_target(a, &model.spec.name);
-    create_dir(&dir)?;
+    session.create_dir(&dir)?;
     let table_path = dir.join(file);
-    crate::files::write(&table_path, &text)?;
+    session.write(&table_path, &text)?;
     let shown = match (print_mode(a), a.json) {
         (Print::Csv, true) => render(false),
         (Print::Json, false) => render(true),

@@ -9,11 +9,11 @@ use clap::Args;
 use sidenotch_optimizer::{Axis, SweepParam, SweepPoint, sweep};
 use sidenotch_plot::{Chart, Heatmap, Series, Style};
 
-use crate::args::{create_dir, load_instrument, output_dir, parse_quantity};
-use crate::design::parse_angle;
-use crate::error::input;
-use crate::output::num;
+use crate::args::{load_instrument, output_dir};
+use crate::files::Session;
 use crate::progress::BarObserver;
+use crate::quantity::{AngleRad, ValueSeries, Vary, parse_option};
+use sidenotch_measure::data::num;
 
 /// Arguments of `sweep`.
 #[derive(Args, Debug)]
@@ -31,10 +31,10 @@ pub struct SweepArgs {
         required = true,
         allow_hyphen_values = true
     )]
-    pub vary: Vec<String>,
+    pub vary: Vec<Vary>,
     /// Angle whose force, radius and strain are reported. Default: 90 % of the config's Θ_max.
     #[arg(long, value_name = "ANGLE")]
-    pub target: Option<String>,
+    pub target: Option<AngleRad>,
     /// Output folder. Default: out/sweep-<name>/.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
@@ -46,73 +46,28 @@ pub struct SweepArgs {
     pub no_plot: bool,
 }
 
-/// `A:B:STEP` (B included, negative values allowed) or a list `v1,v2`.
+/// `A:B:STEP` (B included, negative values allowed) or a list `v1,v2` (see
+/// [`ValueSeries`]), refused naming `what`.
 pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>> {
-    let t = text.trim();
-    let values = if t.contains(':') {
-        let p: Vec<&str> = t.split(':').collect();
-        if p.len() != 3 {
-            return Err(input(format!(
-                "{what}: `{text}` must be A:B:STEP (e.g. -0.2:0.2:0.02) or a list 1,2,3"
-            )));
-        }
-        let a = parse_quantity(p[0], &[], what)?;
-        let b = parse_quantity(p[1], &[], what)?;
-        let step = parse_quantity(p[2], &[], what)?;
-        if step.is_nan() || step <= 0.0 {
-            return Err(input(format!("{what}: STEP = {step} must be > 0")));
-        }
-        if b < a {
-            return Err(input(format!("{what}: B = {b} must be ≥ A = {a}")));
-        }
-        let count = ((b - a) / step * (1.0 + 1e-12)).floor() as usize;
-        if count >= 100_000 {
-            return Err(input(format!(
-                "{what}: `{text}` gives {count} values, at most 100000"
-            )));
-        }
-        let mut v: Vec<f64> = (0..=count).map(|k| a + step * k as f64).collect();
-        // Rounding: the end point exactly, and a last shorter step to reach it.
-        if let Some(last) = v.last_mut()
-            && (b - *last).abs() <= 1e-9 * step
-        {
-            *last = b;
-        }
-        if v.last().is_some_and(|&l| l < b) {
-            v.push(b);
-        }
-        v
-    } else {
-        t.split(',')
-            .map(|s| parse_quantity(s, &[], what))
-            .collect::<Result<Vec<f64>>>()?
-    };
-    if values.is_empty() {
-        return Err(input(format!("{what}: `{text}` gives no value")));
-    }
-    Ok(values)
+    Ok(parse_option::<ValueSeries>(text, what)?.into_values())
 }
 
-pub fn run(a: SweepArgs) -> Result<()> {
+/// Run `sweep`: every grid point solved, the table and the figures.
+pub fn run(a: SweepArgs, session: &Session) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
     let model = inst.model();
     let mut axes = Vec::new();
     for v in &a.vary {
-        let (name, range) = v.split_once('=').ok_or_else(|| {
-            input(format!(
-                "--vary `{v}`: write NAME=A:B:STEP, e.g. notch.depth_gradient=-0.2:0.2:0.02"
-            ))
-        })?;
-        let param = SweepParam::parse(&inst, name.trim())?;
-        let values = parse_values(range, &format!("--vary {}", name.trim()))?;
+        let param = SweepParam::parse(&inst, &v.name)?;
+        let values = v.values.values().to_vec();
         axes.push(Axis { param, values });
     }
-    let target = match &a.target {
-        Some(t) => parse_angle(t, "--target")?,
+    let target = match a.target {
+        Some(t) => t.rad(),
         None => 0.9 * model.theta_max_total(),
     };
     let dir = output_dir(a.out.as_deref(), "sweep", inst.name());
-    crate::files::check_new(&dir.join("sweep.csv"))?;
+    session.check_new(&dir.join("sweep.csv"))?;
     if !a.no_plot {
         let names: &[&str] = match axes.len() {
             1 => &["sweep-force", "sweep-closing", "sweep-shape"],
@@ -120,19 +75,19 @@ pub fn run(a: SweepArgs) -> Result<()> {
             _ => &[],
         };
         for name in names {
-            crate::files::check_figure(&dir.join(name))?;
+            session.check_figure(&dir.join(name))?;
         }
     }
     let observer = BarObserver::default();
     let points = sweep(&inst, &axes, target, &observer)?;
     observer.clear();
     let n = inst.notches().len();
-    create_dir(&dir)?;
+    session.create_dir(&dir)?;
     let csv_path = dir.join("sweep.csv");
-    write_csv(&csv_path, &axes, &points, n)?;
+    write_csv(session, &csv_path, &axes, &points, n)?;
     let mut files = vec![csv_path];
     if !a.no_plot {
-        files.extend(figures(&dir, &axes, &points, n, target)?);
+        files.extend(figures(session, &dir, &axes, &points, n, target)?);
     }
     if a.json {
         let out = serde_json::json!({
@@ -148,8 +103,14 @@ pub fn run(a: SweepArgs) -> Result<()> {
     Ok(())
 }
 
-fn write_csv(path: &Path, axes: &[Axis], points: &[SweepPoint], n: usize) -> Result<()> {
-    crate::files::check_new(path)?;
+fn write_csv(
+    session: &Session,
+    path: &Path,
+    axes: &[Axis],
+    points: &[SweepPoint],
+    n: usize,
+) -> Result<()> {
+    session.check_new(path)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = axes.iter().map(|a| a.param.name()).collect();
     header.extend(
@@ -208,7 +169,7 @@ fn write_csv(path: &Path, axes: &[Axis], points: &[SweepPoint], n: usize) -> Res
         }
         w.write_record(&row)?;
     }
-    crate::files::write_csv(path, w)
+    session.write_csv(path, w)
 }
 
 fn series(label: &str, color: usize, points: Vec<(f64, f64)>) -> Series {
@@ -222,6 +183,7 @@ fn series(label: &str, color: usize, points: Vec<(f64, f64)>) -> Series {
 }
 
 fn line_chart(
+    session: &Session,
     dir: &Path,
     name: &str,
     title: String,
@@ -238,10 +200,13 @@ fn line_chart(
         hlines: Vec::new(),
         y_log: false,
     };
-    crate::files::figure(&dir.join(name), |b| sidenotch_plot::chart(b, &chart))
+    session.figure(&dir.join(name), |b| {
+        crate::files::figure(b, |b| sidenotch_plot::chart(b, &chart))
+    })
 }
 
 fn figures(
+    session: &Session,
     dir: &Path,
     axes: &[Axis],
     points: &[SweepPoint],
@@ -260,6 +225,7 @@ fn figures(
                     .collect()
             };
             files.extend(line_chart(
+                session,
                 dir,
                 "sweep-force",
                 format!("wire force to reach {deg:.0}°"),
@@ -281,6 +247,7 @@ fn figures(
                 })
                 .collect();
             files.extend(line_chart(
+                session,
                 dir,
                 "sweep-closing",
                 "closing force of every notch (lowest closes first)".into(),
@@ -289,6 +256,7 @@ fn figures(
                 closing,
             )?);
             files.extend(line_chart(
+                session,
                 dir,
                 "sweep-shape",
                 format!("at {deg:.0}°: bending radius and peak strain"),
@@ -323,38 +291,37 @@ fn figures(
             let rows: Vec<String> = ra.values.iter().map(|&v| num(v)).collect();
             let cols: Vec<String> = rb.values.iter().map(|&v| num(v)).collect();
             let title = format!("rows: {}, columns: {}", ra.param.name(), rb.param.name());
-            files.extend(crate::files::figure(&dir.join("sweep-force"), |b| {
-                sidenotch_plot::heatmaps(
-                    b,
-                    &title,
-                    "N",
-                    &[Heatmap {
-                        title: format!("force to {deg:.0}°"),
-                        columns: cols.clone(),
-                        rows: rows.clone(),
-                        values: grid(&|p| p.force_to_target_n),
-                        x_desc: rb.param.name(),
-                    }],
-                )
-            })?);
-            files.extend(crate::files::figure(&dir.join("sweep-tip-first"), |b| {
-                sidenotch_plot::heatmaps(
-                    b,
-                    &title,
-                    "1 = tip first",
-                    &[Heatmap {
-                        title: "notches close in order from the tip".into(),
-                        columns: cols,
-                        rows,
-                        values: grid(&|p| {
-                            p.error
-                                .is_none()
-                                .then_some(if p.tip_first { 1.0 } else { 0.0 })
-                        }),
-                        x_desc: rb.param.name(),
-                    }],
-                )
-            })?);
+            let heatmap = |name: &str, unit: &str, map: Heatmap| {
+                session.figure(&dir.join(name), |b| {
+                    crate::files::figure(b, |b| sidenotch_plot::heatmaps(b, &title, unit, &[map]))
+                })
+            };
+            files.extend(heatmap(
+                "sweep-force",
+                "N",
+                Heatmap {
+                    title: format!("force to {deg:.0}°"),
+                    columns: cols.clone(),
+                    rows: rows.clone(),
+                    values: grid(&|p| p.force_to_target_n),
+                    x_desc: rb.param.name(),
+                },
+            )?);
+            files.extend(heatmap(
+                "sweep-tip-first",
+                "1 = tip first",
+                Heatmap {
+                    title: "notches close in order from the tip".into(),
+                    columns: cols,
+                    rows,
+                    values: grid(&|p| {
+                        p.error
+                            .is_none()
+                            .then_some(if p.tip_first { 1.0 } else { 0.0 })
+                    }),
+                    x_desc: rb.param.name(),
+                },
+            )?);
         }
         _ => {}
     }
@@ -410,21 +377,4 @@ fn report(name: &str, axes: &[Axis], points: &[SweepPoint], target: f64, files: 
     );
     let list: Vec<String> = files.iter().map(|p| p.display().to_string()).collect();
     let _ = writeln!(out, "wrote {}", list.join(", "));
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranges_allow_negative_values_and_include_the_end() {
-        let v = parse_values("-0.2:0.2:0.1", "--vary x").unwrap();
-        assert_eq!(v.len(), 5);
-        assert!((v[0] + 0.2).abs() < 1e-15 && v[4] == 0.2 && v[2].abs() < 1e-12);
-        assert_eq!(parse_values("0:1:0.3", "x").unwrap().last(), Some(&1.0));
-        assert_eq!(parse_values("1, 2.5", "x").unwrap(), vec![1.0, 2.5]);
-        for bad in ["1:0:0.1", "0:1:0", "0:1", "a"] {
-            assert!(parse_values(bad, "--vary x").is_err(), "{bad}");
-        }
-    }
 }

@@ -8,8 +8,10 @@ use sidenotch_measure::SynthSettings;
 use sidenotch_measure::synth::synthesize;
 use sidenotch_measure::wide::{NotchOrder, to_wide};
 
-use crate::args::{load_instrument, parse_forces};
+use crate::args::load_instrument;
 use crate::error::input;
+use crate::files::Session;
+use crate::quantity::ForceSeries;
 
 /// Arguments of `synth`.
 #[derive(Args, Debug)]
@@ -19,7 +21,7 @@ pub struct SynthArgs {
     pub config: Option<PathBuf>,
     /// Loading tensions A:B:STEP (or a list), in N.
     #[arg(long, value_name = "A:B:STEP", default_value = "0:2:0.1")]
-    pub forces: String,
+    pub forces: ForceSeries,
     /// Append the unloading series from B back to A.
     #[arg(long)]
     pub unload: bool,
@@ -66,16 +68,16 @@ pub struct SynthArgs {
     pub out: Option<PathBuf>,
 }
 
-pub fn run(a: SynthArgs) -> Result<()> {
+/// Run `synth`: measurements from the config, to a file or standard output.
+pub fn run(a: SynthArgs, session: &Session) -> Result<()> {
     let inst = load_instrument(a.config.as_deref())?;
-    let forces = parse_forces(&a.forces)?;
     let wide = match a.layout.as_str() {
         "long" => None,
         "wide" => Some(NotchOrder::parse(&a.notch_order)?),
         other => return Err(input(format!("--layout {other}: long or wide"))),
     };
     let s = SynthSettings {
-        forces,
+        forces: a.forces.newtons().to_vec(),
         unload: a.unload,
         trials: a.trials,
         noise_mm: a.noise_mm,
@@ -88,7 +90,7 @@ pub fn run(a: SynthArgs) -> Result<()> {
     };
     // The output refused before any work (`synthesize` checks the budgets first).
     if let Some(p) = &a.out {
-        crate::files::check_new(p)?;
+        session.check_new(p)?;
     }
     let made = synthesize(&inst, &s)?;
     if made.unsolved > 0 {
@@ -108,7 +110,7 @@ pub fn run(a: SynthArgs) -> Result<()> {
     };
     match &a.out {
         Some(p) => {
-            crate::files::write(p, &text)?;
+            session.write(p, &text)?;
             let rows = text.lines().count().saturating_sub(1);
             let noise = if a.angles_only {
                 format!("{}°", a.noise_deg)

@@ -35,7 +35,7 @@ pub const MAX_TOLERANCE_MM: f64 = 1.0;
 pub const MAX_OUTER_DIAMETER_MM: f64 = 50.0;
 
 /// Most notches: the forward model's limit, so that every model can be cut.
-pub const MAX_NOTCHES: usize = sidenotch_model::model::MAX_NOTCHES;
+pub const MAX_NOTCHES: usize = sidenotch_model::MAX_NOTCHES;
 
 /// Longest part, tip to the end of the clamp, and so the longest notch opening or tooth
 /// \[mm\] (real: a few hundred mm of tube at most).

@@ -5,7 +5,7 @@
 //!
 //! `cargo run --release -p sidenotch-model --example beyond`
 
-use sidenotch_model::fiber::FiberLaw;
+use sidenotch_model::FiberLaw;
 use sidenotch_model::{Material, Section, SectionInertia, SegmentSeries, Solver, samples};
 
 fn main() {

@@ -1,7 +1,7 @@
 //! Print the traced loading path of a sample or a config:
 //! `cargo run --release -p sidenotch-model --example trace -- sample-1` (or a .toml path).
-use sidenotch_model::chain::{Chain, Law};
-use sidenotch_model::path::Continuation;
+use sidenotch_model::Continuation;
+use sidenotch_model::internals::{Chain, Law};
 use sidenotch_model::{Instrument, PathSettings, Phase, Solver, samples};
 
 fn main() {

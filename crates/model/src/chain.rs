@@ -178,7 +178,7 @@ impl<'m> Chain<'m> {
                 Law::Unloading(eps_bu) => {
                     let nm = &model.notches[j];
                     let eps_close = nm.law.strain(nm.theta_max);
-                    if eps_bu[j] < eps_close * (1.0 - 1e-12) {
+                    if eps_bu[j] < eps_close * (1.0 - crate::tolerance::ROUND_OFF_REL) {
                         return None;
                     }
                     match (&chain.fiber_unload[j], &nm.fiber) {

@@ -2,9 +2,11 @@
 
 use std::path::PathBuf;
 
+use crate::unconverged::FailedState;
+
 /// Everything that can go wrong in the model crate.
 ///
-/// Input problems (`Config`, `Curve`, `Io`, `File`, `Request`, `Unsolvable`) are the
+/// Input problems (`Config`, `Spec`, `Curve`, `Io`, `File`, `Request`, `Unsolvable`) are the
 /// user's to fix and map to exit code 2 in the binaries. `Unsolvable` is a valid config
 /// the model cannot solve at a state the user asked for (a tension beyond what the traced
 /// path answers, a corrector that does not converge there): the user changes the range,
@@ -21,6 +23,18 @@ pub enum ModelError {
         file: String,
         /// Dotted path of the field, e.g. `notches[2].depth_mm`.
         field: String,
+        /// What rule was broken, with the value and the allowed range.
+        message: String,
+    },
+    /// A quantity of a [`crate::ModelSpec`] that [`crate::Model::new`] refuses, named by
+    /// what it is; [`crate::InstrumentBuilder::build`] turns it into [`ModelError::Config`]
+    /// naming the config key it came from.
+    #[error("{file}: {field}: {message}")]
+    Spec {
+        /// The config file (or `<memory>`) the spec was made from.
+        file: String,
+        /// The quantity at fault.
+        field: SpecField,
         /// What rule was broken, with the value and the allowed range.
         message: String,
     },
@@ -58,8 +72,12 @@ pub enum ModelError {
     /// A numerical method did not converge; the message names the state.
     #[error("solver did not converge: {context}")]
     NonConvergence {
-        /// Where and with which state.
+        /// Where and with which state, in words.
         context: String,
+        /// The chain's state where it stopped, when the failure is one of the chain (the
+        /// path's corrector, a state that misses its residual bounds); `None` for the
+        /// scalar methods (a root bracket, the fibre law), whose numbers are in `context`.
+        state: Option<Box<FailedState>>,
     },
     /// A valid config the model cannot solve at a state the user asked for: the numerics
     /// failed there, or the traced path does not reach it. An input error: the user asks
@@ -74,7 +92,64 @@ pub enum ModelError {
         reason: String,
         /// What to change: the option or the config key.
         hint: String,
+        /// The chain's state where the numerics stopped, when known.
+        state: Option<Box<FailedState>>,
     },
+}
+
+/// A quantity of a [`crate::ModelSpec`], as [`crate::Model::new`] names the one it
+/// refuses. Notch indices are 0-based (notch 1, the proximal one, is `0`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SpecField {
+    /// The tube's outer diameter (the spec holds its radius).
+    OuterDiameter,
+    /// The tube's inner diameter.
+    InnerDiameter,
+    /// The list of notches (none, or too many).
+    Notches,
+    /// One notch as a whole (its rest angle cannot be found).
+    Notch(usize),
+    /// A notch's cut depth.
+    Depth(usize),
+    /// A notch's beam length.
+    BeamLength(usize),
+    /// A notch's tooth height.
+    ToothHeight(usize),
+    /// A notch's insert bending stiffness.
+    InsertStiffness(usize),
+    /// A notch's stress-free (rest) curvature.
+    RestAngle(usize),
+    /// The wire friction coefficient μ.
+    Mu,
+    /// The wire's offset from the lumen axis.
+    WireOffset,
+    /// Unloading along the material's unloading branch.
+    Hysteresis,
+    /// The solver chosen.
+    Solver,
+    /// The material law.
+    Material,
+}
+
+impl std::fmt::Display for SpecField {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SpecField::OuterDiameter => write!(f, "outer diameter"),
+            SpecField::InnerDiameter => write!(f, "inner diameter"),
+            SpecField::Notches => write!(f, "notches"),
+            SpecField::Notch(j) => write!(f, "notch {}", j + 1),
+            SpecField::Depth(j) => write!(f, "notch {} depth", j + 1),
+            SpecField::BeamLength(j) => write!(f, "notch {} beam length", j + 1),
+            SpecField::ToothHeight(j) => write!(f, "notch {} tooth height", j + 1),
+            SpecField::InsertStiffness(j) => write!(f, "notch {} insert stiffness", j + 1),
+            SpecField::RestAngle(j) => write!(f, "notch {} rest angle", j + 1),
+            SpecField::Mu => write!(f, "friction coefficient"),
+            SpecField::WireOffset => write!(f, "wire offset"),
+            SpecField::Hysteresis => write!(f, "hysteresis"),
+            SpecField::Solver => write!(f, "solver"),
+            SpecField::Material => write!(f, "material"),
+        }
+    }
 }
 
 /// `text` (user input: a file name, a key, a name) for a message: at most
@@ -99,6 +174,34 @@ impl ModelError {
         )
     }
 
+    /// The chain's state where the numerics stopped, for a non-convergence or an
+    /// unsolvable state that has one.
+    pub fn failed_state(&self) -> Option<&FailedState> {
+        match self {
+            ModelError::NonConvergence { state, .. } | ModelError::Unsolvable { state, .. } => {
+                state.as_deref()
+            }
+            _ => None,
+        }
+    }
+
+    /// A non-convergence without a chain state (a scalar method; its numbers are in
+    /// `context`).
+    pub(crate) fn unconverged(context: impl Into<String>) -> Self {
+        ModelError::NonConvergence {
+            context: context.into(),
+            state: None,
+        }
+    }
+
+    /// A non-convergence at the chain state `state`.
+    pub(crate) fn unconverged_at(context: impl Into<String>, state: FailedState) -> Self {
+        ModelError::NonConvergence {
+            context: context.into(),
+            state: Some(Box::new(state)),
+        }
+    }
+
     /// A non-convergence at the state `at` the user asked for, as an input error of the
     /// config `file` with `hint`; every other error unchanged.
     pub(crate) fn unsolvable_at(
@@ -108,11 +211,12 @@ impl ModelError {
         hint: impl FnOnce() -> String,
     ) -> Self {
         match self {
-            ModelError::NonConvergence { context } => ModelError::Unsolvable {
+            ModelError::NonConvergence { context, state } => ModelError::Unsolvable {
                 file: echo(file),
                 at: at(),
                 reason: format!("the solver did not converge: {context}"),
                 hint: hint(),
+                state,
             },
             other => other,
         }
@@ -122,6 +226,14 @@ impl ModelError {
         ModelError::Config {
             file: echo(file),
             field: echo(&field.into()),
+            message: message.into(),
+        }
+    }
+
+    pub(crate) fn spec(file: &str, field: SpecField, message: impl Into<String>) -> Self {
+        ModelError::Spec {
+            file: echo(file),
+            field,
             message: message.into(),
         }
     }

@@ -112,13 +112,6 @@ pub fn wrap_angle(g: &WrapGeometry, theta: f64, mode: BetaMode) -> (f64, f64) {
     }
 }
 
-/// Eq. (35) in its static form at impending slip: tension after a wrap `β`,
-/// `F_2 = F_1 e^{s μ β}` (s = +1 loading, −1 unloading).
-#[inline]
-pub fn capstan_factor(mu: f64, sign: f64, beta: f64) -> f64 {
-    (sign * mu * beta).exp()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

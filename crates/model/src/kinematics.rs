@@ -24,7 +24,7 @@ impl Bend {
     #[inline]
     pub fn new(theta: f64) -> Bend {
         let (s, c) = theta.sin_cos();
-        if theta.abs() < 1e-2 {
+        if theta.abs() < crate::tolerance::SERIES_SWITCH_RAD {
             let t2 = theta * theta;
             Bend {
                 sin: s,

@@ -41,29 +41,40 @@
 // `!(x > 0.0)` is meant: it refuses NaN together with the out-of-range values.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod beam;
-pub mod chain;
+mod beam;
+mod chain;
 pub mod config;
 pub mod effects;
 pub mod error;
 pub mod external;
 pub mod fiber;
-pub mod friction;
+mod friction;
 pub mod instrument;
-pub mod kinematics;
-pub mod linalg;
+mod kinematics;
+mod linalg;
 pub mod material;
-pub mod model;
-pub mod outline;
+mod model;
+mod outline;
 pub mod params;
-pub mod path;
-pub mod roots;
+mod path;
+mod roots;
 pub mod samples;
-pub mod section;
-pub mod sequential;
-pub mod solve;
-pub mod state;
+mod section;
+mod sequential;
+mod solve;
+mod state;
 pub mod stroke;
+mod tolerance;
+mod unconverged;
+
+/// The per-notch chain and the sequential solver (Algorithm 1), reachable for the crate's
+/// own cross-check tests, examples and benchmarks. Not part of the API: it may change in
+/// any release; build on [`Solver`] instead.
+#[doc(hidden)]
+pub mod internals {
+    pub use crate::chain::{Chain, ChainEval, Law};
+    pub use crate::sequential::{SequentialOutcome, solve as sequential_solve};
+}
 
 /// `docs/adding-an-effect.md`: its Rust code is compiled and run as doc tests.
 #[cfg(doctest)]
@@ -72,16 +83,21 @@ pub struct AddingAnEffectGuide;
 
 pub use config::{Bench, Compression, ConfigFile, MaterialChoice, Thermal, WireFile};
 pub use effects::{Effect, EffectEntry, Param, REGISTRY};
-pub use error::{ModelError, Result};
+pub use error::{ModelError, Result, SpecField};
 pub use external::{Coupling, ExternalLoad, Shape};
 pub use fiber::{FiberLaw, FiberTable};
 pub use friction::{BetaMode, Phase};
 pub use instrument::{Instrument, InstrumentBuilder, Notch, Tube};
 pub use material::Material;
-pub use model::{ContactMoment, Model, ModelOptions, ModelSpec, PullWire, SectionLaw, SolverKind};
+pub use model::{
+    ContactMoment, MAX_NOTCHES, Model, ModelOptions, ModelSpec, PullWire, SectionLaw, SolverKind,
+};
 pub use outline::{LateralRange, Outline, Polygon, lateral_range};
 pub use params::ParamRef;
-pub use path::{Fold, Path, PathSettings, PointKind};
+pub use path::{Continuation, Crossing, Fold, Path, PathSettings, PathState, PointKind};
 pub use section::{Cut, Section, SectionInertia, SegmentSeries};
-pub use solve::{LoadPoint, LoadingProbe, Reach, SnapThrough, Solver, StrokePoint, StrokeProfile};
+pub use solve::{
+    LoadPoint, LoadingProbe, Reach, SnapThrough, Solver, StrokeFold, StrokePoint, StrokeProfile,
+};
 pub use state::{NotchState, Residuals, State};
+pub use unconverged::{FailedState, NoState};

@@ -17,7 +17,7 @@ pub fn solve_in_place(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
                 p = i;
             }
         }
-        if !(best > 1e-300) || !best.is_finite() {
+        if !(best > crate::tolerance::PIVOT_FLOOR) || !best.is_finite() {
             return false;
         }
         if p != k {

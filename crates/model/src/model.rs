@@ -6,7 +6,7 @@ use std::sync::Arc;
 
 use crate::beam::BeamLaw;
 use crate::config::WireFile;
-use crate::error::{ModelError, Result, short};
+use crate::error::{ModelError, Result, SpecField, short};
 use crate::external::{Coupling, Loads};
 use crate::fiber::{FiberLaw, FiberTable};
 use crate::friction::{BetaMode, WrapGeometry};
@@ -195,17 +195,6 @@ pub struct ModelSpec {
     pub rest_keys: Vec<&'static str>,
 }
 
-impl ModelSpec {
-    /// The keys of `rest_keys` as one field of a message.
-    fn rest_field(&self) -> String {
-        if self.rest_keys.is_empty() {
-            "effects.initial_set.theta0_deg".into()
-        } else {
-            self.rest_keys.join(" + ")
-        }
-    }
-}
-
 /// One section of the validated model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NotchModel {
@@ -313,17 +302,17 @@ impl Model {
     /// Validate the spec and precompute everything that does not change between forces.
     pub fn new(spec: ModelSpec) -> Result<Model> {
         let file = spec.source.clone();
-        let bad = |field: String, message: String| ModelError::config(&file, field, message);
+        let bad = |field: SpecField, message: String| ModelError::spec(&file, field, message);
         let (r_o, r_i) = (spec.outer_radius_mm, spec.inner_radius_mm);
         if !(r_o.is_finite() && r_o > 0.0) {
             return Err(bad(
-                "tube.outer_diameter_mm".into(),
+                SpecField::OuterDiameter,
                 format!("{} must be a positive number of mm", 2.0 * r_o),
             ));
         }
         if !(r_i.is_finite() && r_i > 0.0 && r_i < r_o) {
             return Err(bad(
-                "tube.inner_diameter_mm".into(),
+                SpecField::InnerDiameter,
                 format!(
                     "{} must be positive and below tube.outer_diameter_mm = {}",
                     2.0 * r_i,
@@ -334,22 +323,21 @@ impl Model {
         let n = spec.notches.len();
         if n == 0 {
             return Err(bad(
-                "notches".into(),
+                SpecField::Notches,
                 "at least one [[notches]] table is needed".into(),
             ));
         }
         if n > MAX_NOTCHES {
             return Err(bad(
-                "notches".into(),
+                SpecField::Notches,
                 format!("{n} notches; at most {MAX_NOTCHES} are supported"),
             ));
         }
         let wall = r_o - r_i;
         for (j, nt) in spec.notches.iter().enumerate() {
-            let f = |k: &str| format!("notches[{}].{k}", j + 1);
             if !(nt.depth_mm.is_finite() && nt.depth_mm > wall && nt.depth_mm < 2.0 * r_o) {
                 return Err(bad(
-                    f("depth_mm"),
+                    SpecField::Depth(j),
                     format!(
                         "{} must lie strictly between the wall thickness {} mm (the cut must open the lumen) and the outer diameter {} mm (the cut would sever the tube)",
                         nt.depth_mm,
@@ -360,42 +348,36 @@ impl Model {
             }
             if !(nt.beam_length_mm.is_finite() && nt.beam_length_mm > 0.0) {
                 return Err(bad(
-                    f("beam_length_mm"),
+                    SpecField::BeamLength(j),
                     format!("{} must be a positive number of mm", nt.beam_length_mm),
                 ));
             }
             if !(nt.tooth_height_mm.is_finite() && nt.tooth_height_mm > 0.0) {
                 return Err(bad(
-                    f("tooth_height_mm"),
+                    SpecField::ToothHeight(j),
                     format!("{} must be a positive number of mm", nt.tooth_height_mm),
                 ));
             }
             if !(nt.insert_ei_nmm2.is_finite() && nt.insert_ei_nmm2 >= 0.0) {
                 return Err(bad(
-                    "effects.insert_stiffness.ei_nmm2".into(),
+                    SpecField::InsertStiffness(j),
                     format!("{} must be ≥ 0", nt.insert_ei_nmm2),
                 ));
             }
             if !nt.kappa0_per_mm.is_finite() {
-                return Err(bad(spec.rest_field(), "must be finite".into()));
+                return Err(bad(SpecField::RestAngle(j), "must be finite".into()));
             }
         }
         let w = spec.wire;
         if !(w.mu.is_finite() && w.mu >= 0.0) {
-            return Err(bad(
-                "effects.friction.mu".into(),
-                format!("{} must be ≥ 0", w.mu),
-            ));
+            return Err(bad(SpecField::Mu, format!("{} must be ≥ 0", w.mu)));
         }
         if !w.offset_mm.is_finite() {
-            return Err(bad(
-                "effects.wire_offset.dw_mm".into(),
-                "must be finite".into(),
-            ));
+            return Err(bad(SpecField::WireOffset, "must be finite".into()));
         }
         if spec.hysteresis && !spec.material.has_unloading_branch() {
             return Err(bad(
-                "effects.hysteresis".into(),
+                SpecField::Hysteresis,
                 match spec.material.kind() {
                     MaterialKind::Linear => {
                         "needs a superelastic material (kind = \"linear\" has no hysteresis)".into()
@@ -412,7 +394,7 @@ impl Model {
             && spec.loads.coupling() == Some(Coupling::Full)
         {
             return Err(bad(
-                "model.solver".into(),
+                SpecField::Solver,
                 format!(
                     "the sequential algorithm solves the notches from the tip one by one, which {} does not allow (its moments depend on the proximal angles too); use solver = \"path\"",
                     spec.loads.keys()
@@ -450,7 +432,7 @@ impl Model {
             let lever_mm = section.l_c_mm - w.offset_mm;
             if !(lever_mm > 0.0) {
                 return Err(bad(
-                    "effects.wire_offset.dw_mm".into(),
+                    SpecField::WireOffset,
                     format!(
                         "{} leaves no lever arm at notch {} (l_c = {:.4} mm)",
                         w.offset_mm,
@@ -461,7 +443,7 @@ impl Model {
             }
             if !(section.inertia_mm4 > 0.0) {
                 return Err(bad(
-                    format!("notches[{}].depth_mm", j + 1),
+                    SpecField::Depth(j),
                     format!("{} leaves a beam without bending stiffness", nt.depth_mm),
                 ));
             }
@@ -498,10 +480,10 @@ impl Model {
                 fiber: fiber[j].clone(),
             };
             let theta_rest = rest_angle(&nm, &spec.material)
-                .map_err(|e| bad(format!("notches[{}]", j + 1), format!("no rest angle: {e}")))?;
+                .map_err(|e| bad(SpecField::Notch(j), format!("no rest angle: {e}")))?;
             if theta_rest >= theta_max {
                 return Err(bad(
-                    spec.rest_field(),
+                    SpecField::RestAngle(j),
                     format!(
                         "notch {} would rest closed: its stress-free angle {:.3}° reaches the closure angle {:.3}°",
                         j + 1,
@@ -520,7 +502,7 @@ impl Model {
             .fold(MIN_FORCE_SCALE_N, f64::max);
         if !force_scale_n.is_finite() {
             return Err(bad(
-                "material".into(),
+                SpecField::Material,
                 "the moment that closes a notch is not a finite number of N·mm: the material is too stiff for double precision (give a realistic modulus or curve)".into(),
             ));
         }
@@ -583,7 +565,7 @@ fn rest_angle(nm: &NotchModel, material: &Material) -> Result<f64> {
     let root = brent(
         |t| Ok::<f64, ModelError>(m(t)),
         Bracket::new(a, m(a), b, m(b)),
-        1e-15,
+        crate::tolerance::ANGLE_ROOT_RAD,
         200,
     )?;
     Ok(root)

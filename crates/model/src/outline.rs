@@ -202,7 +202,7 @@ pub fn lateral_range(model: &Model, theta: &[f64]) -> LateralRange {
                 hi = hi.max(y);
             }
         }
-        if th.abs() > 1e-12 {
+        if th.abs() > crate::tolerance::STRAIGHT_RAD {
             // Global tangent angle φ(t) = φ + t, t ∈ [0, θ]; y is extreme where φ + t ≡ 0
             // (mod π), on the arc at t: (x, y) = (sin t, 1 − cos t) L/θ in {0,j}.
             let (a, bnd) = (phi.min(phi + th), phi.max(phi + th));
@@ -258,7 +258,7 @@ fn arc(pose: &Pose, l: f64, theta: f64, offset: f64, reverse: bool) -> Vec<Point
     let mut s_values: Vec<f64> = (0..=ARC_SAMPLES)
         .map(|k| l * k as f64 / ARC_SAMPLES as f64)
         .collect();
-    if theta.abs() > 1e-12 {
+    if theta.abs() > crate::tolerance::STRAIGHT_RAD {
         // Global tangent angle φ(s) = φ0 + θ s / L; extremes where φ ≡ 0 (mod π/2).
         let phi0 = pose.angle;
         let (a, b) = (phi0.min(phi0 + theta), phi0.max(phi0 + theta));

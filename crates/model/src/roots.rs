@@ -50,9 +50,9 @@ pub fn brent<E: From<ModelError>>(
         mut fb,
     } = bracket;
     if !bracket.is_valid() {
-        return Err(ModelError::NonConvergence {
-            context: format!("root not bracketed: f({a}) = {fa}, f({b}) = {fb}"),
-        }
+        return Err(ModelError::unconverged(format!(
+            "root not bracketed: f({a}) = {fa}, f({b}) = {fb}"
+        ))
         .into());
     }
     if fa == 0.0 {
@@ -113,9 +113,7 @@ pub fn brent<E: From<ModelError>>(
             std::mem::swap(&mut fa, &mut fb);
         }
     }
-    Err(ModelError::NonConvergence {
-        context: format!("Brent's method: no root to {xtol} after {max_iter} iterations in [{a}, {b}] (f = {fa}, {fb})"),
-    }
+    Err(ModelError::unconverged(format!("Brent's method: no root to {xtol} after {max_iter} iterations in [{a}, {b}] (f = {fa}, {fb})"))
     .into())
 }
 

@@ -299,6 +299,7 @@ impl Section {
 /// ```text
 /// I_C,tooth = π/4 (R_o⁴ − R_i⁴) + π (R_o² − R_i²) C_A²
 /// ```
+#[cfg(test)]
 pub fn tooth_inertia_mm4(r_o_mm: f64, r_i_mm: f64, centroid_mm: f64) -> f64 {
     use std::f64::consts::PI;
     PI / 4.0 * (r_o_mm.powi(4) - r_i_mm.powi(4))

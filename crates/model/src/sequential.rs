@@ -97,7 +97,7 @@ pub fn chain_at(chain: &Chain<'_>, f_app1: f64, contact: ContactMoment) -> Resul
                 root = Some(brent(
                     |t| Ok::<f64, ModelError>(residual(t)),
                     Bracket::new(far, ffar, lo, fa),
-                    1e-15,
+                    crate::tolerance::ANGLE_ROOT_RAD,
                     200,
                 )?);
             } else if fa >= 0.0 {
@@ -110,7 +110,7 @@ pub fn chain_at(chain: &Chain<'_>, f_app1: f64, contact: ContactMoment) -> Resul
                         root = Some(brent(
                             |t| Ok::<f64, ModelError>(residual(t)),
                             Bracket::new(a, fa, b, fb),
-                            1e-16,
+                            crate::tolerance::NOTCH_ROOT_RAD,
                             200,
                         )?);
                         break;
@@ -163,12 +163,10 @@ pub fn solve(chain: &Chain<'_>, target: f64, contact: ContactMoment) -> Result<S
         phi_hi = phi(hi)?;
         doublings += 1;
         if doublings > 60 {
-            return Err(ModelError::NonConvergence {
-                context: format!(
-                    "sequential algorithm: no F_app1 gives F_t ≥ {} N",
-                    crate::error::number(target)
-                ),
-            });
+            return Err(ModelError::unconverged(format!(
+                "sequential algorithm: no F_app1 gives F_t ≥ {} N",
+                crate::error::number(target)
+            )));
         }
     }
     let f = brent(phi, Bracket::new(0.0, -target, hi, phi_hi), 1e-15 * hi, 400)?;

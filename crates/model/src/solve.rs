@@ -15,12 +15,13 @@ mod unsolved;
 pub use probe::LoadingProbe;
 pub use reach::Reach;
 pub use stroke::{StrokeFold, StrokePoint, StrokeProfile};
-use unsolved::{HINT_REST, no_sequential_solution, no_solution_note};
+use unsolved::{HINT_REST, no_sequential_solution};
 pub(crate) use unsolved::{at_force, too_high, unsolved};
 
 use crate::path::{Continuation, Crossing, Fold, Path, PathSettings, PathState};
 use crate::sequential::{self, SequentialOutcome};
 use crate::state::State;
+use crate::unconverged::{FailedState, NoState};
 
 /// One force of a load history and what the solver found there.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -32,7 +33,7 @@ pub struct LoadPoint {
     /// The equilibrium; `None` only for the sequential solver where it has no solution.
     pub state: Option<State>,
     /// Why there is no state.
-    pub note: Option<String>,
+    pub note: Option<NoState>,
 }
 
 /// A snap-through under force control: a limit point of the loading path.
@@ -149,36 +150,40 @@ impl<'m> Solver<'m> {
         target: f64,
     ) -> Result<State> {
         let ps: PathState = cont.state_at(path, c, target)?;
+        let at = || FailedState::new(chain.phase, ps.f_app1_n, &ps.theta, ps.closed);
         // An open notch beyond its closure angle means a closure was missed.
         if let Some(j) = (0..chain.len()).find(|&j| {
             ps.closed >> j & 1 == 0
-                && ps.theta[j] > chain.model.notches[j].theta_max * (1.0 + 1e-12)
+                && ps.theta[j]
+                    > chain.model.notches[j].theta_max * (1.0 + crate::tolerance::ROUND_OFF_REL)
         }) {
-            return Err(ModelError::NonConvergence {
-                context: format!(
+            return Err(ModelError::unconverged_at(
+                format!(
                     "the state found ({} phase) has notch {} open beyond its closure angle ({:.4}° > {:.4}°)",
                     chain.phase.as_str(),
                     j + 1,
                     ps.theta[j].to_degrees(),
                     chain.model.notches[j].theta_max.to_degrees()
                 ),
-            });
+                at(),
+            ));
         }
         let mut s = chain.state(ps.f_app1_n, &ps.theta, ps.closed, ev);
         s.residuals.force_n = (s.force_n - target).abs();
         s.residuals.force_scale_n = target;
         s.force_n = target;
         if let Some(what) = non_finite(&s) {
-            return Err(ModelError::NonConvergence {
-                context: format!(
+            return Err(ModelError::unconverged_at(
+                format!(
                     "the {what} of the state found is not a finite number (the tension is too large for double precision)"
                 ),
-            });
+                at(),
+            ));
         }
         if !s.residuals.ok() {
             let r = &s.residuals;
-            return Err(ModelError::NonConvergence {
-                context: format!(
+            return Err(ModelError::unconverged_at(
+                format!(
                     "the state found ({} phase) misses the residual bounds: |ΔF_t| = {:.2e} N (bound {:.2e}), |ΔM| = {:.2e} N·mm (bound {:.2e}), contact = {:.2e} N·mm (bound {:.2e})",
                     chain.phase.as_str(),
                     r.force_n,
@@ -188,7 +193,8 @@ impl<'m> Solver<'m> {
                     r.contact_nmm,
                     r.contact_bound_nmm()
                 ),
-            });
+                at().with_residuals(*r),
+            ));
         }
         Ok(s)
     }
@@ -422,13 +428,11 @@ impl<'m> Solver<'m> {
                 .first_crossing(peak)
                 .ok_or_else(|| too_high(self.model, path, peak))?;
             let c = path.last_crossing_before(c_pk, force).ok_or_else(|| {
-                ModelError::NonConvergence {
-                    context: format!(
-                        "unloading path has no tension ≤ {} N before the peak {} N",
-                        number(force),
-                        number(peak)
-                    ),
-                }
+                ModelError::unconverged(format!(
+                    "unloading path has no tension ≤ {} N before the peak {} N",
+                    number(force),
+                    number(peak)
+                ))
             })?;
             let mut s = Self::finish(&curve.chain, self.settings, path, c, force)?;
             s.multiple_equilibria = path.exceeds_before(c, force);
@@ -579,7 +583,9 @@ impl<'m> Solver<'m> {
             let point = LoadPoint {
                 phase,
                 force_n: f,
-                note: solved.is_none().then(|| no_solution_note(f)),
+                note: solved
+                    .is_none()
+                    .then_some(NoState::SequentialJump { force_n: f }),
                 state: solved,
             };
             if point.state.is_some() {

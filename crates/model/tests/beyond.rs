@@ -11,8 +11,7 @@ fn model(text: &str) -> Model {
 
 use std::path::Path;
 
-use sidenotch_model::chain::{Chain, ChainEval};
-use sidenotch_model::sequential::{self, SequentialOutcome};
+use sidenotch_model::internals::{Chain, ChainEval, SequentialOutcome, sequential_solve};
 use sidenotch_model::{ContactMoment, Instrument, Model, Phase, Solver, samples};
 
 /// Sample 2 with an extra `[model]` line and `[material]` lines.
@@ -287,7 +286,7 @@ fn the_sequential_solver_refuses_loads_it_cannot_handle() {
     let mut solver = Solver::new(&m);
     for f in grid(3.0, 12) {
         if let SequentialOutcome::Solved { chain: ch, .. } =
-            sequential::solve(&chain, f, ContactMoment::Statics).unwrap()
+            sequential_solve(&chain, f, ContactMoment::Statics).unwrap()
         {
             let s = solver.loading(f).unwrap();
             for (a, b) in ch.theta.iter().zip(&s.notches) {

@@ -5,8 +5,7 @@ mod common;
 
 use common::{config, grid, instrument};
 
-use sidenotch_model::chain::Chain;
-use sidenotch_model::sequential::{self, SequentialOutcome};
+use sidenotch_model::internals::{Chain, SequentialOutcome, sequential_solve};
 use sidenotch_model::{ContactMoment, Instrument, Phase, PointKind, Solver, State, samples};
 
 fn sample_states(name: &str, fmax_factor: f64, steps: usize) -> Vec<State> {
@@ -282,7 +281,7 @@ fn path_state_equals_the_sequential_algorithm_where_it_has_a_solution() {
         let mut missing = 0;
         for f in grid(fmax, 20) {
             let s = solver.loading(f).unwrap();
-            match sequential::solve(&chain, f, ContactMoment::Statics).unwrap() {
+            match sequential_solve(&chain, f, ContactMoment::Statics).unwrap() {
                 SequentialOutcome::Solved {
                     chain: ch,
                     f_app1_n,
@@ -490,7 +489,7 @@ fn tip_load_moments_and_derivatives() {
     let chain = Chain::loading(&model, Phase::Load);
     let n = model.len();
     let theta: Vec<f64> = (0..n).map(|j| 0.1 + 0.07 * j as f64).collect();
-    let mut ev = sidenotch_model::chain::ChainEval::new(n);
+    let mut ev = sidenotch_model::internals::ChainEval::new(n);
     chain.eval(0.7, &theta, &mut ev);
     let h1 = model.notches[0].spec.tooth_height_mm;
     assert!((ev.external[0] + 0.2 * h1).abs() < 1e-12);
@@ -498,7 +497,7 @@ fn tip_load_moments_and_derivatives() {
         let hstep = 1e-7;
         let mut tp = theta.clone();
         tp[i] += hstep;
-        let mut e2 = sidenotch_model::chain::ChainEval::new(n);
+        let mut e2 = sidenotch_model::internals::ChainEval::new(n);
         chain.eval(0.7, &tp, &mut e2);
         for j in 0..n {
             let fd = (e2.external[j] - ev.external[j]) / hstep;
@@ -523,7 +522,7 @@ fn tip_load_moments_and_derivatives() {
     for f in grid(4.0, 20) {
         let s = solver.loading(f).unwrap();
         if let SequentialOutcome::Solved { chain: ch, .. } =
-            sequential::solve(&chain, f, ContactMoment::Statics).unwrap()
+            sequential_solve(&chain, f, ContactMoment::Statics).unwrap()
         {
             for (a, b) in ch.theta.iter().zip(&s.notches) {
                 assert!((a - b.theta_rad).abs() <= 1e-9, "at {f} N");
@@ -672,6 +671,22 @@ fn regression_a_tracer_failure_far_above_the_asked_tensions_keeps_the_path_below
     let stop = path.max_tension();
     assert!(why.contains("corrector"), "{why}");
     assert!(stop > 1.0, "stops at {stop} N");
+    // The failure carries the chain's state as data, the same numbers as its message.
+    let failed = path
+        .stopped_state()
+        .expect("a corrector failure has a state")
+        .clone();
+    assert_eq!(failed.theta_rad.len(), m.len());
+    assert_eq!(failed.closed.len(), m.len());
+    assert!(failed.f_app1_n.is_finite() && failed.f_app1_n > 0.0);
+    assert!(
+        why.contains(&format!("F_app1 = {:.6e} N", failed.f_app1_n)),
+        "{why}"
+    );
+    assert!(
+        why.contains(&format!("closed = {:?}", failed.closed_notches())),
+        "{why}"
+    );
     let states = s.loading_curve(&[1e-6, 2e-6, 0.5 * stop]).unwrap();
     for st in &states {
         assert!(st.residuals.ok());
@@ -680,6 +695,7 @@ fn regression_a_tracer_failure_far_above_the_asked_tensions_keeps_the_path_below
     // A valid config the path does not answer at this tension: an input error that names
     // the config and what to ask for instead.
     assert!(matches!(e, sidenotch_model::ModelError::Unsolvable { .. }));
+    assert_eq!(e.failed_state(), Some(&failed));
     assert!(
         e.is_input_error() && e.to_string().contains("ask for tensions up to"),
         "{e}"

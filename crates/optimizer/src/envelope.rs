@@ -14,7 +14,7 @@ use std::cell::RefCell;
 use argmin::core::{CostFunction, Executor};
 use argmin::solver::brent::BrentOpt;
 use serde::Serialize;
-use sidenotch_model::path::Crossing;
+use sidenotch_model::Crossing;
 use sidenotch_model::{LateralRange, LoadingProbe, Model, lateral_range};
 
 use crate::problem::EnvelopeCriterion;

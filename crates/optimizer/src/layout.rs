@@ -3,8 +3,8 @@
 //! the strain limit, and the map from the unit box the search works in.
 
 use serde::Serialize;
+use sidenotch_model::Notch as NotchFile;
 use sidenotch_model::Section;
-use sidenotch_model::config::NotchFile;
 
 use crate::error::{DesignError, Result};
 use crate::problem::DesignProblem;

@@ -36,10 +36,10 @@ pub use evaluate::{Evaluation, Evaluator, Responses, constraint_names};
 pub use layout::{DepthRange, Layout};
 pub use observer::{Observer, Silent};
 pub use problem::{
-    BaseMaterial, DesignProblem, EnvelopeCriterion, MAX_FINALISTS, MAX_NOTCH_EVALUATIONS,
+    BaseMaterial, Checked, DesignProblem, EnvelopeCriterion, MAX_FINALISTS, MAX_NOTCH_EVALUATIONS,
     MAX_YIELD_SAMPLES, Manufacturing, Objective, Robustness, SearchSettings, Work, base_instrument,
 };
 pub use robust::YieldEstimate;
-pub use search::{DesignOutcome, Finalist, Record, StageTiming, design};
+pub use search::{DesignOutcome, Finalist, Record, StageTiming, design, design_checked};
 pub use sweep::{Axis, SweepParam, SweepPoint, sweep};
 pub use verify::{ConstraintReport, Verification, verify};

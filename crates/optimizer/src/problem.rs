@@ -240,6 +240,14 @@ impl DesignProblem {
         }
     }
 
+    /// The problem, checked ([`DesignProblem::validate`]): what
+    /// [`crate::search::design_checked`] takes, so that a problem checked early (before a
+    /// command plans its outputs) is not checked again.
+    pub fn checked(&self) -> Result<Checked<'_>> {
+        self.validate()?;
+        Ok(Checked(self))
+    }
+
     /// Check every input against its range; the error names the option.
     pub fn validate(&self) -> Result<()> {
         let t = self.target_rad;
@@ -523,4 +531,16 @@ pub fn base_instrument(
         parts = parts.effect(Hysteresis {});
     }
     Ok(parts.build()?)
+}
+
+/// A [`DesignProblem`] that passed [`DesignProblem::validate`] (made only by
+/// [`DesignProblem::checked`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Checked<'p>(&'p DesignProblem);
+
+impl<'p> Checked<'p> {
+    /// The problem.
+    pub fn problem(&self) -> &'p DesignProblem {
+        self.0
+    }
 }

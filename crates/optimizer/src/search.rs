@@ -13,7 +13,7 @@ use crate::explore::{Origin, Sample, explore};
 use crate::layout::{DepthRange, Layout, lever_mm};
 use crate::observer::{Counter, Observer};
 use crate::pareto::front;
-use crate::problem::{DesignProblem, Objective};
+use crate::problem::{Checked, DesignProblem, Objective};
 use crate::robust::{YieldEstimate, monte_carlo};
 use crate::sqp::{SqpSettings, SqpStatus, SqpStep, refine};
 
@@ -278,7 +278,12 @@ pub fn explain_violation(
 
 /// Run the design search.
 pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<DesignOutcome> {
-    problem.validate()?;
+    design_checked(problem.checked()?, observer)
+}
+
+/// [`design`] for a problem already checked ([`DesignProblem::checked`]).
+pub fn design_checked(problem: Checked<'_>, observer: &dyn Observer) -> Result<DesignOutcome> {
+    let problem = problem.problem();
     let t0 = Instant::now();
     let depth = DepthRange::of(problem)?;
     presolve(problem, &depth)?;
@@ -313,134 +318,23 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
     lap("explore", &counter);
 
     // 2. Finalists: the best sample of every notch count, best first.
-    let mut best_of: Vec<Option<usize>> = vec![None; layouts.len()];
-    for (i, smp) in samples.iter().enumerate() {
-        let slot = &mut best_of[smp.layout];
-        if slot.is_none_or(|b| better(&smp.evaluation, &samples[b].evaluation, &w)) {
-            *slot = Some(i);
-        }
-    }
-    let mut starts: Vec<usize> = best_of.into_iter().flatten().collect();
-    starts.sort_by(|&a, &b| {
-        let (ra, rb) = (
-            rank(&samples[a].evaluation, &w),
-            rank(&samples[b].evaluation, &w),
-        );
-        ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
-    });
-    starts.truncate(s.finalists);
+    let starts = finalist_starts(&samples, layouts.len(), s.finalists, &w);
 
     // 3. Refinement with back-off, then yield; refine again with more back-off while the
     //    yield is short.
-    let rob = problem.robustness;
-    let robust = rob.tolerance_mm > 0.0;
     let est_per = layouts.iter().map(|l| l.dim() + 2).max().unwrap_or(1) * s.sqp_iterations;
     observer.stage("refine", (starts.len() * est_per) as u64);
+    let ctx = Refining {
+        problem,
+        evaluator: &evaluator,
+        layouts: &layouts,
+        counter: &counter,
+        w,
+    };
     let refined: Vec<(Finalist, Vec<Record>)> = starts
         .par_iter()
         .enumerate()
-        .map(|(rank_i, &i)| {
-            let smp = &samples[i];
-            let layout = &layouts[smp.layout];
-            let tol_z: Vec<f64> = (0..layout.dim())
-                .map(|k| rob.tolerance_mm / (layout.hi[k] - layout.lo[k]).max(1e-12))
-                .collect();
-            let mut settings = SqpSettings::new(layout.dim(), w);
-            settings.max_iter = s.sqp_iterations;
-            settings.tolerance_z = tol_z;
-            settings.backoff = if robust { rob.backoff } else { 0.0 };
-            let mut records = Vec::new();
-            let mut z = smp.z.clone();
-            // Again in full (the exploration may have left the envelope unrefined).
-            let mut e = evaluator.evaluate(layout, &smp.evaluation.x);
-            counter.add(1);
-            let mut history = Vec::new();
-            let mut status;
-            let mut yield_estimate = None;
-            let mut round = 0;
-            loop {
-                let out = refine(&evaluator, layout, &z, e.clone(), &settings, &counter);
-                records.extend(out.trials.iter().map(|(_, ev)| Record {
-                    origin: Origin::Refine,
-                    layout: smp.layout,
-                    evaluation: ev.clone(),
-                }));
-                history.extend(out.history);
-                status = out.status;
-                // Keep the refined point if it is no worse than where it started; after a
-                // yield analysis, if it is feasible (it trades objective for margin).
-                let keep = if round == 0 {
-                    better(&out.evaluation, &e, &w) || out.evaluation == e
-                } else {
-                    out.evaluation.feasible()
-                };
-                if keep {
-                    z = out.z;
-                    e = out.evaluation;
-                } else if round > 0 {
-                    break;
-                }
-                if !robust || !e.feasible() {
-                    break;
-                }
-                let seed = s.seed ^ (0xD1B5_4A32_D192_ED03u64.wrapping_mul(rank_i as u64 + 1));
-                let (y, parts) = monte_carlo(
-                    &evaluator,
-                    layout,
-                    &e.x,
-                    rob.tolerance_mm,
-                    rob.samples,
-                    seed,
-                    &counter,
-                );
-                let parts_g: Vec<Vec<f64>> = parts
-                    .iter()
-                    .filter(|p| p.failure.is_none())
-                    .map(|p| p.g.clone())
-                    .collect();
-                records.extend(parts.into_iter().map(|ev| Record {
-                    origin: Origin::MonteCarlo,
-                    layout: smp.layout,
-                    evaluation: ev,
-                }));
-                let short = y.yield_fraction < rob.min_yield;
-                yield_estimate = Some(y);
-                round += 1;
-                if !short || round > 3 {
-                    break;
-                }
-                // Back off by what the parts show: each constraint by how much worse than
-                // the nominal design its (1 + yield)/2 quantile over the parts is.
-                let q = 0.5 * (1.0 + rob.min_yield);
-                let m = e.g.len();
-                settings.shift.resize(m, 0.0);
-                for i in 0..m {
-                    let mut vals: Vec<f64> =
-                        parts_g.iter().filter_map(|g| g.get(i).copied()).collect();
-                    if vals.is_empty() {
-                        continue;
-                    }
-                    vals.sort_by(f64::total_cmp);
-                    let k = ((q * vals.len() as f64).ceil() as usize).clamp(1, vals.len()) - 1;
-                    let shift = (vals[k] - e.g[i]).max(0.0);
-                    settings.shift[i] =
-                        settings.shift[i].max(shift) * if round > 1 { 1.5 } else { 1.0 };
-                }
-            }
-            (
-                Finalist {
-                    n: layout.n,
-                    layout: smp.layout,
-                    z,
-                    evaluation: e,
-                    backoff: settings.backoff,
-                    status,
-                    history,
-                    yield_estimate,
-                },
-                records,
-            )
-        })
+        .map(|(rank_i, &i)| refine_finalist(&ctx, rank_i, &samples[i]))
         .collect();
     observer.finish_stage();
     lap("refine", &counter);
@@ -459,8 +353,183 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
         records.extend(r);
     }
 
-    // 4. The choice: robust feasible designs by objective; else the feasible design with
-    //    the best yield; else the problem is infeasible.
+    // 4. The choice.
+    let (chosen, choice) = choose(problem, &finalists, &records, &w)?;
+
+    // 5. The Pareto front over every feasible nominal evaluation (physical units).
+    let pareto = problem.pareto.then(|| pareto_records(&records));
+
+    Ok(DesignOutcome {
+        depth,
+        layouts,
+        chosen,
+        finalists,
+        records,
+        pareto,
+        evaluations: counter.total(),
+        seconds: t0.elapsed().as_secs_f64(),
+        threads: rayon::current_num_threads(),
+        choice,
+        stages,
+    })
+}
+
+/// The best sample of every notch count, best first, at most `finalists` of them.
+fn finalist_starts(
+    samples: &[Sample],
+    layouts: usize,
+    finalists: usize,
+    w: &[f64; 3],
+) -> Vec<usize> {
+    let mut best_of: Vec<Option<usize>> = vec![None; layouts];
+    for (i, smp) in samples.iter().enumerate() {
+        let slot = &mut best_of[smp.layout];
+        if slot.is_none_or(|b| better(&smp.evaluation, &samples[b].evaluation, w)) {
+            *slot = Some(i);
+        }
+    }
+    let mut starts: Vec<usize> = best_of.into_iter().flatten().collect();
+    starts.sort_by(|&a, &b| {
+        let (ra, rb) = (
+            rank(&samples[a].evaluation, w),
+            rank(&samples[b].evaluation, w),
+        );
+        ra.0.cmp(&rb.0).then(ra.1.total_cmp(&rb.1))
+    });
+    starts.truncate(finalists);
+    starts
+}
+
+/// What every finalist's refinement shares.
+struct Refining<'a, 'p, 'o> {
+    problem: &'a DesignProblem,
+    evaluator: &'a Evaluator<'p>,
+    layouts: &'a [Layout],
+    counter: &'a Counter<'o>,
+    w: [f64; 3],
+}
+
+/// Refine the finalist of rank `rank_i` from its sample `smp`: SQP with back-off, then
+/// its Monte Carlo yield; again with more back-off while the yield is short. The
+/// finalist and every evaluation made on the way.
+fn refine_finalist(
+    ctx: &Refining<'_, '_, '_>,
+    rank_i: usize,
+    smp: &Sample,
+) -> (Finalist, Vec<Record>) {
+    let (problem, evaluator, counter, w) = (ctx.problem, ctx.evaluator, ctx.counter, ctx.w);
+    let s = &problem.search;
+    let rob = problem.robustness;
+    let robust = rob.tolerance_mm > 0.0;
+    let layout = &ctx.layouts[smp.layout];
+    let tol_z: Vec<f64> = (0..layout.dim())
+        .map(|k| rob.tolerance_mm / (layout.hi[k] - layout.lo[k]).max(1e-12))
+        .collect();
+    let mut settings = SqpSettings::new(layout.dim(), w);
+    settings.max_iter = s.sqp_iterations;
+    settings.tolerance_z = tol_z;
+    settings.backoff = if robust { rob.backoff } else { 0.0 };
+    let mut records = Vec::new();
+    let mut z = smp.z.clone();
+    // Again in full (the exploration may have left the envelope unrefined).
+    let mut e = evaluator.evaluate(layout, &smp.evaluation.x);
+    counter.add(1);
+    let mut history = Vec::new();
+    let mut status;
+    let mut yield_estimate = None;
+    let mut round = 0;
+    loop {
+        let out = refine(evaluator, layout, &z, e.clone(), &settings, counter);
+        records.extend(out.trials.iter().map(|(_, ev)| Record {
+            origin: Origin::Refine,
+            layout: smp.layout,
+            evaluation: ev.clone(),
+        }));
+        history.extend(out.history);
+        status = out.status;
+        // Keep the refined point if it is no worse than where it started; after a
+        // yield analysis, if it is feasible (it trades objective for margin).
+        let keep = if round == 0 {
+            better(&out.evaluation, &e, &w) || out.evaluation == e
+        } else {
+            out.evaluation.feasible()
+        };
+        if keep {
+            z = out.z;
+            e = out.evaluation;
+        } else if round > 0 {
+            break;
+        }
+        if !robust || !e.feasible() {
+            break;
+        }
+        let seed = s.seed ^ (0xD1B5_4A32_D192_ED03u64.wrapping_mul(rank_i as u64 + 1));
+        let (y, parts) = monte_carlo(
+            evaluator,
+            layout,
+            &e.x,
+            rob.tolerance_mm,
+            rob.samples,
+            seed,
+            counter,
+        );
+        let parts_g: Vec<Vec<f64>> = parts
+            .iter()
+            .filter(|p| p.failure.is_none())
+            .map(|p| p.g.clone())
+            .collect();
+        records.extend(parts.into_iter().map(|ev| Record {
+            origin: Origin::MonteCarlo,
+            layout: smp.layout,
+            evaluation: ev,
+        }));
+        let short = y.yield_fraction < rob.min_yield;
+        yield_estimate = Some(y);
+        round += 1;
+        if !short || round > 3 {
+            break;
+        }
+        // Back off by what the parts show: each constraint by how much worse than
+        // the nominal design its (1 + yield)/2 quantile over the parts is.
+        let q = 0.5 * (1.0 + rob.min_yield);
+        let m = e.g.len();
+        settings.shift.resize(m, 0.0);
+        for i in 0..m {
+            let mut vals: Vec<f64> = parts_g.iter().filter_map(|g| g.get(i).copied()).collect();
+            if vals.is_empty() {
+                continue;
+            }
+            vals.sort_by(f64::total_cmp);
+            let k = ((q * vals.len() as f64).ceil() as usize).clamp(1, vals.len()) - 1;
+            let shift = (vals[k] - e.g[i]).max(0.0);
+            settings.shift[i] = settings.shift[i].max(shift) * if round > 1 { 1.5 } else { 1.0 };
+        }
+    }
+    (
+        Finalist {
+            n: layout.n,
+            layout: smp.layout,
+            z,
+            evaluation: e,
+            backoff: settings.backoff,
+            status,
+            history,
+            yield_estimate,
+        },
+        records,
+    )
+}
+
+/// The choice: robust feasible designs by objective; else the feasible design with the
+/// best yield; else the problem is infeasible (explained by the closest evaluation).
+fn choose(
+    problem: &DesignProblem,
+    finalists: &[Finalist],
+    records: &[Record],
+    w: &[f64; 3],
+) -> Result<(usize, String)> {
+    let rob = problem.robustness;
+    let robust = rob.tolerance_mm > 0.0;
     let feasible: Vec<usize> = (0..finalists.len())
         .filter(|&i| finalists[i].evaluation.feasible())
         .collect();
@@ -471,16 +540,16 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
             .map_or(1.0, |y| y.yield_fraction)
     };
     let by_objective = |a: &usize, b: &usize| {
-        rank(&finalists[*a].evaluation, &w)
+        rank(&finalists[*a].evaluation, w)
             .1
-            .total_cmp(&rank(&finalists[*b].evaluation, &w).1)
+            .total_cmp(&rank(&finalists[*b].evaluation, w).1)
     };
     let robust_ok: Vec<usize> = feasible
         .iter()
         .copied()
         .filter(|&i| yield_of(i) >= rob.min_yield)
         .collect();
-    let (chosen, choice) = if let Some(&c) = robust_ok.iter().min_by(|a, b| by_objective(a, b)) {
+    let chosen = if let Some(&c) = robust_ok.iter().min_by(|a, b| by_objective(a, b)) {
         (
             c,
             if robust {
@@ -529,37 +598,21 @@ pub fn design(problem: &DesignProblem, observer: &dyn Observer) -> Result<Design
             },
         });
     };
+    Ok(chosen)
+}
 
-    // 5. The Pareto front over every feasible nominal evaluation (physical units).
-    let pareto = if problem.pareto {
-        let idx: Vec<usize> = (0..records.len())
-            .filter(|&i| {
-                records[i].origin != Origin::MonteCarlo && records[i].evaluation.feasible()
-            })
-            .collect();
-        let pts: Vec<[f64; 3]> = idx
-            .iter()
-            .map(|&i| {
-                let r = records[i].evaluation.responses.as_ref().expect("feasible");
-                [r.force_merit_n, r.length_mm, r.peak_strain]
-            })
-            .collect();
-        Some(front(&pts).into_iter().map(|k| idx[k]).collect())
-    } else {
-        None
-    };
-
-    Ok(DesignOutcome {
-        depth,
-        layouts,
-        chosen,
-        finalists,
-        records,
-        pareto,
-        evaluations: counter.total(),
-        seconds: t0.elapsed().as_secs_f64(),
-        threads: rayon::current_num_threads(),
-        choice,
-        stages,
-    })
+/// The Pareto front (force × length × strain) over every feasible nominal evaluation:
+/// indices into `records`.
+fn pareto_records(records: &[Record]) -> Vec<usize> {
+    let idx: Vec<usize> = (0..records.len())
+        .filter(|&i| records[i].origin != Origin::MonteCarlo && records[i].evaluation.feasible())
+        .collect();
+    let pts: Vec<[f64; 3]> = idx
+        .iter()
+        .map(|&i| {
+            let r = records[i].evaluation.responses.as_ref().expect("feasible");
+            [r.force_merit_n, r.length_mm, r.peak_strain]
+        })
+        .collect();
+    front(&pts).into_iter().map(|k| idx[k]).collect()
 }

@@ -32,7 +32,7 @@ pub enum NotchDim {
 }
 
 impl NotchDim {
-    fn get(&self, t: &sidenotch_model::config::NotchFile) -> f64 {
+    fn get(&self, t: &sidenotch_model::Notch) -> f64 {
         match self {
             NotchDim::Depth => t.depth_mm,
             NotchDim::Opening => t.beam_length_mm,
@@ -40,7 +40,7 @@ impl NotchDim {
         }
     }
 
-    fn slot<'a>(&self, t: &'a mut sidenotch_model::config::NotchFile) -> &'a mut f64 {
+    fn slot<'a>(&self, t: &'a mut sidenotch_model::Notch) -> &'a mut f64 {
         match self {
             NotchDim::Depth => &mut t.depth_mm,
             NotchDim::Opening => &mut t.beam_length_mm,

@@ -166,7 +166,7 @@ pub fn verify(problem: &DesignProblem, inst: &Instrument, grid: usize) -> Result
     let m = &problem.manufacturing;
     let od = inst.outer_diameter_mm();
     let wall = 0.5 * (od - inst.inner_diameter_mm());
-    let min_of = |f: &dyn Fn(&sidenotch_model::config::NotchFile) -> f64| {
+    let min_of = |f: &dyn Fn(&sidenotch_model::Notch) -> f64| {
         inst.notches().iter().map(f).fold(f64::INFINITY, f64::min)
     };
     let length: f64 = inst

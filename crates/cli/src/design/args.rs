@@ -5,12 +5,13 @@ use std::path::PathBuf;
 use anyhow::Result;
 use clap::{Parser, ValueEnum};
 use sidenotch_model::Instrument;
-use sidenotch_optimizer::{
-    BaseMaterial, DesignProblem, EnvelopeCriterion, Objective, base_instrument,
-};
+use sidenotch_optimizer::{DesignProblem, EnvelopeCriterion, Objective, base_instrument};
 
-use crate::args::{LENGTH_UNITS, parse_length, parse_quantity, parse_temperature};
+use super::material::MaterialArg;
 use crate::error::input;
+use crate::quantity::{
+    AngleRad, CountRange, ForceN, LengthMm, Share, TemperatureC, TubeSize, parse_option,
+};
 
 /// Lumen criteria of `--envelope`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -39,10 +40,10 @@ pub enum ObjectiveArg {
 pub struct DesignArgs {
     /// Total bending angle to reach, e.g. 180deg, 3.14rad (a bare number is degrees).
     #[arg(long, value_name = "ANGLE", allow_hyphen_values = true)]
-    pub target: String,
+    pub target: AngleRad,
     /// Diameter of the lumen the instrument bends in, e.g. 12mm, 1.2cm.
     #[arg(long, value_name = "DIAMETER", allow_hyphen_values = true)]
-    pub lumen: String,
+    pub lumen: LengthMm,
     /// Tube outer × inner diameter, e.g. 2.3x2.0mm.
     #[arg(
         long,
@@ -50,7 +51,7 @@ pub struct DesignArgs {
         default_value = "2.3x2.0mm",
         allow_hyphen_values = true
     )]
-    pub tube: String,
+    pub tube: TubeSize,
     /// Material: a preset (niti-annealed), a stress–strain CSV, or linear:E (MPa).
     #[arg(
         long,
@@ -58,7 +59,7 @@ pub struct DesignArgs {
         default_value = "niti-annealed",
         allow_hyphen_values = true
     )]
-    pub material: String,
+    pub material: MaterialArg,
     /// Wire friction coefficient μ (0: no friction).
     #[arg(
         long,
@@ -75,7 +76,7 @@ pub struct DesignArgs {
     /// stress_rate_mpa_per_k per kelvin from the law's reference temperature (a bench
     /// calibration at 20 °C by default). Default: the reference temperature.
     #[arg(long, value_name = "TEMP", allow_hyphen_values = true)]
-    pub temperature: Option<String>,
+    pub temperature: Option<TemperatureC>,
     /// Largest wire force, e.g. 5N, 500mN.
     #[arg(
         long,
@@ -83,7 +84,7 @@ pub struct DesignArgs {
         default_value = "5N",
         allow_hyphen_values = true
     )]
-    pub max_force: String,
+    pub max_force: ForceN,
     /// Largest outer-fibre strain at closure, e.g. 6% or 0.06.
     #[arg(
         long,
@@ -91,7 +92,7 @@ pub struct DesignArgs {
         default_value = "6%",
         allow_hyphen_values = true
     )]
-    pub strain_limit: String,
+    pub strain_limit: Share,
     /// Notch counts searched: N or LO..HI.
     #[arg(
         long,
@@ -99,7 +100,7 @@ pub struct DesignArgs {
         default_value = "4..10",
         allow_hyphen_values = true
     )]
-    pub notches: String,
+    pub notches: CountRange,
     /// Largest bending length Σ (L_j + h_j).
     #[arg(
         long,
@@ -107,7 +108,7 @@ pub struct DesignArgs {
         default_value = "30mm",
         allow_hyphen_values = true
     )]
-    pub max_length: String,
+    pub max_length: LengthMm,
     /// EDM wire diameter.
     #[arg(
         long,
@@ -115,7 +116,7 @@ pub struct DesignArgs {
         default_value = "0.25mm",
         allow_hyphen_values = true
     )]
-    pub wire: String,
+    pub wire: LengthMm,
     /// Spark gap (the smallest opening is wire + 2 × gap).
     #[arg(
         long,
@@ -123,7 +124,7 @@ pub struct DesignArgs {
         default_value = "0.02mm",
         allow_hyphen_values = true
     )]
-    pub spark_gap: String,
+    pub spark_gap: LengthMm,
     /// Smallest tooth height.
     #[arg(
         long,
@@ -131,7 +132,7 @@ pub struct DesignArgs {
         default_value = "0.5mm",
         allow_hyphen_values = true
     )]
-    pub min_tooth: String,
+    pub min_tooth: LengthMm,
     /// Smallest remaining beam thickness OD − g.
     #[arg(
         long,
@@ -139,7 +140,7 @@ pub struct DesignArgs {
         default_value = "0.1mm",
         allow_hyphen_values = true
     )]
-    pub min_beam: String,
+    pub min_beam: LengthMm,
     /// Largest notch opening searched.
     #[arg(
         long,
@@ -147,7 +148,7 @@ pub struct DesignArgs {
         default_value = "2.5mm",
         allow_hyphen_values = true
     )]
-    pub max_opening: String,
+    pub max_opening: LengthMm,
     /// Largest tooth height searched.
     #[arg(
         long,
@@ -155,7 +156,7 @@ pub struct DesignArgs {
         default_value = "3mm",
         allow_hyphen_values = true
     )]
-    pub max_tooth: String,
+    pub max_tooth: LengthMm,
     /// Lumen criterion.
     #[arg(long, value_enum, default_value_t = EnvelopeArg::Outline)]
     pub envelope: EnvelopeArg,
@@ -171,7 +172,7 @@ pub struct DesignArgs {
     /// Allow Θ_max at most this far above the target, so that closure stops the bend
     /// near it (not a constraint by default), e.g. 20deg.
     #[arg(long, value_name = "ANGLE")]
-    pub max_overbend: Option<String>,
+    pub max_overbend: Option<AngleRad>,
     /// EDM error (±, uniform) on every notch dimension for the yield; 0 turns it off.
     #[arg(
         long,
@@ -179,7 +180,7 @@ pub struct DesignArgs {
         default_value = "0.01mm",
         allow_hyphen_values = true
     )]
-    pub tolerance: String,
+    pub tolerance: LengthMm,
     /// Monte Carlo parts per refined design.
     #[arg(long, value_name = "N", default_value_t = 200)]
     pub yield_samples: usize,
@@ -190,7 +191,7 @@ pub struct DesignArgs {
         default_value = "90%",
         allow_hyphen_values = true
     )]
-    pub min_yield: String,
+    pub min_yield: Share,
     /// Space-filling samples per notch count (at most 65536).
     #[arg(long, value_name = "N", default_value_t = 4096)]
     pub samples: usize,
@@ -218,80 +219,21 @@ pub struct DesignArgs {
     pub reproducible: bool,
 }
 
-const ANGLE_UNITS: &[(&str, f64)] = &[
-    ("deg", std::f64::consts::PI / 180.0),
-    ("°", std::f64::consts::PI / 180.0),
-    ("rad", 1.0),
-    ("", std::f64::consts::PI / 180.0),
-];
-const FORCE_UNITS: &[(&str, f64)] = &[("N", 1.0), ("mN", 1e-3)];
-const SHARE_UNITS: &[(&str, f64)] = &[("%", 0.01)];
-
-/// An angle \[rad\]; a bare number is in degrees.
+/// `--target`-like text as an angle \[rad\] (see [`AngleRad`]), refused naming `what`.
 pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
-    let t = text.trim();
-    let bare = t.parse::<f64>().is_ok();
-    let v = parse_quantity(t, ANGLE_UNITS, what)?;
-    Ok(if bare { v.to_radians() } else { v })
+    Ok(parse_option::<AngleRad>(text, what)?.rad())
 }
 
-/// `ODxID` with an optional length unit, e.g. `2.3x2.0mm` → (2.3, 2.0).
+/// `--tube` text as (OD, ID) \[mm\] (see [`TubeSize`]).
 pub fn parse_tube(text: &str) -> Result<(f64, f64)> {
-    let t = text.trim();
-    let (unit, factor) = LENGTH_UNITS
-        .iter()
-        .find(|(u, _)| t.ends_with(u))
-        .map(|(u, f)| (*u, *f))
-        .unwrap_or(("", 1.0));
-    let body = &t[..t.len() - unit.len()];
-    let parts: Vec<&str> = body.split(['x', 'X', '×']).collect();
-    if parts.len() != 2 {
-        return Err(input(format!(
-            "--tube: `{text}` must be OD x ID, e.g. 2.3x2.0mm"
-        )));
-    }
-    let od = parse_quantity(parts[0], &[], "--tube")? * factor;
-    let id = parse_quantity(parts[1], &[], "--tube")? * factor;
-    Ok((od, id))
+    let t = parse_option::<TubeSize>(text, "--tube")?;
+    Ok((t.od_mm(), t.id_mm()))
 }
 
-/// `N` or `LO..HI` (also `LO-HI`).
+/// `--notches` text as (fewest, most) (see [`CountRange`]).
 pub fn parse_count_range(text: &str) -> Result<(usize, usize)> {
-    let t = text.trim();
-    let bad = || {
-        input(format!(
-            "--notches: `{text}` must be a count (6) or a range (4..10)"
-        ))
-    };
-    let parse = |s: &str| s.trim().parse::<usize>().map_err(|_| bad());
-    if let Some((a, b)) = t.split_once("..").or_else(|| t.split_once('-')) {
-        Ok((parse(a)?, parse(b.trim_start_matches('='))?))
-    } else {
-        let n = parse(t)?;
-        Ok((n, n))
-    }
-}
-
-/// A share in [0, 1] from `90%` or `0.9`.
-fn parse_share(text: &str, what: &str) -> Result<f64> {
-    parse_quantity(text, SHARE_UNITS, what)
-}
-
-/// The material option.
-fn parse_material(text: &str) -> Result<BaseMaterial> {
-    let t = text.trim();
-    if let Some(e) = t.strip_prefix("linear:") {
-        let e = parse_quantity(e, &[("MPa", 1.0), ("GPa", 1e3)], "--material")?;
-        return Ok(BaseMaterial::Linear(e));
-    }
-    if t.ends_with(".csv") {
-        let p = PathBuf::from(t);
-        let abs = p
-            .canonicalize()
-            .map_err(|e| input(format!("--material: {t}: {e}")))?;
-        return Ok(BaseMaterial::Curve(abs));
-    }
-    Ok(BaseMaterial::Preset(t.to_string()))
+    let c = parse_option::<CountRange>(text, "--notches")?;
+    Ok((c.lo, c.hi))
 }
 
 /// A value with 4 decimals at most, trailing zeros trimmed (for the report).
@@ -304,23 +246,9 @@ pub(super) fn short(v: f64) -> String {
     if s == "-0" { "0".into() } else { s.to_string() }
 }
 
-/// Degrees from radians lose the last digit (180 → 179.99999999999997): round to 1e-9.
-pub(super) fn round9(v: f64) -> f64 {
-    (v * 1e9).round() / 1e9
-}
-
-/// `180deg`, `92.5deg`: short names for folders.
-pub(super) fn short_name(v: f64, unit: &str) -> String {
-    let s = format!("{:.3}", v);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    format!("{s}{unit}")
-}
-
 impl DesignArgs {
     /// The design problem the options state.
     pub fn problem(&self) -> Result<DesignProblem> {
-        let target = parse_angle(&self.target, "--target")?;
-        let lumen = parse_length(&self.lumen, "--lumen")?;
         let base = match &self.like {
             Some(path) => {
                 let inst = Instrument::load(path)?;
@@ -350,13 +278,12 @@ impl DesignArgs {
                 }
             }
             None => {
-                let (od, id) = parse_tube(&self.tube)?;
-                base_instrument(od, id, &parse_material(&self.material)?, self.mu)?
+                let (od, id) = (self.tube.od_mm(), self.tube.id_mm());
+                base_instrument(od, id, &self.material.base()?, self.mu)?
             }
         };
         let mut base = base;
-        if let Some(t) = &self.temperature {
-            let t = parse_temperature(t)?;
+        if let Some(t) = self.temperature {
             if !base.material().is_preset() {
                 return Err(input(
                     "--temperature: only a built-in preset moves with temperature (a measured curve belongs to the temperature it was measured at; a linear material has no plateau)",
@@ -364,23 +291,22 @@ impl DesignArgs {
             }
             base = base
                 .to_builder()
-                .temperature_c(t)
+                .temperature_c(t.celsius())
                 .build()
                 .map_err(|e| input(format!("--temperature: {e}")))?;
         }
-        let mut p = DesignProblem::new(target, lumen, base);
-        p.max_force_n = parse_quantity(&self.max_force, FORCE_UNITS, "--max-force")?;
-        let strain = parse_share(&self.strain_limit, "--strain-limit")?;
-        p.strain_limit = strain;
-        p.notch_count = parse_count_range(&self.notches)?;
-        p.max_length_mm = parse_length(&self.max_length, "--max-length")?;
+        let mut p = DesignProblem::new(self.target.rad(), self.lumen.mm(), base);
+        p.max_force_n = self.max_force.n();
+        p.strain_limit = self.strain_limit.fraction();
+        p.notch_count = (self.notches.lo, self.notches.hi);
+        p.max_length_mm = self.max_length.mm();
         let m = &mut p.manufacturing;
-        m.wire_diameter_mm = parse_length(&self.wire, "--wire")?;
-        m.spark_gap_mm = parse_length(&self.spark_gap, "--spark-gap")?;
-        m.min_tooth_mm = parse_length(&self.min_tooth, "--min-tooth")?;
-        m.min_beam_mm = parse_length(&self.min_beam, "--min-beam")?;
-        m.max_opening_mm = parse_length(&self.max_opening, "--max-opening")?;
-        m.max_tooth_mm = parse_length(&self.max_tooth, "--max-tooth")?;
+        m.wire_diameter_mm = self.wire.mm();
+        m.spark_gap_mm = self.spark_gap.mm();
+        m.min_tooth_mm = self.min_tooth.mm();
+        m.min_beam_mm = self.min_beam.mm();
+        m.max_opening_mm = self.max_opening.mm();
+        m.max_tooth_mm = self.max_tooth.mm();
         p.envelope = match self.envelope {
             EnvelopeArg::Outline => EnvelopeCriterion::Outline,
             EnvelopeArg::Paper => EnvelopeCriterion::Paper,
@@ -392,14 +318,10 @@ impl DesignArgs {
         };
         p.pareto = self.pareto;
         p.tip_first = self.tip_first;
-        p.max_overbend_rad = self
-            .max_overbend
-            .as_deref()
-            .map(|t| parse_angle(t, "--max-overbend"))
-            .transpose()?;
-        p.robustness.tolerance_mm = parse_length(&self.tolerance, "--tolerance")?;
+        p.max_overbend_rad = self.max_overbend.map(AngleRad::rad);
+        p.robustness.tolerance_mm = self.tolerance.mm();
         p.robustness.samples = self.yield_samples;
-        p.robustness.min_yield = parse_share(&self.min_yield, "--min-yield")?;
+        p.robustness.min_yield = self.min_yield.fraction();
         p.search.samples_per_count = self.samples;
         p.search.finalists = self.finalists;
         p.search.seed = self.seed;

@@ -8,7 +8,7 @@ use sidenotch_optimizer::{DesignOutcome, DesignProblem, Verification};
 
 use super::args::short;
 use crate::figures::shape_of;
-use crate::output::num;
+use sidenotch_measure::data::num;
 
 /// The loading states at `steps + 1` tensions from rest to the end force the figures draw
 /// (the verified force to the target, or the force limit), and that end force.
@@ -176,6 +176,9 @@ pub(super) fn envelope_figure(
     crate::files::figure(base, |b| sidenotch_plot::chart(b, &chart))
 }
 
+/// The Pareto front over a sample of every candidate evaluated, feasible or not: wire
+/// force against bending length (`pareto-length`) and against peak strain
+/// (`pareto-strain`), in `dir`; the legend goes where it covers no point.
 pub(super) fn pareto_figures(
     dir: &Path,
     outcome: &DesignOutcome,

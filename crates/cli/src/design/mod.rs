@@ -3,27 +3,26 @@
 
 mod args;
 mod figures;
+mod material;
 mod report;
-mod summary;
-mod tables;
 
 pub use args::{DesignArgs, parse_angle, parse_count_range, parse_tube};
+pub use material::MaterialArg;
 
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use clap::Parser;
-use sidenotch_model::Instrument;
-use sidenotch_optimizer::{DesignProblem, design, verify};
+use sidenotch::design::{
+    DESIGN_CONFIG, SummaryOptions, default_name, design_and_verify, evaluations_csv, pareto_csv,
+    summary_json,
+};
+use sidenotch_optimizer::DesignProblem;
 
-use crate::args::create_dir;
-use crate::config_out::write_config;
+use crate::files::Session;
 use crate::progress::BarObserver;
-use args::short_name;
 use figures::{design_figure, envelope_figure, pareto_figures};
 use report::print_report;
-use summary::summary_json;
-use tables::{write_evaluations, write_pareto};
 
 /// Above this planned work (about 40 s on two cores, see `MAX_NOTCH_EVALUATIONS`) a run
 /// announces itself.
@@ -35,9 +34,10 @@ pub fn run() -> Result<()> {
         Ok(a) => a,
         Err(e) => return crate::app::clap_exit(e),
     };
-    crate::files::begin(a.force);
-    let result = run_design(&a);
-    crate::files::finish(result)
+    let session = Session::new(a.force);
+    session.remove_on_interrupt();
+    let result = run_design(&a, &session);
+    session.finish(result)
 }
 
 /// The files of a design folder (relative to it): what any run of `sidenotch-design`
@@ -61,7 +61,7 @@ fn design_family(rel: &Path) -> bool {
 
 /// The tables of a design folder (the last only with `--pareto`).
 const TABLES: [&str; 4] = [
-    "design.toml",
+    DESIGN_CONFIG,
     "summary.json",
     "evaluations.csv",
     "pareto.csv",
@@ -87,23 +87,19 @@ fn design_outputs(a: &DesignArgs, problem: &DesignProblem, dir: &Path, name: &st
     v
 }
 
-fn run_design(a: &DesignArgs) -> Result<()> {
+fn run_design(a: &DesignArgs, session: &Session) -> Result<()> {
     let problem = a.problem()?;
-    problem.validate()?;
-    let name = format!(
-        "design-{}-{}",
-        short_name(problem.target_rad.to_degrees(), "deg"),
-        short_name(problem.lumen_mm, "mm")
-    );
+    let checked = problem.checked()?;
+    let name = default_name(problem.target_rad.to_degrees(), problem.lumen_mm);
     let dir = a
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&name));
     // Refuse an earlier run's files before searching, not after: every file this run
     // writes, and the files of an earlier run that it would not replace.
-    crate::files::own_folder(&dir, design_family);
-    crate::files::plan_all(&design_outputs(a, &problem, &dir, &name))?;
-    crate::files::check_stale()?;
+    session.own_folder(&dir, design_family)?;
+    session.plan_all(&design_outputs(a, &problem, &dir, &name))?;
+    session.check_stale()?;
     // A long run says so before it starts, and off a terminal prints its stages.
     let work = problem.work();
     let long = work.notch_evaluations > LONG_RUN_NOTCH_EVALUATIONS;
@@ -118,38 +114,22 @@ fn run_design(a: &DesignArgs) -> Result<()> {
     } else {
         BarObserver::default()
     };
-    let outcome = design(&problem, &observer)?;
+    // The folder first: a measured curve's path in design.toml is made relative to it.
+    session.create_dir(&dir)?;
+    let toml_path = dir.join(DESIGN_CONFIG);
+    let run = design_and_verify(checked, &observer, &name, &toml_path)?;
     observer.clear();
-    let chosen = outcome.design();
-    let layout = &outcome.layouts[chosen.layout];
-    let inst = problem
-        .base
-        .to_builder()
-        .notches(layout.notches(&chosen.evaluation.x))
-        .name(name.clone())
-        .build()?;
-    create_dir(&dir)?;
-    let toml_path = dir.join("design.toml");
-    let text = write_config(&inst, &toml_path)?;
-    // The proof: the written file, read back, through the forward model's public API.
-    let written =
-        Instrument::from_toml_str(&text, &toml_path.display().to_string(), &dir, "design")?;
-    let verification = verify(&problem, &written, 400)?;
+    session.write(&toml_path, &run.config_toml)?;
+    let (outcome, written, verification) = (&run.outcome, &run.instrument, &run.verification);
     let model = written.model();
     let mut files = vec![toml_path.clone()];
     // The cut files, with the wire and spark gap the design was made for.
-    let cut_settings = sidenotch_export::CutSettings {
-        wire_diameter_mm: problem.manufacturing.wire_diameter_mm,
-        spark_gap_mm: problem.manufacturing.spark_gap_mm,
-        ..sidenotch_export::CutSettings::default()
-    };
-    let cut = match crate::export::write_cut_files(
-        &written,
-        &cut_settings,
-        &sidenotch_export::Dialect::default(),
-        &sidenotch_export::Format::ALL,
-        &dir.join("cut"),
-    ) {
+    let cut = match run
+        .cut
+        .as_ref()
+        .map_err(|e| anyhow::anyhow!("{e}"))
+        .and_then(|c| crate::export::write_cut(session, c.clone(), &dir.join("cut")))
+    {
         Ok(mut s) => {
             files.extend(s.files.iter().map(PathBuf::from));
             // In the summary, relative to the output folder (the same for any --out).
@@ -165,43 +145,43 @@ fn run_design(a: &DesignArgs) -> Result<()> {
             serde_json::json!({ "error": format!("{e:#}") })
         }
     };
-    let summary = summary_json(&problem, a, &outcome, &written, &verification, &name, &cut);
+    let options = SummaryOptions {
+        base_config: a.like.as_ref().map(|p| p.display().to_string()),
+        reproducible: a.reproducible,
+    };
+    let summary = summary_json(&run, &problem, &options, &cut);
     let summary_path = dir.join("summary.json");
-    crate::files::write(&summary_path, &summary)?;
+    session.write(&summary_path, &summary)?;
     files.push(summary_path);
     let csv_path = dir.join("evaluations.csv");
-    write_evaluations(&csv_path, &problem, &outcome)?;
+    session.write(&csv_path, evaluations_csv(&problem, outcome)?)?;
     files.push(csv_path);
     if let Some(front) = &outcome.pareto {
         let p = dir.join("pareto.csv");
-        write_pareto(&p, &outcome, front)?;
+        session.write(&p, pareto_csv(outcome, front)?)?;
         files.push(p);
     }
     if !a.no_plot {
-        files.extend(design_figure(
-            &dir.join("design"),
-            &problem,
-            model,
-            &verification,
-        )?);
-        files.extend(envelope_figure(
-            &dir.join("envelope"),
-            &problem,
-            model,
-            &verification,
-        )?);
+        files.extend(session.figure(&dir.join("design"), |b| {
+            design_figure(b, &problem, model, verification)
+        })?);
+        files.extend(session.figure(&dir.join("envelope"), |b| {
+            envelope_figure(b, &problem, model, verification)
+        })?);
         if let Some(front) = &outcome.pareto {
-            files.extend(pareto_figures(&dir, &outcome, front)?);
+            files.extend(
+                session.figures_in(&dir, FIGURES[2], |d| pareto_figures(d, outcome, front))?,
+            );
         }
     }
     if a.json {
         println!("{summary}");
     } else {
-        print_report(&problem, &outcome, &written, &verification, &files);
+        print_report(&problem, outcome, written, verification, &files);
     }
     if !verification.ok {
         // Written for inspection, as the message says.
-        crate::files::commit_now()?;
+        session.commit_now()?;
         let bad: Vec<&str> = verification
             .constraints
             .iter()

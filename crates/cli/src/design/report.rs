@@ -6,7 +6,7 @@ use sidenotch_model::Instrument;
 use sidenotch_optimizer::{DesignOutcome, DesignProblem, Verification};
 
 use super::args::short;
-use crate::output::num;
+use sidenotch_measure::data::num;
 
 pub(super) fn print_report(
     problem: &DesignProblem,

@@ -1,6 +1,6 @@
 //! The measurement CSV reader: rows checked one by one, grouped by (phase, force).
 
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, HashMap, HashSet};
 
 use sidenotch_model::Phase;
 
@@ -9,6 +9,233 @@ use crate::error::{MeasureError, Result};
 use crate::quote::short_number;
 use sidenotch_model::material::{csv_cause, csv_reader};
 
+/// An error at `line` (and `column`) of `file`.
+fn data_error(file: &str, line: u64, column: Option<&str>, message: String) -> MeasureError {
+    MeasureError::Data {
+        file: file.to_string(),
+        line,
+        column: column.map(str::to_string),
+        message,
+    }
+}
+
+/// One row as read: its quantity known, or a name the reader does not know.
+struct Row<'r> {
+    phase: Phase,
+    trial: u32,
+    force_n: f64,
+    quantity: std::result::Result<Quantity, &'r str>,
+    value: f64,
+}
+
+/// The unknown quantities: the first [`MAX_IGNORED_LISTED`] listed, every one counted
+/// (a set, so that a file of distinct unknown names stays linear).
+#[derive(Default)]
+struct Unknown {
+    listed: Vec<Ignored>,
+    at: HashMap<String, usize>,
+    unlisted: HashSet<String>,
+    rest: IgnoredRest,
+    rows: usize,
+}
+
+impl Unknown {
+    /// Count one row of the unknown quantity `name` on `line`.
+    fn count(&mut self, name: &str, line: u64) {
+        self.rows += 1;
+        if let Some(&i) = self.at.get(name) {
+            self.listed[i].rows += 1;
+        } else if self.listed.len() < MAX_IGNORED_LISTED {
+            self.at.insert(name.to_string(), self.listed.len());
+            self.listed.push(Ignored {
+                quantity: name.to_string(),
+                rows: 1,
+                first_line: line,
+            });
+        } else {
+            self.rest.rows += 1;
+            if !self.unlisted.contains(name) {
+                self.unlisted.insert(name.to_string());
+                self.rest.quantities += 1;
+            }
+        }
+    }
+
+    /// The error of a file whose rows hold no known quantity.
+    fn no_rows(&self) -> String {
+        let distinct = self.listed.len() + self.rest.quantities;
+        match self.listed.first() {
+            None => "no measurements: the file has a header but no rows".into(),
+            Some(first) => format!(
+                "no known quantity: its {} row(s) hold {distinct} unknown quantit{} (the first on line {}); the known ones are {}",
+                self.rows,
+                if distinct == 1 { "y" } else { "ies" },
+                first.first_line,
+                QUANTITIES.join(", ")
+            ),
+        }
+    }
+}
+
+/// The position of each of [`COLUMNS`] in the header.
+fn columns(
+    headers: &csv::StringRecord,
+    err: &impl Fn(u64, Option<&str>, String) -> MeasureError,
+) -> Result<[usize; 6]> {
+    let mut col = [0usize; 6];
+    for (k, name) in COLUMNS.iter().enumerate() {
+        col[k] = headers.iter().position(|h| h == *name).ok_or_else(|| {
+            let hint = match *name {
+                "force_N" if headers.iter().any(|h| h.starts_with("force")) => {
+                    " (forces are in N, column force_N)"
+                }
+                _ => "",
+            };
+            err(
+                1,
+                Some(name),
+                format!(
+                    "missing column `{name}`{hint}; the header must hold {HEADER} (it has {} column(s))",
+                    headers.len()
+                ),
+            )
+        })?;
+    }
+    Ok(col)
+}
+
+/// Read and check the row `record` on `line` (columns at `col`).
+fn read_row<'r>(
+    record: &'r csv::StringRecord,
+    col: &[usize; 6],
+    line: u64,
+    err: &impl Fn(u64, Option<&str>, String) -> MeasureError,
+) -> Result<Row<'r>> {
+    let cell = |k: usize| record.get(col[k]).unwrap_or("");
+    let phase = match cell(0) {
+        "load" => Phase::Load,
+        "unload" => Phase::Unload,
+        _ => {
+            return Err(err(
+                line,
+                Some("phase"),
+                "not a phase: the phase must be load or unload".into(),
+            ));
+        }
+    };
+    let trial: u32 = cell(1).parse().map_err(|_| {
+        err(
+            line,
+            Some("trial"),
+            "not a trial number (an integer from 0 to 4294967295)".into(),
+        )
+    })?;
+    let force: f64 = cell(2).parse().map_err(|_| {
+        err(
+            line,
+            Some("force_N"),
+            "not a number: the tension in N, without a unit".into(),
+        )
+    })?;
+    if !force.is_finite() || force < 0.0 {
+        return Err(err(
+            line,
+            Some("force_N"),
+            format!(
+                "{} N: a wire tension must be finite and ≥ 0",
+                short_number(force)
+            ),
+        ));
+    }
+    let qname = cell(3);
+    let notch_cell = cell(4);
+    let value: f64 = cell(5)
+        .parse()
+        .map_err(|_| err(line, Some("value"), "not a number".into()))?;
+    if !value.is_finite() {
+        return Err(err(
+            line,
+            Some("value"),
+            "not a finite number (NaN and infinities are refused)".into(),
+        ));
+    }
+    if value.abs() > MAX_ABS_READING {
+        return Err(err(
+            line,
+            Some("value"),
+            format!(
+                "{}: a reading must be within ±{MAX_ABS_READING:e} (deg or mm)",
+                short_number(value)
+            ),
+        ));
+    }
+    let notch = if notch_cell.is_empty() {
+        None
+    } else {
+        let j: usize = notch_cell.parse().map_err(|_| {
+            err(
+                line,
+                Some("notch"),
+                "not a notch number (1 = the most distal)".into(),
+            )
+        })?;
+        if j == 0 {
+            return Err(err(
+                line,
+                Some("notch"),
+                "notches are numbered from 1 (the most distal)".into(),
+            ));
+        }
+        Some(j)
+    };
+    let q = match (qname, notch) {
+        ("theta_deg", None) => Ok(Quantity::Theta),
+        ("theta_deg", Some(_)) => {
+            return Err(err(
+                line,
+                Some("notch"),
+                "theta_deg is the total angle: leave notch empty (theta_j_deg is per notch)".into(),
+            ));
+        }
+        (name, None) if QUANTITIES.contains(&name) => {
+            return Err(err(
+                line,
+                Some("notch"),
+                format!("{name} needs a notch number"),
+            ));
+        }
+        ("theta_j_deg", Some(j)) => Ok(Quantity::ThetaJ(j)),
+        ("x_O2_mm", Some(j)) => Ok(Quantity::XO2(j)),
+        ("y_O2_mm", Some(j)) => Ok(Quantity::YO2(j)),
+        ("x_O3_mm", Some(j)) => Ok(Quantity::XO3(j)),
+        ("y_O3_mm", Some(j)) => Ok(Quantity::YO3(j)),
+        (other, _) => Err(other),
+    };
+    Ok(Row {
+        phase,
+        trial,
+        force_n: force,
+        quantity: q,
+        value,
+    })
+}
+
+/// Load groups first by increasing tension, then unload groups by decreasing tension;
+/// each quantity's readings by trial.
+fn sort_groups(groups: &mut [Group]) {
+    for g in groups.iter_mut() {
+        for v in g.values.values_mut() {
+            v.sort_by_key(|x| x.0);
+        }
+    }
+    groups.sort_by(|a, b| match (a.phase, b.phase) {
+        (Phase::Load, Phase::Unload) => std::cmp::Ordering::Less,
+        (Phase::Unload, Phase::Load) => std::cmp::Ordering::Greater,
+        (Phase::Load, Phase::Load) => a.force_n.total_cmp(&b.force_n),
+        (Phase::Unload, Phase::Unload) => b.force_n.total_cmp(&a.force_n),
+    });
+}
+
 impl Measurements {
     /// Parse measurement CSV text; `file` names it in errors.
     ///
@@ -16,11 +243,8 @@ impl Measurements {
     /// never repeat the text of a cell or of the header (the file may be anything).
     /// Numbers the reader parsed may appear, in their shortest form.
     pub fn parse(file: &str, text: &str) -> Result<Measurements> {
-        let err = |line: u64, column: Option<&str>, message: String| MeasureError::Data {
-            file: file.to_string(),
-            line,
-            column: column.map(str::to_string),
-            message,
+        let err = |line: u64, column: Option<&str>, message: String| {
+            data_error(file, line, column, message)
         };
         let mut rdr = csv_reader(text);
         let headers = rdr
@@ -40,25 +264,7 @@ impl Measurements {
                 format!("empty file: expected the header {HEADER}"),
             ));
         }
-        let mut col = [0usize; 6];
-        for (k, name) in COLUMNS.iter().enumerate() {
-            col[k] = headers.iter().position(|h| h == *name).ok_or_else(|| {
-                let hint = match *name {
-                    "force_N" if headers.iter().any(|h| h.starts_with("force")) => {
-                        " (forces are in N, column force_N)"
-                    }
-                    _ => "",
-                };
-                err(
-                    1,
-                    Some(name),
-                    format!(
-                        "missing column `{name}`{hint}; the header must hold {HEADER} (it has {} column(s))",
-                        headers.len()
-                    ),
-                )
-            })?;
-        }
+        let col = columns(&headers, &err)?;
         let ignored_columns: Vec<String> = headers
             .iter()
             .enumerate()
@@ -69,13 +275,7 @@ impl Measurements {
         let mut groups: Vec<Group> = Vec::new();
         let mut index: BTreeMap<(u8, u64), usize> = BTreeMap::new();
         let mut seen: BTreeMap<(u8, u64, u32, Quantity), u64> = BTreeMap::new();
-        // Unknown quantities: the first MAX_IGNORED_LISTED listed, every one counted
-        // (a set, so that a file of distinct unknown names stays linear).
-        let mut ignored: Vec<Ignored> = Vec::new();
-        let mut ignored_at: HashMap<String, usize> = HashMap::new();
-        let mut unlisted: std::collections::HashSet<String> = std::collections::HashSet::new();
-        let mut rest = IgnoredRest::default();
-        let mut ignored_rows = 0usize;
+        let mut unknown = Unknown::default();
         let mut rows = 0usize;
         for record in rdr.records() {
             let record = record.map_err(|e| {
@@ -83,7 +283,7 @@ impl Measurements {
                 err(line, None, csv_cause(&e, headers.len()))
             })?;
             let line = record.position().map(|p| p.line()).unwrap_or(0);
-            if rows + ignored_rows >= MAX_ROWS {
+            if rows + unknown.rows >= MAX_ROWS {
                 return Err(err(
                     line,
                     None,
@@ -92,124 +292,18 @@ impl Measurements {
                     ),
                 ));
             }
-            let cell = |k: usize| record.get(col[k]).unwrap_or("");
-            let phase = match cell(0) {
-                "load" => Phase::Load,
-                "unload" => Phase::Unload,
-                _ => {
-                    return Err(err(
-                        line,
-                        Some("phase"),
-                        "not a phase: the phase must be load or unload".into(),
-                    ));
-                }
-            };
-            let trial: u32 = cell(1).parse().map_err(|_| {
-                err(
-                    line,
-                    Some("trial"),
-                    "not a trial number (an integer from 0 to 4294967295)".into(),
-                )
-            })?;
-            let force: f64 = cell(2).parse().map_err(|_| {
-                err(
-                    line,
-                    Some("force_N"),
-                    "not a number: the tension in N, without a unit".into(),
-                )
-            })?;
-            if !force.is_finite() || force < 0.0 {
-                return Err(err(
-                    line,
-                    Some("force_N"),
-                    format!(
-                        "{} N: a wire tension must be finite and ≥ 0",
-                        short_number(force)
-                    ),
-                ));
-            }
-            let qname = cell(3);
-            let notch_cell = cell(4);
-            let value: f64 = cell(5)
-                .parse()
-                .map_err(|_| err(line, Some("value"), "not a number".into()))?;
-            if !value.is_finite() {
-                return Err(err(
-                    line,
-                    Some("value"),
-                    "not a finite number (NaN and infinities are refused)".into(),
-                ));
-            }
-            if value.abs() > MAX_ABS_READING {
-                return Err(err(
-                    line,
-                    Some("value"),
-                    format!(
-                        "{}: a reading must be within ±{MAX_ABS_READING:e} (deg or mm)",
-                        short_number(value)
-                    ),
-                ));
-            }
-            let notch = if notch_cell.is_empty() {
-                None
-            } else {
-                let j: usize = notch_cell.parse().map_err(|_| {
-                    err(
-                        line,
-                        Some("notch"),
-                        "not a notch number (1 = the most distal)".into(),
-                    )
-                })?;
-                if j == 0 {
-                    return Err(err(
-                        line,
-                        Some("notch"),
-                        "notches are numbered from 1 (the most distal)".into(),
-                    ));
-                }
-                Some(j)
-            };
-            let q = match (qname, notch) {
-                ("theta_deg", None) => Quantity::Theta,
-                ("theta_deg", Some(_)) => {
-                    return Err(err(line, Some("notch"), "theta_deg is the total angle: leave notch empty (theta_j_deg is per notch)".into()));
-                }
-                (name, None) if QUANTITIES.contains(&name) => {
-                    return Err(err(
-                        line,
-                        Some("notch"),
-                        format!("{name} needs a notch number"),
-                    ));
-                }
-                ("theta_j_deg", Some(j)) => Quantity::ThetaJ(j),
-                ("x_O2_mm", Some(j)) => Quantity::XO2(j),
-                ("y_O2_mm", Some(j)) => Quantity::YO2(j),
-                ("x_O3_mm", Some(j)) => Quantity::XO3(j),
-                ("y_O3_mm", Some(j)) => Quantity::YO3(j),
-                (other, _) => {
-                    ignored_rows += 1;
-                    if let Some(&i) = ignored_at.get(other) {
-                        ignored[i].rows += 1;
-                    } else if ignored.len() < MAX_IGNORED_LISTED {
-                        ignored_at.insert(other.to_string(), ignored.len());
-                        ignored.push(Ignored {
-                            quantity: other.to_string(),
-                            rows: 1,
-                            first_line: line,
-                        });
-                    } else {
-                        rest.rows += 1;
-                        if !unlisted.contains(other) {
-                            unlisted.insert(other.to_string());
-                            rest.quantities += 1;
-                        }
-                    }
+            let row = read_row(&record, &col, line, &err)?;
+            let (phase, trial, value) = (row.phase, row.trial, row.value);
+            let q = match row.quantity {
+                Ok(q) => q,
+                Err(name) => {
+                    unknown.count(name, line);
                     continue;
                 }
             };
             let pkey = if phase == Phase::Load { 0u8 } else { 1u8 };
             // −0 and 0 are one tension (they would print alike and group apart).
-            let force = force + 0.0;
+            let force = row.force_n + 0.0;
             let fkey = force.to_bits();
             if let Some(first) = seen.insert((pkey, fkey, trial, q), line) {
                 let (name, j) = q.csv();
@@ -238,37 +332,14 @@ impl Measurements {
             rows += 1;
         }
         if rows == 0 {
-            let distinct = ignored.len() + rest.quantities;
-            return Err(err(
-                0,
-                None,
-                match ignored.first() {
-                    None => "no measurements: the file has a header but no rows".into(),
-                    Some(first) => format!(
-                        "no known quantity: its {ignored_rows} row(s) hold {distinct} unknown quantit{} (the first on line {}); the known ones are {}",
-                        if distinct == 1 { "y" } else { "ies" },
-                        first.first_line,
-                        QUANTITIES.join(", ")
-                    ),
-                },
-            ));
+            return Err(err(0, None, unknown.no_rows()));
         }
-        for g in &mut groups {
-            for v in g.values.values_mut() {
-                v.sort_by_key(|x| x.0);
-            }
-        }
-        groups.sort_by(|a, b| match (a.phase, b.phase) {
-            (Phase::Load, Phase::Unload) => std::cmp::Ordering::Less,
-            (Phase::Unload, Phase::Load) => std::cmp::Ordering::Greater,
-            (Phase::Load, Phase::Load) => a.force_n.total_cmp(&b.force_n),
-            (Phase::Unload, Phase::Unload) => b.force_n.total_cmp(&a.force_n),
-        });
+        sort_groups(&mut groups);
         Ok(Measurements {
             file: file.to_string(),
             groups,
-            ignored,
-            ignored_rest: rest,
+            ignored: unknown.listed,
+            ignored_rest: unknown.rest,
             ignored_columns,
         })
     }

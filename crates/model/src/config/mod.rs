@@ -1,9 +1,10 @@
 //! The instrument config (TOML, docs/formats.md §1 and §5): a serde mirror with unknown keys
-//! refused ([`file`]), read into the parts of an [`Instrument`] (validated by
+//! refused ([`mod@file`]), read into the parts of an [`Instrument`] (validated by
 //! [`InstrumentBuilder::build`]), and an instrument written back as a config that every
 //! command reads.
 
 pub mod file;
+pub mod keys;
 mod material;
 
 use std::path::Path;

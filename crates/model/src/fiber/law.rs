@@ -129,12 +129,10 @@ impl FiberLaw {
             // tangent stiffness puts into a shift of the axis across the section.
             let scale = kappa.abs() * s.s0 * span;
             if fu.abs() > 1e-9 * scale {
-                return Err(ModelError::NonConvergence {
-                    context: format!(
-                        "fiber law: axial balance |N| = {:.3e} N at κ = {kappa:.6e} 1/mm, u_n = {u:.9} mm (scale {scale:.3e} N)",
-                        fu.abs()
-                    ),
-                });
+                return Err(ModelError::unconverged(format!(
+                    "fiber law: axial balance |N| = {:.3e} N at κ = {kappa:.6e} 1/mm, u_n = {u:.9} mm (scale {scale:.3e} N)",
+                    fu.abs()
+                )));
             }
             Ok(())
         };
@@ -173,11 +171,9 @@ impl FiberLaw {
             None => (hi, f(hi).0),
         };
         if !(fa >= 0.0 && fb <= 0.0) {
-            return Err(ModelError::NonConvergence {
-                context: format!(
-                    "fiber law: the axial force keeps one sign across the section at κ = {kappa:.6e} 1/mm (N = {fa:.3e} N at u = {a:.6} mm, {fb:.3e} N at u = {b:.6} mm): no neutral axis"
-                ),
-            });
+            return Err(ModelError::unconverged(format!(
+                "fiber law: the axial force keeps one sign across the section at κ = {kappa:.6e} 1/mm (N = {fa:.3e} N at u = {a:.6} mm, {fb:.3e} N at u = {b:.6} mm): no neutral axis"
+            )));
         }
         let root = brent(
             |x| Ok::<f64, ModelError>(f(x).0),

@@ -1,9 +1,9 @@
 //! The fiber law (docs/model.md §10 B1, B6): the moment–curvature law of a beam integrated over
 //! its real cross-section, fibre by fibre, with a compression law of its own.
 //!
-//! - [`geometry`]: the section as chord widths and their exact moments (planar and
+//! - `geometry`: the section as chord widths and their exact moments (planar and
 //!   on-axis cuts);
-//! - [`stress`]: the stress of every fibre, loading and unloading, and its integrals;
+//! - `stress`: the stress of every fibre, loading and unloading, and its integrals;
 //! - [`law`]: the neutral axis from axial balance, the moment and its derivatives;
 //! - [`table`]: the law tabulated once per notch for the solver.
 //!

@@ -245,9 +245,9 @@ fn build(law: &FiberLaw, rev: Option<Reversal>, a: f64, b: f64, r_o: f64) -> Res
         .windows(2)
         .any(|w| !(w[1].kappa_per_mm > w[0].kappa_per_mm))
     {
-        return Err(ModelError::NonConvergence {
-            context: format!("fiber table over [{a:.6e}, {b:.6e}] 1/mm: nodes out of order"),
-        });
+        return Err(ModelError::unconverged(format!(
+            "fiber table over [{a:.6e}, {b:.6e}] 1/mm: nodes out of order"
+        )));
     }
     Ok(Hermite::from_points(&out))
 }

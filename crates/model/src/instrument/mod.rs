@@ -169,7 +169,9 @@ impl InstrumentBuilder {
     pub fn build(self) -> Result<Instrument> {
         checks::check(&self)?;
         let spec = spec(&self)?;
-        let model = Model::new(spec)?;
+        let rest_keys = spec.rest_keys.clone();
+        let model =
+            Model::new(spec).map_err(|e| crate::config::keys::at_config_key(e, &rest_keys))?;
         Ok(Instrument {
             parts: self,
             model: Arc::new(model),

@@ -16,6 +16,7 @@
 //! in *Applications of Bifurcation Theory*, Academic Press, 1977, pp. 359–384.
 //! E. L. Allgower, K. Georg, *Introduction to Numerical Continuation Methods*, SIAM, 2003.
 
+use crate::unconverged::{FailedState, Stop};
 use serde::Serialize;
 
 mod locate;
@@ -219,7 +220,7 @@ pub struct Path {
     sufmin: Vec<f64>,
     complete: bool,
     /// Why the tracer stopped before closure, if it failed on the way.
-    pub(crate) stopped: Option<String>,
+    pub(crate) stopped: Option<Stop>,
     /// Why the trace ended before closure without a failure (the tension ceiling, the
     /// tip tension turning negative, the angle ceiling).
     pub(crate) ended: Option<String>,
@@ -326,7 +327,12 @@ impl Path {
     /// Why the trace stopped early, when the tracer failed on the way (the path up to
     /// there is valid; `multiple_equilibria` and snap-throughs cover that part only).
     pub fn stopped(&self) -> Option<&str> {
-        self.stopped.as_deref()
+        self.stopped.as_ref().map(|s| s.message.as_str())
+    }
+
+    /// The chain's state where the trace stopped on a failure, when the failure had one.
+    pub fn stopped_state(&self) -> Option<&FailedState> {
+        self.stopped.as_ref().and_then(|s| s.state.as_deref())
     }
 
     /// Why the trace ended before full closure without a failure (the tension ceiling of

@@ -4,6 +4,7 @@
 use crate::chain::{Chain, ChainEval};
 use crate::error::{ModelError, Result};
 use crate::linalg::{solve_bordered_lower, solve_in_place};
+use crate::unconverged::FailedState;
 
 use super::PathSettings;
 
@@ -268,22 +269,27 @@ impl<'c, 'm> Continuation<'c, 'm> {
 
     /// A non-convergence error naming the state.
     pub(super) fn fail(&self, what: &str, y: &[f64]) -> ModelError {
-        ModelError::NonConvergence {
-            context: format!(
+        let state = FailedState::new(
+            self.chain.phase,
+            y[0] * self.f_scale,
+            &y[1..=self.n],
+            self.closed,
+        );
+        ModelError::unconverged_at(
+            format!(
                 "{what} at F_app1 = {:.6e} N, θ = [{}] deg, closed = {:?} ({} phase)",
-                y[0] * self.f_scale,
-                y[1..=self.n]
+                state.f_app1_n,
+                state
+                    .theta_rad
                     .iter()
                     .map(|t| format!("{:.4}", t.to_degrees()))
                     .collect::<Vec<_>>()
                     .join(", "),
-                (0..self.n)
-                    .filter(|j| self.closed >> j & 1 == 1)
-                    .map(|j| j + 1)
-                    .collect::<Vec<_>>(),
+                state.closed_notches(),
                 self.chain.phase.as_str()
             ),
-        }
+            state,
+        )
     }
 
     /// Unit tangent at y (zeros for closed notches), oriented so that `t · prev > 0`.

@@ -6,6 +6,7 @@ use crate::roots::{Bracket, brent};
 
 use super::system::{Constraint, Continuation};
 use super::{Path, PointData, PointKind, SegData};
+use crate::unconverged::Stop;
 
 /// Steps at or below this (scaled arclength) cross a corner of the path whatever its
 /// turn: a kink of a beam law (a strain crossing ε_bu, a wrap angle leaving zero).
@@ -28,6 +29,27 @@ const RECORD_MARGIN: f64 = 1e-6;
 
 /// Two events closer than this fraction of the step are the same point.
 const COINCIDENT: f64 = 1e-7;
+
+/// The outcome of one trial step.
+struct Trial {
+    /// The corrector's outcome.
+    corrected: Result<()>,
+    /// Corrected, near the prediction, and with a tangent there.
+    ok: bool,
+    /// Angle between the start and end tangents \[rad\] (∞ when not `ok`).
+    turn: f64,
+}
+
+/// What the events inside one trial step call for.
+enum Events {
+    /// The first event along the step and its arclength, or none.
+    Found(Option<(f64, PointKind)>),
+    /// A contact moment rises and falls inside the step: a shorter step.
+    Shorter,
+    /// An event the step brackets but cannot locate: a shorter step, or the error when
+    /// the step cannot shrink.
+    Unlocated(ModelError),
+}
 
 /// One trial step: from `ya` (tangent `ta`) to `yb` (tangent `tb`) at arclength `h`.
 #[derive(Clone, Copy)]
@@ -105,7 +127,10 @@ impl Continuation<'_, '_> {
         match self.trace_into(&mut path) {
             Ok(()) => Ok(path),
             Err(e @ ModelError::NonConvergence { .. }) if path.len() >= 2 => {
-                path.stopped = Some(e.to_string());
+                path.stopped = Some(Stop {
+                    message: e.to_string(),
+                    state: e.failed_state().cloned().map(Box::new),
+                });
                 path.evaluations = self.ev.evaluations;
                 path.finish();
                 Ok(path)
@@ -182,34 +207,14 @@ impl Continuation<'_, '_> {
                 continue;
             }
             path.steps += 1;
-            // Predictor (second order from the turn of the tangent over the last step) and corrector.
-            for i in 0..dim {
-                let bend = h_prev.map_or(0.0, |hp| 0.5 * h * h * (t[i] - t_prev[i]) / hp);
-                y_new[i] = y[i] + h * t[i] + bend;
-            }
-            y_pred.copy_from_slice(&y_new);
-            let corrected = self.correct(
-                &mut y_new,
-                Constraint::Arc {
-                    t: &t,
-                    y0: &y,
-                    sigma: h,
-                },
+            let trial = self.trial_step(
+                &y,
+                &t,
+                h_prev.map(|hp| (&t_prev[..], hp)),
+                h,
+                (&mut y_new, &mut y_pred, &mut t_new),
             );
-            // The corrector must stay close to the prediction: a long way means the path
-            // bends within the step more than its end tangents show.
-            let moved = (0..dim)
-                .map(|i| (y_new[i] - y_pred[i]).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            let near = moved <= MAX_CORRECTION * h || h <= CORNER_STEP;
-            let ok = corrected.is_ok() && near && self.tangent_here(&t, &mut t_new, &y_new).is_ok();
-            let turn = if ok {
-                let dot: f64 = t.iter().zip(&t_new).map(|(a, b)| a * b).sum();
-                dot.clamp(-1.0, 1.0).acos()
-            } else {
-                f64::INFINITY
-            };
+            let (corrected, ok, turn) = (trial.corrected, trial.ok, trial.turn);
             let corner = ok && h <= CORNER_STEP;
             fresh = false;
             if !ok || (turn > s.max_turn_rad && !corner) {
@@ -236,37 +241,6 @@ impl Continuation<'_, '_> {
                 h *= 0.5;
                 continue;
             }
-            // Contact moments at the step's end and their rates along the path there.
-            let lam_new: Vec<(usize, f64, f64)> = (0..n)
-                .filter(|j| self.closed >> j & 1 == 1)
-                .map(|j| (j, self.contact(j), self.contact_rate(j, &t_new)))
-                .collect();
-            // Candidate events on this step.
-            let mut best: Option<(f64, PointKind)> = None;
-            let mut best_is_contact = false;
-            let mut offer = |sigma: f64,
-                             kind: PointKind,
-                             contact: bool,
-                             y_cand: &[f64],
-                             y_best: &mut Vec<f64>| {
-                let better = match best {
-                    None => true,
-                    Some((b, _)) => {
-                        if contact && !best_is_contact {
-                            sigma < b + COINCIDENT * h
-                        } else if !contact && best_is_contact {
-                            sigma < b - COINCIDENT * h
-                        } else {
-                            sigma < b
-                        }
-                    }
-                };
-                if better {
-                    best = Some((sigma, kind));
-                    best_is_contact = contact;
-                    y_best.copy_from_slice(y_cand);
-                }
-            };
             let step = Step {
                 ya: &y,
                 ta: &t,
@@ -274,74 +248,29 @@ impl Continuation<'_, '_> {
                 tb: &t_new,
                 h,
             };
-            let mut event_error: Option<crate::error::ModelError> = None;
-            for &j in &self.open.clone() {
-                let ea = y[1 + j] - theta_max[j];
-                let eb = y_new[1 + j] - theta_max[j];
-                if ea < 0.0 && eb > 0.0 {
-                    match self.locate_contact(step, j, ea, eb, &mut y_ev) {
-                        Ok(sig) => offer(sig, PointKind::Closure(j), true, &y_ev, &mut y_best),
-                        Err(e) => {
-                            event_error = Some(e);
-                            break;
-                        }
+            let best = match self.step_events(
+                step,
+                &here,
+                &next,
+                rate_a,
+                &theta_max,
+                &mut y_ev,
+                &mut y_best,
+            ) {
+                Events::Found(best) => best,
+                Events::Shorter => {
+                    h *= 0.5;
+                    continue;
+                }
+                // An event the step brackets but cannot locate: a shorter step.
+                Events::Unlocated(e) => {
+                    h *= 0.5;
+                    if h < s.step_min {
+                        return Err(e);
                     }
+                    continue;
                 }
-            }
-            // A contact moment that starts at zero rising (a notch that has just closed)
-            // and ends the step negative has risen and fallen inside it: the reopening is
-            // interior, and its bracket [0, h] would return the start. A shorter step.
-            if lam_new
-                .iter()
-                .any(|&(j, lb, _)| here.lam[j] <= here.noise && here.lam_rate[j] > 0.0 && lb < 0.0)
-                && h > 4.0 * s.step_min
-            {
-                h *= 0.5;
-                continue;
-            }
-            if !lam_new.is_empty() {
-                for &(j, lb, rate_b) in &lam_new {
-                    let la = here.lam[j];
-                    // A notch reopens when its contact moment falls through zero; a value
-                    // within the corrector's noise of zero that is still rising is not one.
-                    // A clearly negative end is a reopening even from a start within the
-                    // noise; a start above the noise needs the moment to be falling.
-                    if event_error.is_none()
-                        && la >= 0.0
-                        && lb < 0.0
-                        && (lb < -next.noise || (la > here.noise && rate_b < 0.0))
-                    {
-                        match self.locate_contact(step, j, la, lb, &mut y_ev) {
-                            Ok(sig) => offer(sig, PointKind::Reopen(j), true, &y_ev, &mut y_best),
-                            Err(e) => {
-                                event_error = Some(e);
-                                break;
-                            }
-                        }
-                    }
-                }
-            }
-            if rate_a * next.rate < 0.0 {
-                let kind = if rate_a > 0.0 {
-                    PointKind::FoldMax
-                } else {
-                    PointKind::FoldMin
-                };
-                if event_error.is_none() {
-                    match self.locate_fold(step, rate_a, next.rate, &mut y_ev) {
-                        Ok(sig) => offer(sig, kind, false, &y_ev, &mut y_best),
-                        Err(e) => event_error = Some(e),
-                    }
-                }
-            }
-            // An event the step brackets but cannot locate: a shorter step.
-            if let Some(e) = event_error {
-                h *= 0.5;
-                if h < s.step_min {
-                    return Err(e);
-                }
-                continue;
-            }
+            };
             after_fold = None;
             zero_events = 0;
             match best {
@@ -388,43 +317,209 @@ impl Continuation<'_, '_> {
                     here = self.here(&t);
                 }
             }
-            let last = &path.points[path.points.len() - 1];
-            if last.f_app1 < 0.0 || last.f_t > self.force_ceiling() {
-                // Leaves the physical domain, or beyond any force of interest.
-                path.ended = Some(if last.f_app1 < 0.0 {
-                    "the tension at the tip (F_app1) turns negative there".to_string()
-                } else {
-                    format!(
-                        "the tension ceiling of the tracer, {} N = min(the cap of the settings, max({} N, {} × the force scale {} N)), is passed with notches {:?} open",
-                        crate::error::number(self.force_ceiling()),
-                        crate::error::number(super::FORCE_CEILING_FLOOR_N),
-                        crate::error::number(s.force_ceiling_rel),
-                        crate::error::short(self.f_scale),
-                        self.open.iter().map(|j| j + 1).collect::<Vec<_>>()
-                    )
-                });
+            if let Some(why) = self.end_reason(path, &mut record, &mut record_upto) {
+                path.ended = Some(why);
                 break;
-            }
-            if s.angle_ceiling_rad.is_finite() {
-                let k = path.points.len() - 1;
-                while record_upto < k {
-                    record = record.max(path.points[record_upto].f_t);
-                    record_upto += 1;
-                }
-                if path.points[k].f_t > record * (1.0 + RECORD_MARGIN)
-                    && path.total_angle(k) >= s.angle_ceiling_rad
-                {
-                    path.ended = Some(format!(
-                        "the angle ceiling of the settings, {} rad, is reached",
-                        s.angle_ceiling_rad
-                    ));
-                    break;
-                }
             }
         }
         path.evaluations = self.ev.evaluations;
         path.finish();
         Ok(())
+    }
+
+    /// One trial step of arclength `h` from `y` (tangent `t`): a second-order predictor
+    /// from the turn of the tangent over the last step (`prev`: its start tangent and
+    /// length), the corrector on the arc, the tangent at the corrected point. Into `out`:
+    /// the corrected point, the predicted point, the new tangent.
+    fn trial_step(
+        &mut self,
+        y: &[f64],
+        t: &[f64],
+        prev: Option<(&[f64], f64)>,
+        h: f64,
+        out: (&mut [f64], &mut [f64], &mut [f64]),
+    ) -> Trial {
+        let (y_new, y_pred, t_new) = out;
+        let dim = y.len();
+        for i in 0..dim {
+            let bend = prev.map_or(0.0, |(t_prev, hp)| 0.5 * h * h * (t[i] - t_prev[i]) / hp);
+            y_new[i] = y[i] + h * t[i] + bend;
+        }
+        y_pred.copy_from_slice(y_new);
+        let corrected = self
+            .correct(y_new, Constraint::Arc { t, y0: y, sigma: h })
+            .map(|_| ());
+        // The corrector must stay close to the prediction: a long way means the path
+        // bends within the step more than its end tangents show.
+        let moved = (0..dim)
+            .map(|i| (y_new[i] - y_pred[i]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let near = moved <= MAX_CORRECTION * h || h <= CORNER_STEP;
+        let ok = corrected.is_ok() && near && self.tangent_here(t, t_new, y_new).is_ok();
+        let turn = if ok {
+            let dot: f64 = t.iter().zip(t_new.iter()).map(|(a, b)| a * b).sum();
+            dot.clamp(-1.0, 1.0).acos()
+        } else {
+            f64::INFINITY
+        };
+        Trial {
+            corrected,
+            ok,
+            turn,
+        }
+    }
+
+    /// The events inside one accepted step, from its start `here` to its end `next`
+    /// (where the chain is evaluated): notches that close, notches that reopen, a fold of
+    /// the tension; the first of them along the step (a contact event before a fold at the
+    /// same point), its point in `y_best`.
+    #[allow(clippy::too_many_arguments)]
+    fn step_events(
+        &mut self,
+        step: Step<'_>,
+        here: &Here,
+        next: &Here,
+        rate_a: f64,
+        theta_max: &[f64],
+        y_ev: &mut [f64],
+        y_best: &mut Vec<f64>,
+    ) -> Events {
+        let n = self.n;
+        let h = step.h;
+        let (y, y_new, t_new) = (step.ya, step.yb, step.tb);
+        let step_min = self.settings.step_min;
+        // Contact moments at the step's end and their rates along the path there.
+        let lam_new: Vec<(usize, f64, f64)> = (0..n)
+            .filter(|j| self.closed >> j & 1 == 1)
+            .map(|j| (j, self.contact(j), self.contact_rate(j, t_new)))
+            .collect();
+        // Candidate events on this step.
+        let mut best: Option<(f64, PointKind)> = None;
+        let mut best_is_contact = false;
+        let mut offer =
+            |sigma: f64, kind: PointKind, contact: bool, y_cand: &[f64], y_best: &mut Vec<f64>| {
+                let better = match best {
+                    None => true,
+                    Some((b, _)) => {
+                        if contact && !best_is_contact {
+                            sigma < b + COINCIDENT * h
+                        } else if !contact && best_is_contact {
+                            sigma < b - COINCIDENT * h
+                        } else {
+                            sigma < b
+                        }
+                    }
+                };
+                if better {
+                    best = Some((sigma, kind));
+                    best_is_contact = contact;
+                    y_best.copy_from_slice(y_cand);
+                }
+            };
+        let mut event_error: Option<crate::error::ModelError> = None;
+        for &j in &self.open.clone() {
+            let ea = y[1 + j] - theta_max[j];
+            let eb = y_new[1 + j] - theta_max[j];
+            if ea < 0.0 && eb > 0.0 {
+                match self.locate_contact(step, j, ea, eb, y_ev) {
+                    Ok(sig) => offer(sig, PointKind::Closure(j), true, y_ev, y_best),
+                    Err(e) => {
+                        event_error = Some(e);
+                        break;
+                    }
+                }
+            }
+        }
+        // A contact moment that starts at zero rising (a notch that has just closed)
+        // and ends the step negative has risen and fallen inside it: the reopening is
+        // interior, and its bracket [0, h] would return the start. A shorter step.
+        if lam_new
+            .iter()
+            .any(|&(j, lb, _)| here.lam[j] <= here.noise && here.lam_rate[j] > 0.0 && lb < 0.0)
+            && h > 4.0 * step_min
+        {
+            return Events::Shorter;
+        }
+        if !lam_new.is_empty() {
+            for &(j, lb, rate_b) in &lam_new {
+                let la = here.lam[j];
+                // A notch reopens when its contact moment falls through zero; a value
+                // within the corrector's noise of zero that is still rising is not one.
+                // A clearly negative end is a reopening even from a start within the
+                // noise; a start above the noise needs the moment to be falling.
+                if event_error.is_none()
+                    && la >= 0.0
+                    && lb < 0.0
+                    && (lb < -next.noise || (la > here.noise && rate_b < 0.0))
+                {
+                    match self.locate_contact(step, j, la, lb, y_ev) {
+                        Ok(sig) => offer(sig, PointKind::Reopen(j), true, y_ev, y_best),
+                        Err(e) => {
+                            event_error = Some(e);
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        if rate_a * next.rate < 0.0 {
+            let kind = if rate_a > 0.0 {
+                PointKind::FoldMax
+            } else {
+                PointKind::FoldMin
+            };
+            if event_error.is_none() {
+                match self.locate_fold(step, rate_a, next.rate, y_ev) {
+                    Ok(sig) => offer(sig, kind, false, y_ev, y_best),
+                    Err(e) => event_error = Some(e),
+                }
+            }
+        }
+        match event_error {
+            Some(e) => Events::Unlocated(e),
+            None => Events::Found(best),
+        }
+    }
+
+    /// Why the trace ends at its last point without a failure, if it does: the tension at
+    /// the tip turns negative, the tension ceiling is passed, or the angle ceiling of the
+    /// settings is reached at a new record tension (`record` is the largest tension of
+    /// the points before `record_upto`, advanced here).
+    fn end_reason(&self, path: &Path, record: &mut f64, record_upto: &mut usize) -> Option<String> {
+        let s = self.settings;
+        let last = &path.points[path.points.len() - 1];
+        if last.f_app1 < 0.0 || last.f_t > self.force_ceiling() {
+            // Leaves the physical domain, or beyond any force of interest.
+            return Some(if last.f_app1 < 0.0 {
+                "the tension at the tip (F_app1) turns negative there".to_string()
+            } else {
+                format!(
+                    "the tension ceiling of the tracer, {} N = min(the cap of the settings, max({} N, {} × the force scale {} N)), is passed with notches {:?} open",
+                    crate::error::number(self.force_ceiling()),
+                    crate::error::number(super::FORCE_CEILING_FLOOR_N),
+                    crate::error::number(s.force_ceiling_rel),
+                    crate::error::short(self.f_scale),
+                    self.open.iter().map(|j| j + 1).collect::<Vec<_>>()
+                )
+            });
+        }
+        if s.angle_ceiling_rad.is_finite() {
+            let k = path.points.len() - 1;
+            while *record_upto < k {
+                *record = record.max(path.points[*record_upto].f_t);
+                *record_upto += 1;
+            }
+            if path.points[k].f_t > *record * (1.0 + RECORD_MARGIN)
+                && path.total_angle(k) >= s.angle_ceiling_rad
+            {
+                return Some(format!(
+                    "the angle ceiling of the settings, {} rad, is reached",
+                    s.angle_ceiling_rad
+                ));
+            }
+        }
+        None
     }
 
     /// An event due at the current point: an open notch at θ_max moving up, or a closed

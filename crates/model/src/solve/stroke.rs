@@ -8,6 +8,7 @@ use crate::error::{ModelError, Result, short};
 use crate::path::{Continuation, Crossing, Path, PathState};
 use crate::state::State;
 use crate::stroke::{stroke_mm, wire_path_mm};
+use crate::unconverged::FailedState;
 
 use super::{Solver, too_high, unsolved};
 
@@ -297,15 +298,17 @@ impl Solver<'_> {
             let mut state = chain.state(ps.f_app1_n, &ps.theta, ps.closed, &mut ev);
             state.multiple_equilibria = again;
             if !state.residuals.ok() {
-                return Err(ModelError::NonConvergence {
-                    context: format!(
+                return Err(ModelError::unconverged_at(
+                    format!(
                         "the state found misses the residual bounds: |ΔM| = {:.2e} N·mm (bound {:.2e}), contact = {:.2e} N·mm (bound {:.2e})",
                         state.residuals.moment_nmm,
                         state.residuals.moment_bound_nmm(),
                         state.residuals.contact_nmm,
                         state.residuals.contact_bound_nmm()
                     ),
-                });
+                    FailedState::new(chain.phase, ps.f_app1_n, &ps.theta, ps.closed)
+                        .with_residuals(state.residuals),
+                ));
             }
             out.push(StrokePoint {
                 stroke_mm: u,
@@ -351,7 +354,7 @@ fn refine_peak(
     let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
     let (mut fc, mut fd) = (stroke_at(c)?, stroke_at(d)?);
     for _ in 0..60 {
-        if b - a <= 1e-12 {
+        if b - a <= crate::tolerance::SEGMENT_SEARCH {
             break;
         }
         if fc > fd {
@@ -401,7 +404,7 @@ fn locate(
     let w = crate::roots::brent(
         &mut stroke_at,
         crate::roots::Bracket::new(w_a, ua - target, w_b, ub - target),
-        1e-14,
+        crate::tolerance::SEGMENT_ROOT,
         200,
     )?;
     cont.point_on_segment(path, seg, w)

@@ -13,13 +13,6 @@ macro_rules! change_the_design {
     };
 }
 
-pub(super) fn no_solution_note(f: f64) -> String {
-    format!(
-        "sequential algorithm: F_t(F_app1) jumps over {} N (no solution)",
-        number(f)
-    )
-}
-
 /// What to change when a tension asked for cannot be solved.
 const HINT_FORCES: &str = concat!(
     "ask for other tensions (a smaller range or another step: --forces), or ",
@@ -53,6 +46,7 @@ pub(super) fn no_sequential_solution(model: &Model, force: f64, phase: Phase) ->
         at: at_force(force, phase),
         reason: "the sequential algorithm has no solution (F_t(F_app1) jumps over this tension)".into(),
         hint: "use the quasi-static path, which has a solution at every tension ([model] solver = \"path\", the default), or ask for other tensions (--forces)".into(),
+        state: None,
     }
 }
 
@@ -80,5 +74,6 @@ pub(crate) fn too_high(model: &Model, path: &Path, force: f64) -> ModelError {
             "ask for tensions up to {top} N (--forces), or {}",
             change_the_design!()
         ),
+        state: path.stopped_state().cloned().map(Box::new),
     }
 }

@@ -1,12 +1,23 @@
 //! summary.json of a design run: the inputs, the design, its verification, the search.
 
 use serde::Serialize;
-use sidenotch_model::Instrument;
-use sidenotch_optimizer::{
-    ConstraintReport, DesignOutcome, DesignProblem, Verification, YieldEstimate,
-};
+use sidenotch_optimizer::{ConstraintReport, DesignProblem, Verification, YieldEstimate};
 
-use super::args::{DesignArgs, round9};
+use super::{DESIGN_CONFIG, DesignRun};
+
+/// What summary.json records besides the run.
+#[derive(Debug, Clone, Default)]
+pub struct SummaryOptions {
+    /// The config the design started from (`--like`), as the user named it.
+    pub base_config: Option<String>,
+    /// Leave out what differs between runs (run time, rate, stage timings).
+    pub reproducible: bool,
+}
+
+/// Degrees from radians lose the last digit (180 → 179.99999999999997): round to 1e-9.
+pub fn round9(v: f64) -> f64 {
+    (v * 1e9).round() / 1e9
+}
 
 /// The inputs as recorded in summary.json.
 #[derive(Serialize)]
@@ -105,15 +116,20 @@ struct DesignOut {
     notches: Vec<NotchOut>,
 }
 
-pub(super) fn summary_json(
+/// summary.json of `run` (the problem it solved, the options of the record, and the
+/// cut files as they were written or why they could not be).
+pub fn summary_json(
+    run: &DesignRun,
     problem: &DesignProblem,
-    a: &DesignArgs,
-    outcome: &DesignOutcome,
-    inst: &Instrument,
-    v: &Verification,
-    name: &str,
+    options: &SummaryOptions,
     cut: &serde_json::Value,
 ) -> String {
+    let (outcome, inst, v, name) = (
+        &run.outcome,
+        &run.instrument,
+        &run.verification,
+        run.name.as_str(),
+    );
     let chosen = outcome.design();
     let r = chosen.evaluation.responses.as_ref();
     let model = Some(inst.model());
@@ -144,7 +160,7 @@ pub(super) fn summary_json(
             outer_diameter_mm: problem.base.outer_diameter_mm(),
             inner_diameter_mm: problem.base.inner_diameter_mm(),
             material: problem.material_name(),
-            base_config: a.like.as_ref().map(|p| p.display().to_string()),
+            base_config: options.base_config.clone(),
             effects: problem.base.effects().iter().map(|e| e.name()).collect(),
             mu: problem.mu(),
             max_force_n: problem.max_force_n,
@@ -163,7 +179,7 @@ pub(super) fn summary_json(
         },
         design: DesignOut {
             name: name.to_string(),
-            file: "design.toml".into(),
+            file: DESIGN_CONFIG.into(),
             n: inst.notches().len(),
             theta_max_deg: model
                 .as_ref()
@@ -216,10 +232,10 @@ pub(super) fn summary_json(
             threads: outcome.threads,
         },
         candidates_evaluated: outcome.evaluations,
-        run_time_s: (!a.reproducible).then_some(outcome.seconds),
-        candidates_per_second: (!a.reproducible)
+        run_time_s: (!options.reproducible).then_some(outcome.seconds),
+        candidates_per_second: (!options.reproducible)
             .then(|| outcome.evaluations as f64 / outcome.seconds.max(1e-9)),
-        stages: (!a.reproducible).then_some(outcome.stages.as_slice()),
+        stages: (!options.reproducible).then_some(outcome.stages.as_slice()),
         cut_files: cut,
     };
     serde_json::to_string_pretty(&summary).expect("the summary serializes")

@@ -1,4 +1,5 @@
-//! Tables of solved states: CSV, JSON and the measurement CSV of docs/formats.md §2.
+//! Tables of solved states: the CSV and JSON of `sidenotch simulate` (docs/formats.md §3)
+//! and the measurement CSV of docs/formats.md §2.
 
 use serde::Serialize;
 use sidenotch_model::{LoadPoint, Model, Residuals, SnapThrough, State};
@@ -179,7 +180,7 @@ pub fn table_json(
                 phase: lp.phase.as_str(),
                 force_n: lp.force_n,
                 status: if s.is_some() { "ok" } else { "no_solution" },
-                note: lp.note.clone(),
+                note: lp.note.as_ref().map(ToString::to_string),
                 theta_deg: s.map(|s| s.theta_deg()),
                 f_app1_n: s.map(|s| s.f_app1_n),
                 closed: s.map(|s| s.closed_notches()).unwrap_or_default(),
@@ -243,7 +244,50 @@ pub fn table_json(
 
 #[cfg(test)]
 mod tests {
-    use super::num;
+    use super::*;
+    use sidenotch_model::{Solver, samples};
+
+    fn history() -> (sidenotch_model::Instrument, Vec<LoadPoint>) {
+        let inst = samples::instrument("sample-1").expect("embedded sample");
+        let points = Solver::new(inst.model())
+            .history(&[0.0, 0.5, 1.0, 1.5, 1.0, 0.5])
+            .expect("sample 1 solves");
+        (inst, points)
+    }
+
+    #[test]
+    fn the_table_has_a_row_per_point_and_the_columns_of_every_notch() {
+        let (inst, points) = history();
+        let csv = table_csv(inst.model(), &points, None);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 1 + points.len());
+        let columns = lines[0].split(',').count();
+        assert!(lines[1..].iter().all(|l| l.split(',').count() == columns));
+        let n = inst.notches().len();
+        assert!(lines[0].contains(&format!("theta_{n}_deg")), "{}", lines[0]);
+    }
+
+    #[test]
+    fn the_measurement_csv_reads_back_as_the_states_it_came_from() {
+        let (_, points) = history();
+        let text = measurements_csv(&points);
+        let m = sidenotch_measure::Measurements::parse("simulated.csv", &text)
+            .expect("the measurement CSV is a valid measurement file");
+        let states = points.iter().filter(|p| p.state.is_some()).count();
+        assert_eq!(m.groups.len(), states);
+        let first = points[1].state.as_ref().expect("solved");
+        let g = m
+            .groups
+            .iter()
+            .find(|g| g.phase == points[1].phase && g.force_n == points[1].force_n)
+            .expect("the group of the second point");
+        let theta = g.values[&sidenotch_measure::Quantity::Theta][0].1;
+        assert!(
+            (theta - first.theta_deg()).abs() < 1e-6,
+            "{theta} vs {}",
+            first.theta_deg()
+        );
+    }
 
     #[test]
     fn numbers_are_short_and_exact_to_nine_decimals() {

@@ -1,19 +1,19 @@
 //! evaluations.csv and pareto.csv of a design run.
 
-use std::path::Path;
-
-use anyhow::Result;
+use sidenotch_measure::data::num;
 use sidenotch_optimizer::{DesignOutcome, DesignProblem, constraint_names};
 
-use crate::output::num;
+use crate::error::{Error, Result};
 
-pub(super) fn write_evaluations(
-    path: &Path,
-    problem: &DesignProblem,
-    outcome: &DesignOutcome,
-) -> Result<()> {
+/// The bytes of a table built in memory.
+fn finish(w: csv::Writer<Vec<u8>>, table: &'static str) -> Result<Vec<u8>> {
+    w.into_inner().map_err(|e| Error::table(table, e))
+}
+
+/// evaluations.csv: every design evaluated, one row each (its origin, feasibility, the
+/// responses, the most violated constraint, the dimensions of every notch).
+pub fn evaluations_csv(problem: &DesignProblem, outcome: &DesignOutcome) -> Result<Vec<u8>> {
     let n_max = outcome.layouts.iter().map(|l| l.n).max().unwrap_or(0);
-    crate::files::check_new(path)?;
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = [
         "id",
@@ -37,11 +37,11 @@ pub(super) fn write_evaluations(
     .iter()
     .map(|s| s.to_string())
     .collect();
-    for (k, d) in ["depth", "beam_length", "tooth_height"].iter().enumerate() {
-        let _ = k;
+    for d in ["depth", "beam_length", "tooth_height"] {
         header.extend((1..=n_max).map(|j| format!("{d}_{j}_mm")));
     }
-    w.write_record(&header)?;
+    w.write_record(&header)
+        .map_err(|e| Error::table("evaluations.csv", e))?;
     for (id, rec) in outcome.records.iter().enumerate() {
         let e = &rec.evaluation;
         let names = constraint_names(problem, e.n);
@@ -82,13 +82,15 @@ pub(super) fn write_evaluations(
                 });
             }
         }
-        w.write_record(&row)?;
+        w.write_record(&row)
+            .map_err(|e| Error::table("evaluations.csv", e))?;
     }
-    crate::files::write_csv(path, w)
+    finish(w, "evaluations.csv")
 }
 
-pub(super) fn write_pareto(path: &Path, outcome: &DesignOutcome, front: &[usize]) -> Result<()> {
-    crate::files::check_new(path)?;
+/// pareto.csv: the Pareto front (`front`: indices into the outcome's records), one row
+/// per design with its dimensions as `depth/beam/tooth` per notch.
+pub fn pareto_csv(outcome: &DesignOutcome, front: &[usize]) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record([
         "evaluation_id",
@@ -97,7 +99,8 @@ pub(super) fn write_pareto(path: &Path, outcome: &DesignOutcome, front: &[usize]
         "length_mm",
         "peak_strain",
         "design",
-    ])?;
+    ])
+    .map_err(|e| Error::table("pareto.csv", e))?;
     for &i in front {
         let e = &outcome.records[i].evaluation;
         let r = e.responses.as_ref().expect("feasible");
@@ -118,7 +121,8 @@ pub(super) fn write_pareto(path: &Path, outcome: &DesignOutcome, front: &[usize]
             num(r.length_mm),
             num(r.peak_strain),
             dims.join(" "),
-        ])?;
+        ])
+        .map_err(|e| Error::table("pareto.csv", e))?;
     }
-    crate::files::write_csv(path, w)
+    finish(w, "pareto.csv")
 }
