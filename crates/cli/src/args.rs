@@ -7,8 +7,6 @@ use anyhow::Result;
 use sidenotch_measure::Measurements;
 use sidenotch_model::{Instrument, samples};
 
-use crate::quantity::{ForceSeries, LengthMm, parse_option};
-
 /// `--config` and `--data` of the commands that compare with measurements.
 #[derive(clap::Args, Debug)]
 pub struct ConfigData {
@@ -38,23 +36,10 @@ pub fn load_instrument(config: Option<&Path>) -> Result<Instrument> {
     }
 }
 
-/// `--forces` text as tensions \[N\] (see [`ForceSeries`]).
-pub fn parse_forces(text: &str) -> Result<Vec<f64>> {
-    Ok(parse_option::<ForceSeries>(text, "--forces")?.into_newtons())
-}
-
-/// A length \[mm\] (see [`LengthMm`]), refused naming `what`.
-pub fn parse_length(text: &str, what: &str) -> Result<f64> {
-    Ok(parse_option::<LengthMm>(text, what)?.mm())
-}
-
 /// The output folder: the given one, or `out/<command>-<name>/`.
 pub fn output_dir(out: Option<&Path>, command: &str, name: &str) -> PathBuf {
     match out {
         Some(p) => p.to_path_buf(),
-        None => PathBuf::from("out").join(format!("{command}-{}", sanitize(name))),
+        None => PathBuf::from("out").join(format!("{command}-{}", sidenotch::cut::file_stem(name))),
     }
 }
-
-/// A name safe as a file name: letters, digits, `-`, `_`, `.`; anything else becomes `_`.
-pub use sidenotch::cut::file_stem as sanitize;

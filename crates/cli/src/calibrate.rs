@@ -11,7 +11,6 @@ use sidenotch_measure::calibrate::{
 };
 use sidenotch_model::Instrument;
 
-use crate::args::sanitize;
 use crate::error::input;
 use crate::files::Session;
 use crate::progress::bar;
@@ -186,7 +185,12 @@ pub fn run(a: CalibrateArgs, session: &Session) -> Result<()> {
         Some(dir) => sets
             .iter()
             .chain(&predict)
-            .map(|s| dir.join(format!("{}.toml", sanitize(s.instrument.name()))))
+            .map(|s| {
+                dir.join(format!(
+                    "{}.toml",
+                    sidenotch::cut::file_stem(s.instrument.name())
+                ))
+            })
             .collect(),
         None => Vec::new(),
     };

@@ -143,11 +143,11 @@ pub fn write_cut_files(
     formats: &[Format],
     dir: &Path,
 ) -> Result<CutSummary> {
-    write_cut(session, cut_files(inst, settings, dialect, formats)?, dir)
+    write_cut(session, &cut_files(inst, settings, dialect, formats)?, dir)
 }
 
 /// Write cut files made in memory into `dir`; the summary names the files written.
-pub fn write_cut(session: &Session, cut: CutFiles, dir: &Path) -> Result<CutSummary> {
+pub fn write_cut(session: &Session, cut: &CutFiles, dir: &Path) -> Result<CutSummary> {
     session.plan_all(
         &cut.files
             .iter()
@@ -155,7 +155,7 @@ pub fn write_cut(session: &Session, cut: CutFiles, dir: &Path) -> Result<CutSumm
             .collect::<Vec<_>>(),
     )?;
     session.create_dir(dir)?;
-    let mut summary = cut.summary;
+    let mut summary = cut.summary.clone();
     for f in &cut.files {
         let path = dir.join(&f.name);
         session.write(&path, &f.bytes)?;

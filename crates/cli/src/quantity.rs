@@ -38,16 +38,6 @@ pub fn option_message(option: &str, cause: &QuantityError) -> String {
     format!("{option}: {cause}")
 }
 
-/// Parse `text` as the value of `option`, refused with [`option_message`] as an input
-/// error (exit code 2), for callers that parse text themselves rather than through clap.
-pub fn parse_option<T: FromStr<Err = QuantityError>>(
-    text: &str,
-    option: &str,
-) -> anyhow::Result<T> {
-    text.parse()
-        .map_err(|e: QuantityError| crate::error::input(option_message(option, &e)))
-}
-
 /// The unit suffixes a quantity accepts, each with its factor to the internal unit.
 #[derive(Debug, Clone, Copy)]
 pub struct Units {
@@ -369,7 +359,8 @@ mod tests {
 
     #[test]
     fn a_refusal_names_the_option_in_front() {
-        let e = parse_option::<LengthMm>("12xx", "--lumen").unwrap_err();
+        let cause = "12xx".parse::<LengthMm>().unwrap_err();
+        let e = crate::error::input(option_message("--lumen", &cause));
         assert_eq!(
             e.to_string(),
             "--lumen: `12xx` is not a number (units: mm, cm, um, µm)"

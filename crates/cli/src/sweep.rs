@@ -12,7 +12,7 @@ use sidenotch_plot::{Chart, Heatmap, Series, Style};
 use crate::args::{load_instrument, output_dir};
 use crate::files::Session;
 use crate::progress::BarObserver;
-use crate::quantity::{AngleRad, ValueSeries, Vary, parse_option};
+use crate::quantity::{AngleRad, Vary};
 use sidenotch_measure::data::num;
 
 /// Arguments of `sweep`.
@@ -44,12 +44,6 @@ pub struct SweepArgs {
     /// Do not draw the plots.
     #[arg(long)]
     pub no_plot: bool,
-}
-
-/// `A:B:STEP` (B included, negative values allowed) or a list `v1,v2` (see
-/// [`ValueSeries`]), refused naming `what`.
-pub fn parse_values(text: &str, what: &str) -> Result<Vec<f64>> {
-    Ok(parse_option::<ValueSeries>(text, what)?.into_values())
 }
 
 /// Run `sweep`: every grid point solved, the table and the figures.

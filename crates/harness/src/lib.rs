@@ -149,24 +149,27 @@ pub fn curve(data: &[u8]) {
 /// The unit parsers of the command line (forces, angles, lengths, tubes, counts, lists).
 pub fn units(data: &[u8]) {
     let t = text(data);
-    use sidenotch_cli::{args, design, sweep};
-    if let Ok(f) = args::parse_forces(&t) {
+    use sidenotch_cli::quantity::{
+        AngleRad, CountRange, ForceSeries, LengthMm, TubeSize, ValueSeries,
+    };
+    if let Ok(f) = t.parse::<ForceSeries>() {
+        let f = f.newtons();
         assert!(!f.is_empty() && f.len() <= 1_000_000);
         f.iter().for_each(|v| finite("force", *v));
     }
-    if let Ok(v) = design::parse_angle(&t, "--target") {
-        finite("angle", v);
+    if let Ok(v) = t.parse::<AngleRad>() {
+        finite("angle", v.rad());
     }
-    if let Ok(v) = args::parse_length(&t, "--lumen") {
-        finite("length", v);
+    if let Ok(v) = t.parse::<LengthMm>() {
+        finite("length", v.mm());
     }
-    if let Ok((od, id)) = design::parse_tube(&t) {
-        finite("od", od);
-        finite("id", id);
+    if let Ok(tube) = t.parse::<TubeSize>() {
+        finite("od", tube.od_mm());
+        finite("id", tube.id_mm());
     }
-    let _ = design::parse_count_range(&t);
-    if let Ok(v) = sweep::parse_values(&t, "--vary") {
-        v.iter().for_each(|x| finite("value", *x));
+    let _ = t.parse::<CountRange>();
+    if let Ok(v) = t.parse::<ValueSeries>() {
+        v.values().iter().for_each(|x| finite("value", *x));
     }
 }
 

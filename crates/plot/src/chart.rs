@@ -40,6 +40,17 @@ pub struct Series {
     pub color: usize,
 }
 
+impl Series {
+    /// The points with both coordinates finite (the ones drawn).
+    fn finite_points(&self) -> Vec<(f64, f64)> {
+        self.points
+            .iter()
+            .copied()
+            .filter(|p| p.0.is_finite() && p.1.is_finite())
+            .collect()
+    }
+}
+
 /// A chart: axes and series.
 #[derive(Debug, Clone, Default)]
 pub struct Chart {
@@ -219,12 +230,7 @@ fn marks(
     };
     let mut m = Vec::new();
     for s in &c.series {
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .collect();
+        let pts = s.finite_points();
         if matches!(s.style, Style::Line | Style::LineMarkers) {
             m.extend(legend::trace(&pts, x, y));
         } else {
@@ -454,12 +460,7 @@ pub(crate) fn draw_chart<DB: DrawingBackend>(
     }
     for s in &c.series {
         let color = series_color(s.color);
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|p| p.0.is_finite() && p.1.is_finite())
-            .collect();
+        let pts = s.finite_points();
         if let Some(err) = &s.error {
             chart.draw_series(
                 s.points

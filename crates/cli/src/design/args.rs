@@ -9,9 +9,7 @@ use sidenotch_optimizer::{DesignProblem, EnvelopeCriterion, Objective, base_inst
 
 use super::material::MaterialArg;
 use crate::error::input;
-use crate::quantity::{
-    AngleRad, CountRange, ForceN, LengthMm, Share, TemperatureC, TubeSize, parse_option,
-};
+use crate::quantity::{AngleRad, CountRange, ForceN, LengthMm, Share, TemperatureC, TubeSize};
 
 /// Lumen criteria of `--envelope`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -217,23 +215,6 @@ pub struct DesignArgs {
     /// seed give the same bytes.
     #[arg(long)]
     pub reproducible: bool,
-}
-
-/// `--target`-like text as an angle \[rad\] (see [`AngleRad`]), refused naming `what`.
-pub fn parse_angle(text: &str, what: &str) -> Result<f64> {
-    Ok(parse_option::<AngleRad>(text, what)?.rad())
-}
-
-/// `--tube` text as (OD, ID) \[mm\] (see [`TubeSize`]).
-pub fn parse_tube(text: &str) -> Result<(f64, f64)> {
-    let t = parse_option::<TubeSize>(text, "--tube")?;
-    Ok((t.od_mm(), t.id_mm()))
-}
-
-/// `--notches` text as (fewest, most) (see [`CountRange`]).
-pub fn parse_count_range(text: &str) -> Result<(usize, usize)> {
-    let c = parse_option::<CountRange>(text, "--notches")?;
-    Ok((c.lo, c.hi))
 }
 
 /// A value with 4 decimals at most, trailing zeros trimmed (for the report).

@@ -6,7 +6,7 @@ mod figures;
 mod material;
 mod report;
 
-pub use args::{DesignArgs, parse_angle, parse_count_range, parse_tube};
+pub use args::DesignArgs;
 pub use material::MaterialArg;
 
 use std::path::{Path, PathBuf};
@@ -80,7 +80,7 @@ fn design_outputs(a: &DesignArgs, problem: &DesignProblem, dir: &Path, name: &st
             v.extend(crate::files::figure_files(&dir.join(f)));
         }
     }
-    let stem = crate::args::sanitize(name);
+    let stem = sidenotch::cut::file_stem(name);
     for f in sidenotch_export::Format::ALL {
         v.extend(f.file_names(&stem).iter().map(|n| dir.join("cut").join(n)));
     }
@@ -128,7 +128,7 @@ fn run_design(a: &DesignArgs, session: &Session) -> Result<()> {
         .cut
         .as_ref()
         .map_err(|e| anyhow::anyhow!("{e}"))
-        .and_then(|c| crate::export::write_cut(session, c.clone(), &dir.join("cut")))
+        .and_then(|c| crate::export::write_cut(session, c, &dir.join("cut")))
     {
         Ok(mut s) => {
             files.extend(s.files.iter().map(PathBuf::from));

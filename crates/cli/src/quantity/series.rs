@@ -79,11 +79,6 @@ impl ForceSeries {
     pub fn newtons(&self) -> &[f64] {
         &self.0
     }
-
-    /// The tensions \[N\].
-    pub fn into_newtons(self) -> Vec<f64> {
-        self.0
-    }
 }
 
 impl FromStr for ForceSeries {
@@ -121,11 +116,6 @@ impl ValueSeries {
     /// The values, in the order given.
     pub fn values(&self) -> &[f64] {
         &self.0
-    }
-
-    /// The values.
-    pub fn into_values(self) -> Vec<f64> {
-        self.0
     }
 }
 
@@ -209,7 +199,7 @@ mod tests {
     use super::*;
 
     fn forces(text: &str) -> Vec<f64> {
-        text.parse::<ForceSeries>().unwrap().into_newtons()
+        text.parse::<ForceSeries>().unwrap().newtons().to_vec()
     }
 
     #[test]
@@ -268,7 +258,7 @@ mod tests {
 
     #[test]
     fn sweep_ranges_allow_negative_values_and_include_the_end() {
-        let v = |t: &str| t.parse::<ValueSeries>().unwrap().into_values();
+        let v = |t: &str| t.parse::<ValueSeries>().unwrap().values().to_vec();
         let r = v("-0.2:0.2:0.1");
         assert_eq!(r.len(), 5);
         assert!((r[0] + 0.2).abs() < 1e-15 && r[4] == 0.2 && r[2].abs() < 1e-12);

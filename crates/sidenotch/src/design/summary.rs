@@ -132,7 +132,7 @@ pub fn summary_json(
     );
     let chosen = outcome.design();
     let r = chosen.evaluation.responses.as_ref();
-    let model = Some(inst.model());
+    let model = inst.model();
     let notches = inst
         .notches()
         .iter()
@@ -143,12 +143,8 @@ pub fn summary_json(
             beam_length_mm: t.beam_length_mm,
             tooth_height_mm: t.tooth_height_mm,
             beam_thickness_mm: inst.outer_diameter_mm() - t.depth_mm,
-            theta_max_deg: model
-                .as_ref()
-                .map_or(f64::NAN, |m| m.notches[j].theta_max.to_degrees()),
-            closure_strain: model.as_ref().map_or(f64::NAN, |m| {
-                m.notches[j].peak_strain(m.notches[j].theta_max)
-            }),
+            theta_max_deg: model.notches[j].theta_max.to_degrees(),
+            closure_strain: model.notches[j].peak_strain(model.notches[j].theta_max),
         })
         .collect();
     let summary = Summary {
@@ -181,9 +177,7 @@ pub fn summary_json(
             name: name.to_string(),
             file: DESIGN_CONFIG.into(),
             n: inst.notches().len(),
-            theta_max_deg: model
-                .as_ref()
-                .map_or(f64::NAN, |m| m.theta_max_total().to_degrees()),
+            theta_max_deg: model.theta_max_total().to_degrees(),
             notches,
         },
         constraints: &v.constraints,
