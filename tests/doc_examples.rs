@@ -363,12 +363,14 @@ fn pages() -> Vec<String> {
 }
 
 /// The pages with command examples, each run by a test of its own below (in parallel).
-const PAGES: [&str; 7] = [
+const PAGES: [&str; 9] = [
     "README.md",
     "docs/adding-an-effect.md",
     "docs/design.md",
     "docs/export.md",
     "docs/model.md",
+    "docs/python.md",
+    "docs/scale.md",
     "docs/tutorial-missing-effect.md",
     "docs/tutorial-real-bench.md",
 ];
@@ -426,14 +428,26 @@ fn model() {
     check(PAGES[4]);
 }
 
+/// Its install command is skipped; its Python blocks run in the package's tests.
+#[test]
+fn python() {
+    check(PAGES[5]);
+}
+
+/// Its cluster commands are skipped; the study runs in the package's tests at small size.
+#[test]
+fn scale() {
+    check(PAGES[6]);
+}
+
 #[test]
 fn tutorial_missing_effect() {
-    check(PAGES[5]);
+    check(PAGES[7]);
 }
 
 #[test]
 fn tutorial_real_bench() {
-    check(PAGES[6]);
+    check(PAGES[8]);
 }
 
 #[test]

@@ -4,8 +4,10 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
+pub use sidenotch::diagnosis::Mode;
+use sidenotch::diagnosis::declare_bench;
 use sidenotch_measure::diagnose::Candidate;
-use sidenotch_measure::{DiagnoseSettings, Diagnosis, Greedy, Measurements, diagnose, greedy};
+use sidenotch_measure::{Diagnosis, Greedy, Measurements};
 use sidenotch_model::Instrument;
 
 use crate::args::{ConfigData, output_dir};
@@ -53,37 +55,6 @@ pub struct DiagnoseArgs {
     pub refit: Vec<String>,
 }
 
-/// The instrument with the `--bench` items added to its `[bench]`.
-pub fn declare_bench(inst: Instrument, items: &[String]) -> Result<Instrument> {
-    if items.is_empty() {
-        return Ok(inst);
-    }
-    let mut parts = inst.to_builder();
-    for item in items {
-        match item.trim() {
-            "insert" => parts.bench.insert = true,
-            "tip_contact" | "tip-contact" => parts.bench.tip_contact = true,
-            other => {
-                return Err(crate::error::input(format!(
-                    "--bench {other}: the bench items are insert and tip_contact"
-                )));
-            }
-        }
-    }
-    Ok(parts.build()?)
-}
-
-/// How `run_diagnosis` runs.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Mode {
-    /// The error ladder.
-    pub greedy: bool,
-    /// Fit rest angles the data read.
-    pub fit_rest_angles: bool,
-    /// No predictive checks.
-    pub no_predictive: bool,
-}
-
 /// Run the diagnosis (greedy or not) with a progress bar.
 pub fn run_diagnosis(
     inst: &Instrument,
@@ -98,34 +69,7 @@ pub fn run_diagnosis(
         pb.set_position(done as u64);
         pb.set_message(format!("fitted {name}"));
     };
-    let settings = DiagnoseSettings {
-        exclude: exclude.to_vec(),
-        progress: Some(&progress),
-        fit: sidenotch_measure::FitSettings {
-            pin_rest_angles: !mode.fit_rest_angles,
-            ..Default::default()
-        },
-        no_predictive: mode.no_predictive,
-        refit: refit.to_vec(),
-    };
-    let g = if mode.greedy {
-        greedy(inst, data, &settings)?
-    } else {
-        let first = diagnose(inst, data, &settings)?;
-        let best = first.candidates.iter().find(|c| c.eligible);
-        Greedy {
-            instrument: best.map_or_else(
-                || first.baseline_instrument.clone(),
-                |c| c.instrument.clone(),
-            ),
-            final_metrics: best.map_or(first.baseline.metrics, |c| c.metrics),
-            final_chi2: best.map_or(first.baseline.chi2, |c| c.chi2),
-            stopped: String::new(),
-            final_verdict: first.verdict.clone(),
-            first,
-            ladder: Vec::new(),
-        }
-    };
+    let g = sidenotch::diagnosis::run_diagnosis(inst, data, exclude, refit, mode, Some(&progress))?;
     pb.finish_and_clear();
     Ok(g)
 }
@@ -305,7 +249,7 @@ pub fn ladder_text(g: &Greedy) -> String {
 /// figure), the final config (`--out`).
 pub fn run(a: DiagnoseArgs, session: &Session) -> Result<()> {
     let (inst, data) = a.input.load()?;
-    let inst = declare_bench(inst, &a.bench)?;
+    let inst = declare_bench(inst, &a.bench, "--bench")?;
     sidenotch_measure::diagnose::check_exclude(&a.exclude)?;
     let t = std::time::Instant::now();
     let mode = Mode {

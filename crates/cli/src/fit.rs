@@ -4,17 +4,12 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use serde::Serialize;
-use sidenotch_measure::plausible::judge;
-use sidenotch_measure::predictive::{Predictive, predictive};
-use sidenotch_measure::{
-    FitSettings, FittedParam, Metrics, ParamRef, compare, fit, noise::estimate,
-};
+use sidenotch::fitting::{FitRun, fit_with_report, param_refs};
+use sidenotch_measure::FitSettings;
 
 use crate::args::ConfigData;
 use crate::compare::metrics_text;
 use crate::config_out::write_config;
-use crate::error::input;
 use crate::files::Session;
 
 /// Arguments of `fit`.
@@ -43,72 +38,35 @@ pub struct FitArgs {
     pub no_predictive: bool,
 }
 
-#[derive(Serialize)]
-struct FitReport {
-    params: Vec<FittedParam>,
-    before: Metrics,
-    after: Metrics,
-    chi2_before: f64,
-    chi2_after: f64,
-    residuals: usize,
-    evaluations: usize,
-    config: String,
-    plausibility: Vec<sidenotch_measure::plausible::Judgement>,
-    predictive: Option<Predictive>,
-}
-
 /// Run `fit`: the named parameters calibrated, the calibrated config written.
 pub fn run(a: FitArgs, session: &Session) -> Result<()> {
     let (inst, data) = a.input.load()?;
-    let mut refs = Vec::new();
-    for name in &a.params {
-        for p in ParamRef::parse_list(&inst, name.trim())? {
-            if refs.contains(&p) {
-                return Err(input(format!("--params: {} is given twice", p.name())));
-            }
-            refs.push(p);
-        }
-    }
+    let refs = param_refs(&inst, &a.params, "--params")?;
     session.check_new(&a.out)?;
-    let noise = estimate(&data);
-    let before = compare(&inst, &data)?;
     let settings = FitSettings {
         pin_rest_angles: !a.fit_rest_angles,
         ..FitSettings::default()
     };
-    let r = fit(&inst, &data, &noise, &refs, settings)?;
-    let after = compare(&r.instrument, &data)?;
-    let predictive = if a.no_predictive {
-        None
-    } else {
-        predictive(&inst, &refs, &data, &noise, settings)?
-    };
-    let plausibility = judge(&r.params, &r.instrument, &data);
-    write_config(session, &r.instrument, &a.out)?;
+    let FitRun {
+        instrument,
+        mut report,
+        before,
+        after,
+    } = fit_with_report(&inst, &data, &refs, settings, !a.no_predictive)?;
+    write_config(session, &instrument, &a.out)?;
     if a.json {
-        let rep = FitReport {
-            params: r.params.clone(),
-            before: before.metrics,
-            after: after.metrics,
-            chi2_before: r.chi2_start,
-            chi2_after: r.chi2,
-            residuals: r.residuals,
-            evaluations: r.evaluations,
-            config: a.out.display().to_string(),
-            plausibility,
-            predictive,
-        };
-        println!("{}", serde_json::to_string_pretty(&rep)?);
+        report.config = Some(a.out.display().to_string());
+        println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
         println!(
             "{} against {}: {} parameter(s), {} weighted residuals, {} model evaluations",
             inst.name(),
             data.file,
             refs.len(),
-            r.residuals,
-            r.evaluations
+            report.residuals,
+            report.evaluations
         );
-        for p in &r.params {
+        for p in &report.params {
             let se = p
                 .std_error
                 .map(|s| format!(" ± {s:.4}"))
@@ -125,15 +83,15 @@ pub fn run(a: FitArgs, session: &Session) -> Result<()> {
                 p.name, p.start, p.value, p.range[0], p.range[1]
             );
         }
-        println!("before (χ² = {:.1}):", r.chi2_start);
+        println!("before (χ² = {:.1}):", report.chi2_before);
         print!("{}", metrics_text(&before));
-        println!("after (χ² = {:.1}):", r.chi2);
+        println!("after (χ² = {:.1}):", report.chi2_after);
         print!("{}", metrics_text(&after));
         println!("{}", after.summary.text);
-        if let Some(p) = &predictive {
+        if let Some(p) = &report.predictive {
             println!("{}", p.describe());
         }
-        for j in plausibility.iter().filter(|j| j.stands_in()) {
+        for j in report.plausibility.iter().filter(|j| j.stands_in()) {
             println!("warning: {}: it may stand in for something else", j.text());
         }
     }

@@ -9,6 +9,8 @@ use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use sidenotch_model::{LoadPoint, Phase, Solver};
 
+use sidenotch::forces::MAX_NOTCH_STATES;
+
 use crate::args::{load_instrument, output_dir};
 use crate::error::input;
 use crate::figures;
@@ -83,7 +85,7 @@ pub fn run(a: SimulateArgs, session: &Session) -> Result<()> {
     let mut solver = Solver::new(model);
     let load_forces = match &a.forces {
         Some(forces) => forces.newtons().to_vec(),
-        None => default_forces(&mut solver)?,
+        None => sidenotch::forces::default_forces(&mut solver)?,
     };
     let mut series: Vec<(Phase, f64)> = load_forces.iter().map(|&f| (Phase::Load, f)).collect();
     if a.unload {
@@ -149,15 +151,7 @@ fn run_stroke(a: &SimulateArgs, strokes: &[f64], session: &Session) -> Result<()
         .stroke_profile()
         .with_context(|| format!("{}: solving", inst.source()))?;
     let snaps = solver.snap_throughs().unwrap_or_default();
-    let points: Vec<LoadPoint> = solved
-        .iter()
-        .map(|p| LoadPoint {
-            phase: Phase::Load,
-            force_n: p.state.force_n,
-            state: Some(p.state.clone()),
-            note: None,
-        })
-        .collect();
+    let points = sidenotch::forces::stroke_rows(&solved);
     let (text, dir, mut written) = write_table(session, a, model, &snaps, &points, Some(strokes))?;
     if !a.no_plot {
         written.extend(session.figure(&dir.join("shapes"), |b| {
@@ -188,9 +182,6 @@ fn run_stroke(a: &SimulateArgs, strokes: &[f64], session: &Session) -> Result<()
     eprintln!("wrote {}", files.join(", "));
     Ok(())
 }
-
-/// Most notch states (tensions × notches) one run may solve and hold.
-pub const MAX_NOTCH_STATES: usize = 2_000_000;
 
 /// Largest table one run may write (estimated before the work).
 pub const MAX_TABLE_BYTES: u64 = 512 << 20;
@@ -288,34 +279,6 @@ fn write_table(
     Ok((shown, dir, vec![table_path]))
 }
 
-/// 0 → the tension that closes every notch (rounded up), 40 steps.
-fn default_forces(solver: &mut Solver) -> Result<Vec<f64>> {
-    let path = solver.loading_path()?;
-    if !path.is_complete() {
-        // The path stopped before full closure: end the range where it ends, never at a
-        // tension the path does not reach.
-        let top = path.max_tension();
-        return Ok((0..=40).map(|k| top * k as f64 / 40.0).collect());
-    }
-    let top = (0..path.len()).map(|k| path.tension(k)).fold(0.0, f64::max);
-    let nice = nice_ceiling(top * 1.05);
-    Ok((0..=40).map(|k| nice * k as f64 / 40.0).collect())
-}
-
-/// The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 × 10^k at or above x.
-fn nice_ceiling(x: f64) -> f64 {
-    if x.is_nan() || x <= 0.0 {
-        return 1.0;
-    }
-    let e = 10f64.powf(x.log10().floor());
-    for m in [1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
-        if m * e >= x * (1.0 - 1e-12) {
-            return m * e;
-        }
-    }
-    10.0 * e
-}
-
 /// The report on standard error that goes with a printed table.
 fn report(
     model: &sidenotch_model::Model,
@@ -361,18 +324,4 @@ fn report(
     }
     let files: Vec<String> = written.iter().map(|p| p.display().to_string()).collect();
     eprintln!("wrote {}", files.join(", "));
-}
-
-#[cfg(test)]
-mod tests {
-    use super::nice_ceiling;
-
-    #[test]
-    fn nice_ceilings() {
-        assert_eq!(nice_ceiling(2.72 * 1.05), 3.0);
-        assert_eq!(nice_ceiling(0.9), 1.0);
-        assert_eq!(nice_ceiling(4.4), 5.0);
-        assert_eq!(nice_ceiling(11.0), 12.0);
-        assert_eq!(nice_ceiling(0.0), 1.0);
-    }
 }

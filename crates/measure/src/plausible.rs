@@ -154,7 +154,16 @@ impl Plausible for ParamRef {
                         .into_iter()
                         .find(|p| p.name == param.as_str())
                 })?;
-                t(p.typical, "docs/effects.md")
+                // A registered effect (e.g. written in Python) states its own range.
+                let library = effects::REGISTRY.iter().any(|e| e.name == *effect);
+                t(
+                    p.typical,
+                    if library {
+                        "docs/effects.md"
+                    } else {
+                        "the effect's own definition"
+                    },
+                )
             }
             ParamRef::PlateauScale => t(PLATEAU_SCALE_TYPICAL, "NiTi tube plateaus 315–590 MPa"),
             ParamRef::YoungsModulus => t(YOUNGS_MODULUS_TYPICAL, "NiTi, martensite to austenite"),

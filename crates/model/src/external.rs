@@ -71,6 +71,10 @@ pub struct Shape {
     l_c: Vec<f64>,
     /// `h_j`.
     h: Vec<f64>,
+    /// `L_j`.
+    l: Vec<f64>,
+    /// `θ_j` the shape is at.
+    theta: Vec<f64>,
 }
 
 impl Shape {
@@ -82,24 +86,48 @@ impl Shape {
             dtop: vec![[0.0; 2]; n],
             l_c: vec![0.0; n],
             h: vec![0.0; n],
+            l: vec![0.0; n],
+            theta: vec![0.0; n],
         }
     }
 
     /// The shape of `model` at the angles `theta` (from the base distally).
     pub fn update(&mut self, model: &Model, theta: &[f64]) {
+        for j in 0..self.n {
+            let nm = &model.notches[j];
+            self.l[j] = nm.spec.beam_length_mm;
+            self.h[j] = nm.spec.tooth_height_mm;
+            self.l_c[j] = nm.section.l_c_mm;
+        }
+        self.pose_at(theta);
+    }
+
+    /// The same instrument at other angles `theta` (one per notch): what a load's moments
+    /// are at a nearby shape, e.g. for derivatives by finite differences.
+    pub fn with_angles(&self, theta: &[f64]) -> Shape {
+        let mut s = self.clone();
+        s.pose_at(theta);
+        s
+    }
+
+    /// Frames and derivatives at `theta` (Eqs. 29–31) from the stored dimensions.
+    fn pose_at(&mut self, theta: &[f64]) {
         let mut pose = Pose::IDENTITY;
         for j in (0..self.n).rev() {
-            let nm = &model.notches[j];
-            let (l, h) = (nm.spec.beam_length_mm, nm.spec.tooth_height_mm);
+            let (l, h) = (self.l[j], self.h[j]);
             let bend = Bend::new(theta[j]);
             let (d, dd) = bend.beam_top(l);
             let (s, c) = (pose.angle.sin(), pose.angle.cos());
             self.dtop[j] = [c * dd[0] - s * dd[1], s * dd[0] + c * dd[1]];
             self.top[j] = pose.then(&Pose::new(theta[j], d));
-            self.l_c[j] = nm.section.l_c_mm;
-            self.h[j] = h;
+            self.theta[j] = theta[j];
             pose = pose.then(&next_frame(l, h, theta[j]));
         }
+    }
+
+    /// Bending angle θ_j of notch j \[rad\].
+    pub fn theta_rad(&self, j: usize) -> f64 {
+        self.theta[j]
     }
 
     /// Number of notches.
@@ -195,6 +223,48 @@ impl Loads {
         jacobian.iter_mut().for_each(|v| *v = 0.0);
         for l in &self.0 {
             l.add_moments(shape, moments, jacobian);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_shape_at_other_angles_is_the_shape_solved_there() {
+        let inst = crate::samples::instrument("sample-2").unwrap();
+        let model = inst.model();
+        let n = model.len();
+        let a: Vec<f64> = (0..n).map(|j| 0.1 + 0.05 * j as f64).collect();
+        let b: Vec<f64> = (0..n).map(|j| 0.3 - 0.02 * j as f64).collect();
+        let mut at_a = Shape::new(n);
+        at_a.update(model, &a);
+        let mut at_b = Shape::new(n);
+        at_b.update(model, &b);
+        let moved = at_a.with_angles(&b);
+        for j in 0..n {
+            assert_eq!(moved.theta_rad(j), b[j]);
+            assert_eq!(moved.beam_top(j), at_b.beam_top(j));
+            assert_eq!(moved.corner_o3(j), at_b.corner_o3(j));
+            assert_eq!(moved.tooth_angle(j), at_b.tooth_angle(j));
+        }
+        // The derivative of a point agrees with a central difference of the shape.
+        let h = 1e-6;
+        for i in 0..n {
+            let mut up = a.clone();
+            let mut down = a.clone();
+            up[i] += h;
+            down[i] -= h;
+            let (pu, pd) = (
+                at_a.with_angles(&up).corner_o3(0),
+                at_a.with_angles(&down).corner_o3(0),
+            );
+            let d = at_a.dpoint(at_a.corner_o3(0), 0, i);
+            for c in 0..2 {
+                let fd = (pu[c] - pd[c]) / (2.0 * h);
+                assert!((fd - d[c]).abs() < 1e-6, "notch {i}: {fd} vs {}", d[c]);
+            }
         }
     }
 }

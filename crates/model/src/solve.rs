@@ -510,9 +510,20 @@ impl<'m> Solver<'m> {
         let mut f_max = 0.0f64;
         let mut peak = 0.0f64;
         let mut reversal: Option<State> = None;
-        let mut last: Option<State> = None;
+        // The last solved state, as its index in `out` (cloned only where it is needed).
+        let mut last: Option<usize> = None;
         let mut seq_eps: Vec<f64> = vec![f64::NEG_INFINITY; self.model.len()];
         let sequential = self.model.spec.options.solver == SolverKind::Sequential;
+        // The loading run before any unloading: solved along the one traced path with one
+        // workspace (`loading_curve`), the same states as a `loading` per tension without
+        // a workspace made for each. A run it cannot solve goes tension by tension, which
+        // names the one that fails.
+        let lead = points.iter().take_while(|p| p.0 == Phase::Load).count();
+        let mut batch = Vec::new().into_iter();
+        if !sequential && lead > 1 && points[..lead].windows(2).all(|w| w[1].1 >= w[0].1) {
+            let forces: Vec<f64> = points[..lead].iter().map(|p| p.1).collect();
+            batch = self.loading_curve(&forces).unwrap_or_default().into_iter();
+        }
         for &(phase, f) in points {
             *at = Some((phase, f));
             check_force(f)?;
@@ -535,7 +546,7 @@ impl<'m> Solver<'m> {
                     ));
                 }
                 if pp != phase {
-                    reversal = last.clone();
+                    reversal = last.and_then(|k| out[k].state.clone());
                     if phase == Phase::Unload {
                         peak = pf;
                     }
@@ -545,6 +556,8 @@ impl<'m> Solver<'m> {
                 Phase::Load => {
                     let solved = if sequential {
                         self.sequential(Phase::Load, Law::Loading, f)?
+                    } else if let Some(s) = batch.next() {
+                        Some(s)
                     } else {
                         Some(self.loading(f)?)
                     };
@@ -566,7 +579,10 @@ impl<'m> Solver<'m> {
                     if prev.is_none() {
                         peak = f;
                     }
-                    let peak_state = match reversal.clone().or_else(|| last.clone()) {
+                    let peak_state = match reversal
+                        .clone()
+                        .or_else(|| last.and_then(|k| out[k].state.clone()))
+                    {
                         Some(s) => s,
                         None => self.loading(peak)?,
                     };
@@ -589,7 +605,7 @@ impl<'m> Solver<'m> {
                 state: solved,
             };
             if point.state.is_some() {
-                last = point.state.clone();
+                last = Some(out.len());
             }
             out.push(point);
             prev = Some((phase, f));

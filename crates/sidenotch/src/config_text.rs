@@ -8,21 +8,35 @@ use sidenotch_model::{Instrument, MaterialChoice};
 /// the source, and a measured curve's path made to resolve from `dest`'s folder
 /// (relative when the curve is inside it, absolute otherwise).
 pub fn config_text(inst: &Instrument, dest: &Path) -> String {
-    let mut file = inst.to_file();
-    if let MaterialChoice::Curve { resolved, .. } = inst.material()
-        && let Some(material) = &mut file.material
-    {
-        let abs = resolved.canonicalize().unwrap_or_else(|_| resolved.clone());
+    text_with_curve(inst, |abs| {
         let dir: PathBuf = dest
             .parent()
             .filter(|d| !d.as_os_str().is_empty())
             .map(|d| d.to_path_buf())
             .unwrap_or_else(|| PathBuf::from("."));
         let dir = dir.canonicalize().unwrap_or(dir);
-        material.curve_csv = Some(match abs.strip_prefix(&dir) {
+        match abs.strip_prefix(&dir) {
             Ok(r) => r.display().to_string(),
             Err(_) => abs.display().to_string(),
-        });
+        }
+    })
+}
+
+/// The TOML of `inst` with a measured curve's path absolute: it reads back the same from
+/// any folder (what a program passes to another process).
+pub fn portable_config_text(inst: &Instrument) -> String {
+    text_with_curve(inst, |abs| abs.display().to_string())
+}
+
+/// The config text with the measured curve's path given by `curve_path` of its absolute
+/// path, and the header comment.
+fn text_with_curve(inst: &Instrument, curve_path: impl Fn(&Path) -> String) -> String {
+    let mut file = inst.to_file();
+    if let MaterialChoice::Curve { resolved, .. } = inst.material()
+        && let Some(material) = &mut file.material
+    {
+        let abs = resolved.canonicalize().unwrap_or_else(|_| resolved.clone());
+        material.curve_csv = Some(curve_path(&abs));
     }
     // The source may hold any character (a newline in a path would end the comment).
     format!(

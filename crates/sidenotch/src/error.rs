@@ -6,12 +6,26 @@ pub enum Error {
     /// The model (an instrument, a config, a state the solver cannot answer).
     #[error(transparent)]
     Model(#[from] sidenotch_model::ModelError),
+    /// Measurements and what they say (a table, a fit, a diagnosis, a calibration).
+    #[error(transparent)]
+    Measure(#[from] sidenotch_measure::MeasureError),
     /// The design search (a problem out of range, no feasible design).
     #[error(transparent)]
     Design(#[from] sidenotch_optimizer::DesignError),
     /// The cut files (a profile the wire cannot cut, a machine dialect).
     #[error(transparent)]
     Export(#[from] sidenotch_export::ExportError),
+    /// An argument of a workflow that cannot be used, e.g. `--params: x.y is given twice`.
+    #[error("{field}: {message}")]
+    Request {
+        /// The argument, as the caller names it.
+        field: String,
+        /// Why it cannot be used.
+        message: String,
+    },
+    /// A file that cannot be read or written.
+    #[error(transparent)]
+    File(#[from] sidenotch_files::FileError),
     /// A table could not be laid out.
     #[error("{table}: {cause}")]
     Table {
@@ -27,9 +41,19 @@ impl Error {
     pub fn is_input_error(&self) -> bool {
         match self {
             Error::Model(e) => e.is_input_error(),
+            Error::Measure(e) => e.is_input_error(),
+            Error::Request { .. } => true,
+            Error::File(e) => e.is_input_error(),
             Error::Design(e) => e.is_input_error(),
             Error::Export(e) => e.is_input_error(),
             Error::Table { .. } => false,
+        }
+    }
+
+    pub(crate) fn request(field: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Request {
+            field: field.into(),
+            message: message.into(),
         }
     }
 

@@ -12,7 +12,9 @@
 //! - [`cut::cut_files`]: an instrument's cut files in memory and their summary;
 //! - [`config_text::config_text`]: an instrument's config as text that runs from where it
 //!   is written;
-//! - [`tables`]: the CSV and JSON of solved load histories (`sidenotch simulate`).
+//! - [`tables`]: the CSV and JSON of solved load histories (`sidenotch simulate`);
+//! - [`info::info`], [`fitting::fit_with_report`] and [`diagnosis::run_diagnosis`]: what
+//!   `sidenotch info`, `fit` and `diagnose` report (`--json`).
 //!
 //! Nothing here writes a file: the caller decides where and how (the binaries write each
 //! command's outputs as one transaction).
@@ -37,7 +39,11 @@
 pub mod config_text;
 pub mod cut;
 pub mod design;
+pub mod diagnosis;
 mod error;
+pub mod fitting;
+pub mod forces;
+pub mod info;
 pub mod tables;
 
 pub use error::{Error, Result};

@@ -58,7 +58,7 @@ pub(super) fn specs(
             reason: reason.to_string(),
         })
     };
-    for entry in effects::REGISTRY {
+    for entry in effects::entries() {
         if base.effect(entry.name).is_some() {
             continue;
         }

@@ -16,7 +16,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "depth_offset",
     summary: "every notch depth changed by dg_mm (EDM over- or under-cut)",
     signature: "every notch bends more (or less) than the model at every tension, and the fully closed angle shifts with the cut",
-    make: |_| Box::new(DepthOffset { dg_mm: 0.0 }),
+    make: &|_| Box::new(DepthOffset { dg_mm: 0.0 }),
     needs: super::Needs::Nothing,
 };
 

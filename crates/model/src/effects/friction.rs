@@ -15,7 +15,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "friction",
     summary: "capstan friction of the wire on the teeth (static coefficient mu)",
     signature: "loading and unloading lie far apart and the shortfall in bending grows as the wire wraps further round the teeth",
-    make: |_| Box::new(Friction { mu: 0.2 }),
+    make: &|_| Box::new(Friction { mu: 0.2 }),
     needs: super::Needs::Nothing,
 };
 

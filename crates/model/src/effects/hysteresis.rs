@@ -13,7 +13,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "hysteresis",
     summary: "unloading follows the superelastic unloading branch (needs a superelastic material)",
     signature: "on unloading the tube stays bent down to lower tensions than the model (the superelastic loop); loading fits",
-    make: |_| Box::new(Hysteresis {}),
+    make: &|_| Box::new(Hysteresis {}),
     needs: super::Needs::Nothing,
 };
 

@@ -17,7 +17,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "initial_set",
     summary: "each beam rests bent by theta0_deg (stress-free initial curvature)",
     signature: "the tube is already bent at zero tension, and the whole curve is offset by about that angle",
-    make: |_| Box::new(InitialSet { theta0_deg: 0.0 }),
+    make: &|_| Box::new(InitialSet { theta0_deg: 0.0 }),
     needs: super::Needs::Nothing,
 };
 

@@ -17,7 +17,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "insert_stiffness",
     summary: "a device in the lumen adds bending stiffness ei_nmm2 to every beam",
     signature: "the tube bends less than the model, and the more so the further it bends",
-    make: |_| Box::new(InsertStiffness { ei_nmm2: 0.0 }),
+    make: &|_| Box::new(InsertStiffness { ei_nmm2: 0.0 }),
     needs: super::Needs::Insert,
 };
 

@@ -69,8 +69,11 @@ impl Clone for Box<dyn Effect> {
     }
 }
 
+/// Makes an effect with its default parameters for an instrument of n notches.
+pub type Make = dyn Fn(usize) -> Box<dyn Effect> + Send + Sync;
+
 /// How an effect is found by name.
-#[derive(Debug, Clone, Copy)]
+#[derive(Clone, Copy)]
 pub struct EffectEntry {
     /// Key in `[effects]`.
     pub name: &'static str,
@@ -80,9 +83,19 @@ pub struct EffectEntry {
     /// (what `diagnose` tells the user to look for).
     pub signature: &'static str,
     /// The effect with its default (starting) parameters, for an instrument of n notches.
-    pub make: fn(usize) -> Box<dyn Effect>,
+    pub make: &'static Make,
     /// What the bench must have had for the effect to be physically possible.
     pub needs: Needs,
+}
+
+impl std::fmt::Debug for EffectEntry {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("EffectEntry")
+            .field("name", &self.name)
+            .field("summary", &self.summary)
+            .field("needs", &self.needs)
+            .finish_non_exhaustive()
+    }
 }
 
 /// What an effect needs of the bench (`[bench]` of the config) to be physically possible:
@@ -184,14 +197,74 @@ registry!(
     tip_wrench,
 );
 
-/// The registry entry of `name`.
-pub fn lookup(name: &str) -> Option<&'static EffectEntry> {
-    REGISTRY.iter().find(|e| e.name == name)
+/// Effects registered while the program runs ([`register`]), after the library's.
+static REGISTERED: std::sync::RwLock<Vec<&'static EffectEntry>> =
+    std::sync::RwLock::new(Vec::new());
+
+/// Most effects [`register`] takes in one process (each registration is kept for the
+/// life of the process).
+pub const MAX_REGISTERED: usize = 256;
+
+/// Register an effect defined outside the library (e.g. in Python): from then on configs
+/// may name it in `[effects]`, and `fit`, `diagnose` and `calibrate` treat it as one of
+/// the library's. A name of the library is refused; registering a name again replaces the
+/// earlier registration (an edited definition). Entries are kept for the life of the
+/// process, at most [`MAX_REGISTERED`].
+pub fn register(entry: EffectEntry) -> Result<()> {
+    let bad = entry.name.is_empty()
+        || !entry
+            .name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+        || entry.name.starts_with(|c: char| c.is_ascii_digit());
+    if bad {
+        return Err(ModelError::request(
+            "effect name",
+            format!(
+                "`{}`: lower-case letters, digits and `_`, starting with a letter",
+                crate::error::echo(entry.name)
+            ),
+        ));
+    }
+    if REGISTRY.iter().any(|e| e.name == entry.name) {
+        return Err(ModelError::request(
+            "effect name",
+            format!("`{}` is an effect of the library", entry.name),
+        ));
+    }
+    let mut list = REGISTERED.write().unwrap_or_else(|e| e.into_inner());
+    let replaces = list.iter().position(|e| e.name == entry.name);
+    if replaces.is_none() && list.len() >= MAX_REGISTERED {
+        return Err(ModelError::request(
+            "effect name",
+            format!("at most {MAX_REGISTERED} effects can be registered"),
+        ));
+    }
+    let entry: &'static EffectEntry = Box::leak(Box::new(entry));
+    match replaces {
+        Some(k) => list[k] = entry,
+        None => list.push(entry),
+    }
+    Ok(())
 }
 
-/// Names of every library effect.
+/// Every effect: the library's, in listing order, then the registered ones.
+pub fn entries() -> Vec<&'static EffectEntry> {
+    let list = REGISTERED.read().unwrap_or_else(|e| e.into_inner());
+    REGISTRY.iter().chain(list.iter().copied()).collect()
+}
+
+/// The entry of `name`.
+pub fn lookup(name: &str) -> Option<&'static EffectEntry> {
+    REGISTRY.iter().find(|e| e.name == name).or_else(|| {
+        let list = REGISTERED.read().unwrap_or_else(|e| e.into_inner());
+        list.iter().copied().find(|e| e.name == name)
+    })
+}
+
+/// Names of every effect (the library's, then the registered ones).
 pub fn names() -> Vec<&'static str> {
-    REGISTRY.iter().map(|e| e.name).collect()
+    entries().into_iter().map(|e| e.name).collect()
 }
 
 /// Build an effect of an instrument of `n` notches from its TOML table.
@@ -307,6 +380,75 @@ pub fn to_toml(effect: &dyn Effect) -> toml::Table {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An effect defined outside the library: one notch cut deeper.
+    #[derive(Debug, Clone)]
+    struct Deeper {
+        dg_mm: f64,
+    }
+
+    impl Effect for Deeper {
+        fn name(&self) -> &'static str {
+            "test_deeper"
+        }
+        effect_params!(Deeper {
+            dg_mm: [-0.5, 0.5], fit [-0.1, 0.1], typical [-0.1, 0.1], "extra depth of notch 1, mm"
+        });
+        fn apply(&self, spec: &mut ModelSpec) -> Result<()> {
+            spec.notches[0].depth_mm += self.dg_mm;
+            Ok(())
+        }
+    }
+
+    fn entry(name: &'static str) -> EffectEntry {
+        EffectEntry {
+            name,
+            summary: "notch 1 deeper",
+            signature: "notch 1 bends more",
+            make: &|_| Box::new(Deeper { dg_mm: 0.0 }),
+            needs: Needs::Nothing,
+        }
+    }
+
+    #[test]
+    fn a_registered_effect_is_read_from_configs_and_listed() {
+        register(entry("test_deeper")).unwrap();
+        assert!(names().contains(&"test_deeper"));
+        assert_eq!(entries().last().map(|e| e.name), Some("test_deeper"));
+        // Registering again replaces it, without a second entry.
+        register(entry("test_deeper")).unwrap();
+        assert_eq!(names().iter().filter(|n| **n == "test_deeper").count(), 1);
+        let text = format!(
+            "{}\n[effects.test_deeper]\ndg_mm = 0.05\n",
+            crate::samples::SAMPLE_1
+        );
+        let inst =
+            crate::Instrument::from_toml_str(&text, "t.toml", std::path::Path::new("."), "t")
+                .unwrap();
+        let base = crate::samples::instrument("sample-1").unwrap();
+        let d = inst.model().notches[0].spec.depth_mm - base.model().notches[0].spec.depth_mm;
+        assert!((d - 0.05).abs() < 1e-12, "{d}");
+        assert_eq!(
+            inst.model().notches[1].spec.depth_mm,
+            base.model().notches[1].spec.depth_mm
+        );
+        // Its parameter is a parameter like a library effect's.
+        let p = crate::ParamRef::parse_list(&base, "test_deeper.dg_mm").unwrap();
+        assert_eq!(p.len(), 1);
+    }
+
+    #[test]
+    fn registration_refuses_library_names_and_bad_names() {
+        for (name, cause) in [
+            ("friction", "is an effect of the library"),
+            ("Bad", "lower-case"),
+            ("9lives", "starting with a letter"),
+            ("", "lower-case"),
+        ] {
+            let e = register(entry(name)).unwrap_err().to_string();
+            assert!(e.contains(cause), "{name}: {e}");
+        }
+    }
 
     #[test]
     fn every_registered_effect_round_trips_its_parameters() {

@@ -29,7 +29,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "notch_set",
     summary: "each beam j rests bent by its own theta0_deg[j] (per-notch stress-free angles, distal first)",
     signature: "the tube is bent at zero tension, by different amounts at different notches, and each notch's curve is offset by its own angle",
-    make: |n| {
+    make: &|n| {
         Box::new(NotchSet {
             theta0_deg: vec![0.0; n],
         })

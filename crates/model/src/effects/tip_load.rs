@@ -22,7 +22,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "tip_load",
     summary: "a force force_n on the tip, normal to it and against the bend (tissue contact)",
     signature: "the tube bends less than the model by a moment that does not follow the wire: most at low tension, and backwards at zero tension",
-    make: |_| Box::new(TipLoad { force_n: 0.0 }),
+    make: &|_| Box::new(TipLoad { force_n: 0.0 }),
     needs: super::Needs::TipContact,
 };
 

@@ -33,7 +33,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "tip_wrench",
     summary: "a force (fx_n, fy_n) fixed in the base frame at the tip corner O3_1, and a moment m_nmm (tissue from one side, a tool's weight)",
     signature: "the tube bends more or less than the model by a moment that keeps its direction in space: the residual changes sign as the tip turns past the force's direction, and the tube is bent at zero tension",
-    make: |_| {
+    make: &|_| {
         Box::new(TipWrench {
             fx_n: 0.0,
             fy_n: 0.0,

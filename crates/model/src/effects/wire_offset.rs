@@ -18,7 +18,7 @@ pub(crate) const ENTRY: EffectEntry = EffectEntry {
     name: "wire_offset",
     summary: "the wire pulls dw_mm closer to the neutral axis than the tooth tips",
     signature: "the tube bends less than the model at every tension by about the same factor (a shorter lever of the wire)",
-    make: |_| Box::new(WireOffset { dw_mm: 0.0 }),
+    make: &|_| Box::new(WireOffset { dw_mm: 0.0 }),
     needs: super::Needs::Nothing,
 };
 

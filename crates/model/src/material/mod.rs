@@ -153,6 +153,18 @@ impl Material {
         }
     }
 
+    /// This law with every stress times `factor` (> 0): the plateaus and the moduli, as
+    /// `plateau_scale` scales a preset (what an effect that edits the material uses).
+    pub fn stress_scaled(&self, factor: f64) -> Material {
+        Material {
+            kind: self.kind.clone(),
+            source: format!("{} ×{factor} in stress", self.source),
+            load: self.load.scaled(factor),
+            lower: self.lower.as_ref().map(|l| l.scaled(factor)),
+            e_a_mpa: self.e_a_mpa * factor,
+        }
+    }
+
     /// A measured curve (see [`read_curve_csv`]), every stress times `plateau_scale`.
     pub fn from_curve(source: String, data: &CurveData, plateau_scale: f64) -> Material {
         let tail = |pts: &[(f64, f64)]| {
