@@ -111,3 +111,40 @@ def test_data_with_other_notches_is_refused(tmp_path):
     path.write_text("phase,trial,force_N,quantity,notch,value\nload,1,0.5,theta_j_deg,9,3.0\n")
     with pytest.raises(sidenotch.InputError, match="notch 9"):
         sidenotch.Instrument.sample("sample-1").compare(path)
+
+
+class FakeTqdm:
+    """What _progress uses of tqdm, recorded."""
+
+    made = []
+
+    def __init__(self, desc, total):
+        self.desc, self.total, self.n, self.postfix, self.closed, self.seen = desc, total, 0, None, False, []
+        FakeTqdm.made.append(self)
+
+    def set_description(self, d):
+        self.desc = d
+
+    def set_postfix_str(self, s):
+        self.postfix = s
+
+    def refresh(self):
+        self.seen.append((self.n, self.total))
+
+    def close(self):
+        self.closed = True
+
+
+def test_progress_true_drives_a_tqdm_bar(inst, monkeypatch):
+    import sys
+    import types
+
+    monkeypatch.setitem(sys.modules, "tqdm", types.ModuleType("tqdm"))
+    monkeypatch.setitem(sys.modules, "tqdm.auto", types.SimpleNamespace(tqdm=FakeTqdm))
+    FakeTqdm.made.clear()
+    inst.diagnose(DATA, candidates=["friction", "tip_load"], predictive=False, progress=True)
+    sidenotch.design(target_deg=120, lumen_mm=15, notches=(4, 4), samples=32, finalists=1, yield_samples=10, progress=True)
+    diag, des = FakeTqdm.made
+    assert diag.closed and des.closed
+    assert diag.seen and diag.seen[-1][0] == diag.seen[-1][1] and diag.postfix
+    assert des.desc.startswith("design: ") and des.seen

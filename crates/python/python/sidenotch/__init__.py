@@ -68,14 +68,17 @@ def _progress(progress: Progress, what: str) -> Tuple[Optional[Callable[..., Any
         bar = tqdm(desc=what, total=0)
 
         def update(*args: Any) -> None:
-            done, total = int(args[-2]), int(args[-1])
-            if isinstance(args[0], str) and len(args) == 3 and not isinstance(args[2], str):
-                bar.set_description(f"{what}: {args[0]}")
-            elif len(args) == 3 and isinstance(args[2], str):
-                done, total = int(args[0]), int(args[1])
-                bar.set_postfix_str(args[2])
-            bar.total = total
-            bar.n = done
+            # (done, total, name) of diagnose, (done, total) of calibrate,
+            # (stage, done, total) of design.
+            if isinstance(args[0], str):
+                stage, done, total = args
+                bar.set_description(f"{what}: {stage}")
+            else:
+                done, total = args[0], args[1]
+                if len(args) > 2:
+                    bar.set_postfix_str(str(args[2]))
+            bar.total = int(total)
+            bar.n = int(done)
             bar.refresh()
 
         return update, bar.close
