@@ -185,8 +185,16 @@ impl Effect for PyEffect {
             self.apply_spec(spec)?;
         }
         if self.entry.moments_hook {
+            // The instance is made once, here: a constructor that fails refuses the
+            // config, and the solver's evaluations only call the hook.
+            let obj = Python::attach(|py| {
+                instance(py, &self.entry, &self.values)
+                    .map(|o| o.unbind())
+                    .map_err(|e| hook_error(py, &spec.source, self.entry.name, "__init__", e))
+            })?;
             spec.loads.0.push(Arc::new(PyLoad {
-                effect: self.clone(),
+                name: self.entry.name,
+                obj,
                 source: spec.source.clone(),
             }));
         }
@@ -201,7 +209,10 @@ impl Effect for PyEffect {
 /// The load of an `external_moments` hook.
 #[derive(Debug)]
 struct PyLoad {
-    effect: PyEffect,
+    /// The effect's name.
+    name: &'static str,
+    /// Its Python instance with the parameter values.
+    obj: Py<PyAny>,
     source: String,
 }
 
@@ -237,21 +248,16 @@ impl PyLoad {
                 "external_moments() must return {n} finite moments (N·mm), got {}",
                 m.len()
             )),
-            Err(e) => Err(hook_error(
-                py,
-                &self.source,
-                self.effect.entry.name,
-                "external_moments",
-                e,
-            )
-            .to_string()),
+            Err(e) => {
+                Err(hook_error(py, &self.source, self.name, "external_moments", e).to_string())
+            }
         }
     }
 }
 
 impl ExternalLoad for PyLoad {
     fn effect(&self) -> &'static str {
-        self.effect.entry.name
+        self.name
     }
 
     /// Any dependence on the angles: the full Jacobian.
@@ -262,17 +268,10 @@ impl ExternalLoad for PyLoad {
     fn add_moments(&self, shape: &Shape, moments: &mut [f64], jacobian: &mut [f64]) {
         let n = shape.len();
         Python::attach(|py| {
-            let obj = match instance(py, &self.effect.entry, &self.effect.values) {
-                Ok(o) => o,
-                Err(e) => {
-                    e.print(py);
-                    moments.iter_mut().for_each(|m| *m = f64::NAN);
-                    return;
-                }
-            };
+            let obj = self.obj.bind(py);
             // A hook that fails makes the moments NaN: the solver reports the state as
             // not converged (never a silent zero).
-            let at = |s: &Shape| match self.moments(py, &obj, s) {
+            let at = |s: &Shape| match self.moments(py, obj, s) {
                 Ok(m) => m,
                 Err(message) => {
                     eprintln!("{message}");

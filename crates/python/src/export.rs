@@ -111,3 +111,10 @@ pub fn export<'py>(
         .map_err(py_err)?;
     to_python(py, &summary)
 }
+
+/// `name` as a file stem, as the command-line tools name their output folders and cut
+/// files (`sidenotch::cut::file_stem`).
+#[pyfunction]
+pub fn _file_stem(name: &str) -> String {
+    sidenotch::cut::file_stem(name)
+}

@@ -32,6 +32,7 @@ fn _sidenotch(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(design::_sweep, m)?)?;
     m.add_function(wrap_pyfunction!(effects::_register_effect, m)?)?;
     m.add_function(wrap_pyfunction!(export::export, m)?)?;
+    m.add_function(wrap_pyfunction!(export::_file_stem, m)?)?;
     m.add(
         "SAMPLES",
         sidenotch::model::samples::SAMPLES.map(|s| s.0).to_vec(),

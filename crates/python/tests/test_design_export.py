@@ -106,3 +106,12 @@ def test_bad_export_requests_are_input_errors(tmp_path, kwargs, cause):
     with pytest.raises(sidenotch.InputError, match=cause):
         sidenotch.export(inst, out_dir=tmp_path / "x", **kwargs)
     assert not (tmp_path / "x").exists()
+
+
+def test_export_without_a_folder_writes_where_the_cli_would(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    inst = sidenotch.Instrument.from_toml_str(
+        sidenotch.Instrument.sample("sample-1").to_toml().replace('name = "sample-1"', 'name = "wrist a/2"'), name="w.toml"
+    )
+    summary = sidenotch.export(inst, "dxf")
+    assert [os.path.relpath(f) for f in summary["files"]] == [os.path.join("out", "export-wrist_a_2", "wrist_a_2.dxf")]

@@ -145,8 +145,10 @@ def test_the_gil_is_released_while_solving():
     done.set()
     t.join()
     during = [x for x in ticks if start < x < end]
-    # A thread holding the GIL for the whole call would let the ticker run 0 times.
-    assert (end - start) < 0.02 or len(during) >= 3, (end - start, len(during))
+    # The call is long enough to tell (40 000 states), and a thread holding the GIL for
+    # the whole of it would let the ticker run 0 times.
+    assert end - start > 0.05, end - start
+    assert len(during) >= 3, (end - start, len(during))
 
 
 def test_a_tension_beyond_the_traced_path_carries_the_chains_state():

@@ -482,8 +482,7 @@ def export(
     if not isinstance(inst, Instrument):
         raise InputError(f"inst: expected an Instrument, got {type(inst).__name__}")
     if out_dir is None:
-        stem = "".join(c if c.isascii() and (c.isalnum() or c in "-_.") else "_" for c in inst.name)
-        out_dir = os.path.join("out", f"export-{stem}")
+        out_dir = os.path.join("out", f"export-{_native._file_stem(inst.name)}")
     return _native.export(inst._native, os.fspath(out_dir), formats=format, dialect=dialect, force=force, **settings)
 
 
