@@ -10,7 +10,6 @@ use sidenotch_export::{Compensation, CutSettings, Dialect, Format};
 use sidenotch_model::Instrument;
 
 use crate::args::{load_instrument, output_dir};
-use crate::error::input;
 use crate::files::Session;
 use crate::quantity::LengthMm;
 
@@ -95,9 +94,6 @@ pub struct CutArgs {
     pub tolerance: LengthMm,
 }
 
-/// The largest machine dialect file read (a few hundred bytes in practice).
-pub const MAX_DIALECT_BYTES: u64 = 64 << 10;
-
 impl CutArgs {
     /// The settings (the lengths were parsed with their units by the command line).
     pub fn settings(&self) -> Result<CutSettings> {
@@ -117,19 +113,7 @@ impl CutArgs {
 
     /// The dialect: a built-in name or a machine file.
     pub fn dialect(&self) -> Result<Dialect> {
-        if let Some(d) = Dialect::built_in(&self.dialect) {
-            return Ok(d);
-        }
-        let path = Path::new(&self.dialect);
-        if !path.exists() {
-            return Err(input(format!(
-                "--dialect: `{}` is neither a built-in dialect ({}) nor a file",
-                sidenotch_files::quoted(&self.dialect),
-                sidenotch_export::dialect::BUILT_IN.join(", ")
-            )));
-        }
-        let text = sidenotch_files::read_text(path, MAX_DIALECT_BYTES, "a dialect file")?;
-        Ok(Dialect::from_toml_str(&text, &path.display().to_string())?)
+        Ok(sidenotch::cut::dialect(&self.dialect, "--dialect")?)
     }
 }
 

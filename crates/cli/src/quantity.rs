@@ -81,13 +81,6 @@ pub const SHARE: Units = Units {
     accepted: "units: %",
 };
 
-/// Elastic moduli \[MPa\]: `MPa`, `GPa`; a bare number is MPa.
-pub const MODULUS: Units = Units {
-    suffixes: &[("MPa", 1.0), ("GPa", 1e3)],
-    bare: 1.0,
-    accepted: "units: MPa, GPa",
-};
-
 /// Plain numbers, without a unit.
 pub const PLAIN: Units = Units {
     suffixes: &[],
@@ -176,18 +169,6 @@ scalar!(Share, SHARE);
 impl Share {
     /// The share as a fraction (`90%` → 0.9).
     pub fn fraction(self) -> f64 {
-        self.0
-    }
-}
-
-/// An elastic modulus \[MPa\]: `34000`, `34000MPa`, `34GPa`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ModulusMpa(f64);
-scalar!(ModulusMpa, MODULUS);
-
-impl ModulusMpa {
-    /// The modulus \[MPa\].
-    pub fn mpa(self) -> f64 {
         self.0
     }
 }
@@ -309,17 +290,6 @@ mod tests {
     }
 
     #[test]
-    fn moduli_take_mpa_and_gpa() {
-        assert_eq!("34000".parse::<ModulusMpa>().unwrap().mpa(), 34000.0);
-        assert_eq!("34000MPa".parse::<ModulusMpa>().unwrap().mpa(), 34000.0);
-        assert_eq!("34GPa".parse::<ModulusMpa>().unwrap().mpa(), 34000.0);
-        assert_eq!(
-            err::<ModulusMpa>("34kPa"),
-            "`34kPa` is not a number (units: MPa, GPa)"
-        );
-    }
-
-    #[test]
     fn temperatures_take_celsius_and_kelvin() {
         for (text, c) in [
             ("37C", 37.0),
@@ -346,7 +316,7 @@ mod tests {
 
     #[test]
     fn every_suffix_is_named_where_a_refusal_lists_the_units() {
-        for units in [LENGTH, FORCE, ANGLE, SHARE, MODULUS] {
+        for units in [LENGTH, FORCE, ANGLE, SHARE] {
             for (suffix, _) in units.suffixes {
                 assert!(
                     units.accepted.contains(suffix),

@@ -12,6 +12,7 @@
 //! the sequential algorithm is refused. With any load the rest state is solved (Newton,
 //! the loads ramped from zero), not assumed straight.
 
+use crate::error::ModelError;
 use crate::kinematics::{Bend, Point, Pose, next_frame};
 use crate::model::Model;
 
@@ -35,6 +36,12 @@ pub trait ExternalLoad: Send + Sync + std::fmt::Debug {
     /// `jacobian[j·n + i]` (row-major n × n), for the shape `shape`. A `Distal` load must
     /// leave the entries `i ≥ j` untouched.
     fn add_moments(&self, shape: &Shape, moments: &mut [f64], jacobian: &mut [f64]);
+    /// Why an evaluation of this load failed since the last call, taken (a hook that
+    /// raised: its moments were NaN). A solver error then names the load's effect instead
+    /// of a bare non-convergence. The library's loads never fail.
+    fn take_failure(&self) -> Option<String> {
+        None
+    }
 }
 
 /// `J p`: the vector p turned by +90° (`∂R(φ)p/∂φ = J R(φ) p`).
@@ -215,6 +222,20 @@ impl Loads {
             .map(|l| format!("effects.{}", l.effect()))
             .collect::<Vec<_>>()
             .join(" and ")
+    }
+
+    /// The first load failure since the last call ([`ExternalLoad::take_failure`], every
+    /// load's taken), as the config error of its effect in `file`.
+    pub fn take_failure(&self, file: &str) -> Option<ModelError> {
+        let mut first = None;
+        for l in &self.0 {
+            if let Some(why) = l.take_failure() {
+                first.get_or_insert_with(|| {
+                    ModelError::config(file, format!("effects.{}", l.effect()), why)
+                });
+            }
+        }
+        first
     }
 
     /// Sum of every load's moments and Jacobian (both zeroed first).

@@ -89,6 +89,8 @@ impl<'m> Solver<'m> {
     }
 
     fn checked(model: &'m Model, settings: PathSettings) -> Self {
+        // A failure of an external load left from an earlier solve is not this one's.
+        let _ = model.spec.loads.take_failure("");
         Solver {
             model,
             settings,
@@ -250,8 +252,25 @@ impl<'m> Solver<'m> {
     /// Loading states at every tension of `forces` (any order; one traced path, one
     /// workspace for every query).
     pub fn loading_curve(&mut self, forces: &[f64]) -> Result<Vec<State>> {
+        let mut out = Vec::with_capacity(forces.len());
+        self.loading_curve_each(forces, |s| out.push(s))?;
+        Ok(out)
+    }
+
+    /// [`Solver::loading_curve`] handing each state to `visit` as it is solved, in the
+    /// order of `forces`, instead of collecting them: a caller that turns states into
+    /// other records (arrays, output rows) keeps none of them. On an error, `visit` has
+    /// seen the states before the failing tension.
+    pub fn loading_curve_each(
+        &mut self,
+        forces: &[f64],
+        mut visit: impl FnMut(State),
+    ) -> Result<()> {
         if self.model.spec.options.solver == SolverKind::Sequential {
-            return forces.iter().map(|&f| self.loading(f)).collect();
+            for &f in forces {
+                visit(self.loading(f)?);
+            }
+            return Ok(());
         }
         for &f in forces {
             check_force(f)?;
@@ -262,18 +281,16 @@ impl<'m> Solver<'m> {
         let chain = &self.load.chain;
         let mut cont = Continuation::new(chain, self.settings);
         let mut ev = ChainEval::new(chain.len());
-        forces
-            .iter()
-            .map(|&f| {
-                let c = path
-                    .first_crossing(f)
-                    .ok_or_else(|| too_high(model, path, f))?;
-                let mut s = Self::finish_with(chain, &mut cont, &mut ev, path, c, f)
-                    .map_err(unsolved(model, || at_force(f, Phase::Load)))?;
-                s.multiple_equilibria = path.crosses_again_after(c, f);
-                Ok(s)
-            })
-            .collect()
+        for &f in forces {
+            let c = path
+                .first_crossing(f)
+                .ok_or_else(|| too_high(model, path, f))?;
+            let mut s = Self::finish_with(chain, &mut cont, &mut ev, path, c, f)
+                .map_err(unsolved(model, || at_force(f, Phase::Load)))?;
+            s.multiple_equilibria = path.crosses_again_after(c, f);
+            visit(s);
+        }
+        Ok(())
     }
 
     /// The limit points of the loading path that force control jumps over: local maxima

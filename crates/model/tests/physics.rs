@@ -706,3 +706,28 @@ fn regression_a_tracer_failure_far_above_the_asked_tensions_keeps_the_path_below
         "{e}"
     );
 }
+
+#[test]
+fn visiting_a_loading_curve_hands_its_states_in_order_and_refuses_before_solving() {
+    let model = samples::instrument("sample-2").unwrap().model().clone();
+    // Not sorted: the visit follows the order asked for.
+    let forces = [0.6, 0.1, 1.2, 0.0, 0.6];
+    let collected = Solver::new(&model).loading_curve(&forces).unwrap();
+    let mut visited = Vec::new();
+    Solver::new(&model)
+        .loading_curve_each(&forces, |s| visited.push(s))
+        .unwrap();
+    assert_eq!(visited.len(), forces.len());
+    for ((a, b), f) in visited.iter().zip(&collected).zip(forces) {
+        assert_eq!(a.force_n, f);
+        assert_eq!(a.theta_rad, b.theta_rad);
+        assert_eq!(a.multiple_equilibria, b.multiple_equilibria);
+    }
+    // A bad tension anywhere is refused before any state is handed over.
+    let mut seen = 0;
+    let err = Solver::new(&model)
+        .loading_curve_each(&[0.2, 0.4, -1.0], |_| seen += 1)
+        .unwrap_err();
+    assert_eq!(seen, 0);
+    assert!(err.to_string().contains("≥ 0"), "{err}");
+}

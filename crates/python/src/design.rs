@@ -7,8 +7,8 @@ use std::sync::Mutex;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict};
 use sidenotch::design::{
-    DESIGN_CONFIG, SummaryOptions, default_name, design_and_verify, evaluations_csv, pareto_csv,
-    summary_json,
+    DESIGN_CONFIG, MaterialChoice, SummaryOptions, default_name, design_and_verify,
+    evaluations_csv, pareto_csv, summary_json,
 };
 use sidenotch::optimizer::{
     Axis, BaseMaterial, DesignProblem, EnvelopeCriterion, Objective, Observer, SweepParam,
@@ -55,29 +55,10 @@ impl Observer for PyObserver {
     }
 }
 
+/// `material=`: a preset, a stress–strain CSV or `linear:E` (MPa or with `MPa`/`GPa`).
 fn material(text: &str) -> PyResult<BaseMaterial> {
-    if let Some(e) = text.strip_prefix("linear:") {
-        let e: f64 = e
-            .trim()
-            .trim_end_matches("MPa")
-            .trim()
-            .parse()
-            .map_err(|_| {
-                input(
-                    "material",
-                    format!("`linear:{e}`: the modulus is not a number (MPa)"),
-                )
-            })?;
-        return Ok(BaseMaterial::Linear(e));
-    }
-    let p = Path::new(text);
-    if text.ends_with(".csv") {
-        let abs = p
-            .canonicalize()
-            .map_err(|e| input("material", format!("{}: {e}", p.display())))?;
-        return Ok(BaseMaterial::Curve(abs));
-    }
-    Ok(BaseMaterial::Preset(text.to_string()))
+    let choice: MaterialChoice = text.parse().map_err(|e| input("material", e))?;
+    choice.base("material").map_err(py_err)
 }
 
 /// The problem the keyword arguments state (a `None` keeps the library's default).

@@ -196,6 +196,7 @@ impl Effect for PyEffect {
                 name: self.entry.name,
                 obj,
                 source: spec.source.clone(),
+                failure: std::sync::Mutex::new(None),
             }));
         }
         Ok(())
@@ -214,6 +215,8 @@ struct PyLoad {
     /// Its Python instance with the parameter values.
     obj: Py<PyAny>,
     source: String,
+    /// The first failure of the hook since the solver last took it.
+    failure: std::sync::Mutex<Option<String>>,
 }
 
 /// Central-difference step of the moments' derivatives [rad].
@@ -248,9 +251,12 @@ impl PyLoad {
                 "external_moments() must return {n} finite moments (N·mm), got {}",
                 m.len()
             )),
-            Err(e) => {
-                Err(hook_error(py, &self.source, self.name, "external_moments", e).to_string())
-            }
+            Err(e) => Err(
+                match hook_error(py, &self.source, self.name, "external_moments", e) {
+                    ModelError::Config { message, .. } => message,
+                    other => other.to_string(),
+                },
+            ),
         }
     }
 }
@@ -265,16 +271,22 @@ impl ExternalLoad for PyLoad {
         Coupling::Full
     }
 
+    fn take_failure(&self) -> Option<String> {
+        self.failure.lock().ok().and_then(|mut f| f.take())
+    }
+
     fn add_moments(&self, shape: &Shape, moments: &mut [f64], jacobian: &mut [f64]) {
         let n = shape.len();
         Python::attach(|py| {
             let obj = self.obj.bind(py);
-            // A hook that fails makes the moments NaN: the solver reports the state as
-            // not converged (never a silent zero).
+            // A hook that fails makes the moments NaN (never a silent zero): the solver
+            // stops there, and its error is the failure kept here (`take_failure`).
             let at = |s: &Shape| match self.moments(py, obj, s) {
                 Ok(m) => m,
                 Err(message) => {
-                    eprintln!("{message}");
+                    if let Ok(mut first) = self.failure.lock() {
+                        first.get_or_insert(message);
+                    }
                     vec![f64::NAN; n]
                 }
             };

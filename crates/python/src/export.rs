@@ -6,15 +6,12 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use sidenotch::cut::cut_files;
-use sidenotch::export::{Compensation, CutSettings, Dialect, Format};
+use sidenotch::export::{Compensation, CutSettings, Format};
 use sidenotch_files::Outputs;
 
 use crate::errors::{input, py_err};
 use crate::instrument::PyInstrument;
 use crate::json::to_python;
-
-/// The largest machine dialect file read.
-const MAX_DIALECT_BYTES: u64 = 64 << 10;
 
 fn settings(o: &Bound<'_, PyDict>) -> PyResult<CutSettings> {
     let mut s = CutSettings::default();
@@ -52,26 +49,6 @@ fn settings(o: &Bound<'_, PyDict>) -> PyResult<CutSettings> {
     Ok(s)
 }
 
-fn dialect(name: &str) -> PyResult<Dialect> {
-    if let Some(d) = Dialect::built_in(name) {
-        return Ok(d);
-    }
-    let path = std::path::Path::new(name);
-    if !path.exists() {
-        return Err(input(
-            "dialect",
-            format!(
-                "`{}` is neither a built-in dialect ({}) nor a file",
-                sidenotch_files::quoted(name),
-                sidenotch::export::dialect::BUILT_IN.join(", ")
-            ),
-        ));
-    }
-    let text =
-        sidenotch_files::read_text(path, MAX_DIALECT_BYTES, "a dialect file").map_err(py_err)?;
-    Dialect::from_toml_str(&text, &path.display().to_string()).map_err(py_err)
-}
-
 /// Write the cut files of `inst` into `out_dir` (every file refused, if it must be,
 /// before the first is written; `force` replaces regular files). The summary of
 /// `sidenotch export --json`.
@@ -89,7 +66,7 @@ pub fn export<'py>(
     let formats = Format::parse_list(formats).map_err(py_err)?;
     let empty = PyDict::new(py);
     let s = self::settings(settings.unwrap_or(&empty))?;
-    let d = self::dialect(dialect)?;
+    let d = sidenotch::cut::dialect(dialect, "dialect").map_err(py_err)?;
     let inner = &inst.inner;
     let summary = py
         .detach(|| -> Result<_, sidenotch::Error> {

@@ -23,6 +23,7 @@ fn _sidenotch(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SolveError", py.get_type::<errors::SolveError>())?;
     m.add_class::<instrument::PyInstrument>()?;
     m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::_time_loading_curve, m)?)?;
     m.add_function(wrap_pyfunction!(workflows::compare_data, m)?)?;
     m.add_function(wrap_pyfunction!(workflows::fit, m)?)?;
     m.add_function(wrap_pyfunction!(workflows::diagnose, m)?)?;
@@ -33,6 +34,7 @@ fn _sidenotch(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(effects::_register_effect, m)?)?;
     m.add_function(wrap_pyfunction!(export::export, m)?)?;
     m.add_function(wrap_pyfunction!(export::_file_stem, m)?)?;
+    m.add("NOTCH_COLUMNS", simulate::NOTCH_COLUMNS.to_vec())?;
     m.add(
         "SAMPLES",
         sidenotch::model::samples::SAMPLES.map(|s| s.0).to_vec(),

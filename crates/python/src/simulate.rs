@@ -4,30 +4,61 @@
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sidenotch::model::{LoadPoint, NotchState, Phase, Solver, State};
+use sidenotch::model::{LoadPoint, NotchState, Phase, Solver, SolverKind, State};
 
 use crate::errors::{input, py_err};
 use crate::instrument::PyInstrument;
 use crate::json::to_python;
 
-/// Per-notch quantities returned as (n_forces × n_notches) arrays: name and accessor.
-type NotchField = (&'static str, fn(&NotchState) -> f64);
+/// The per-notch numbers of a state, in the order of [`NOTCH_COLUMNS`] and then the
+/// points O0, O1, O2, O3 (x, y each): one row of the `notch_values` block.
+const NOTCH_VALUES: usize = 14 + 8;
 
-const NOTCH_FIELDS: [NotchField; 13] = [
-    ("kappa_per_mm", |n| n.kappa_per_mm),
-    ("moment_nmm", |n| n.moment_nmm),
-    ("beam_moment_nmm", |n| n.beam_moment_nmm),
-    ("contact_moment_nmm", |n| n.contact_moment_nmm),
-    ("strain", |n| n.strain),
-    ("neutral_axis_mm", |n| n.neutral_axis_mm),
-    ("peak_tension_strain", |n| n.peak_tension_strain),
-    ("peak_compression_strain", |n| n.peak_compression_strain),
-    ("e_eq_mpa", |n| n.e_eq_mpa),
-    ("beta_rad", |n| n.beta_rad),
-    ("normal_force_n", |n| n.normal_force_n),
-    ("friction_force_n", |n| n.friction_force_n),
-    ("tension_n", |n| n.tension_n),
+/// Names of the first 14 columns of the `notch_values` block (the Python layer makes
+/// each a (rows × notches) view; the last 8 columns are `points`).
+pub const NOTCH_COLUMNS: [&str; 14] = [
+    "theta_j_deg",
+    "kappa_per_mm",
+    "moment_nmm",
+    "beam_moment_nmm",
+    "contact_moment_nmm",
+    "strain",
+    "neutral_axis_mm",
+    "peak_tension_strain",
+    "peak_compression_strain",
+    "e_eq_mpa",
+    "beta_rad",
+    "normal_force_n",
+    "friction_force_n",
+    "tension_n",
 ];
+
+fn notch_values(x: &NotchState) -> [f64; NOTCH_VALUES] {
+    [
+        x.theta_rad.to_degrees(),
+        x.kappa_per_mm,
+        x.moment_nmm,
+        x.beam_moment_nmm,
+        x.contact_moment_nmm,
+        x.strain,
+        x.neutral_axis_mm,
+        x.peak_tension_strain,
+        x.peak_compression_strain,
+        x.e_eq_mpa,
+        x.beta_rad,
+        x.normal_force_n,
+        x.friction_force_n,
+        x.tension_n,
+        x.o0[0],
+        x.o0[1],
+        x.o1[0],
+        x.o1[1],
+        x.o2[0],
+        x.o2[1],
+        x.o3[0],
+        x.o3[1],
+    ]
+}
 
 fn series(
     values: Option<PyArrayLike1<'_, f64, AllowTypeChange>>,
@@ -59,11 +90,107 @@ fn check_budget(states: usize, notches: usize, what: &str) -> PyResult<()> {
     Ok(())
 }
 
-/// What a solved series is: phase and tension of each row, its state if any, its stroke.
-struct Solved {
-    points: Vec<LoadPoint>,
-    strokes: Option<Vec<f64>>,
+/// A solved series as columns, one row per tension, filled state by state as the
+/// solver hands them over (see `SimulationResult` in the stubs): the per-notch numbers
+/// go into one (rows × notches × 22) block, which the Python layer slices into views.
+#[derive(Default)]
+struct Columns {
+    notches: usize,
+    unloading: Vec<bool>,
+    force_n: Vec<f64>,
+    solved: Vec<bool>,
+    theta_deg: Vec<f64>,
+    f_app1_n: Vec<f64>,
+    multiple: Vec<bool>,
+    stuck: Vec<bool>,
+    block: Vec<f64>,
+    closed: Vec<bool>,
+    /// (row, why it has no state) of the rows without one.
+    notes: Vec<(usize, String)>,
+    stroke_mm: Option<Vec<f64>>,
     snaps: Vec<sidenotch::model::SnapThrough>,
+}
+
+impl Columns {
+    fn new(notches: usize, rows: usize) -> Self {
+        let cells = rows * notches;
+        Self {
+            notches,
+            unloading: Vec::with_capacity(rows),
+            force_n: Vec::with_capacity(rows),
+            solved: Vec::with_capacity(rows),
+            theta_deg: Vec::with_capacity(rows),
+            f_app1_n: Vec::with_capacity(rows),
+            multiple: Vec::with_capacity(rows),
+            stuck: Vec::with_capacity(rows),
+            block: Vec::with_capacity(cells * NOTCH_VALUES),
+            closed: Vec::with_capacity(cells),
+            ..Self::default()
+        }
+    }
+
+    fn push(&mut self, phase: Phase, force_n: f64, state: Option<&State>) {
+        self.unloading.push(phase == Phase::Unload);
+        self.force_n.push(force_n);
+        self.solved.push(state.is_some());
+        match state {
+            Some(st) => {
+                self.theta_deg.push(st.theta_deg());
+                self.f_app1_n.push(st.f_app1_n);
+                self.multiple.push(st.multiple_equilibria);
+                self.stuck.push(st.stuck);
+                for x in &st.notches {
+                    self.block.extend(notch_values(x));
+                    self.closed.push(x.closed);
+                }
+            }
+            None => {
+                let n = self.notches;
+                self.theta_deg.push(f64::NAN);
+                self.f_app1_n.push(f64::NAN);
+                self.multiple.push(false);
+                self.stuck.push(false);
+                self.block
+                    .extend(std::iter::repeat_n(f64::NAN, n * NOTCH_VALUES));
+                self.closed.extend(std::iter::repeat_n(false, n));
+            }
+        }
+    }
+
+    fn push_points(&mut self, points: &[LoadPoint]) {
+        for p in points {
+            if let Some(why) = &p.note {
+                self.notes.push((self.force_n.len(), why.to_string()));
+            }
+            self.push(p.phase, p.force_n, p.state.as_ref());
+        }
+    }
+
+    fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+        let (rows, n) = (self.force_n.len(), self.notches);
+        let d = PyDict::new(py);
+        d.set_item("unloading", PyArray1::from_vec(py, self.unloading))?;
+        d.set_item("force_n", PyArray1::from_vec(py, self.force_n))?;
+        d.set_item("solved", PyArray1::from_vec(py, self.solved))?;
+        d.set_item("theta_deg", PyArray1::from_vec(py, self.theta_deg))?;
+        d.set_item("f_app1_n", PyArray1::from_vec(py, self.f_app1_n))?;
+        d.set_item("multiple_equilibria", PyArray1::from_vec(py, self.multiple))?;
+        d.set_item("stuck", PyArray1::from_vec(py, self.stuck))?;
+        d.set_item(
+            "notch_values",
+            PyArray1::from_vec(py, self.block).reshape([rows, n, NOTCH_VALUES])?,
+        )?;
+        d.set_item(
+            "closed",
+            PyArray1::from_vec(py, self.closed).reshape([rows, n])?,
+        )?;
+        d.set_item("notes", self.notes)?;
+        if let Some(strokes) = self.stroke_mm {
+            d.set_item("stroke_mm", PyArray1::from_vec(py, strokes))?;
+        }
+        d.set_item("snap_throughs", to_python(py, &self.snaps)?)?;
+        Ok(d)
+    }
 }
 
 fn solve(
@@ -71,131 +198,55 @@ fn solve(
     forces: Option<Vec<f64>>,
     unload: bool,
     strokes: Option<Vec<f64>>,
-) -> Result<Solved, sidenotch::Error> {
+) -> Result<Columns, sidenotch::Error> {
     let model = inst.model();
+    let n = model.len();
     let mut solver = Solver::new(model);
     if let Some(strokes) = strokes {
         let solved = solver.stroke_curve(&strokes)?;
-        let points = sidenotch::forces::stroke_rows(&solved);
-        let snaps = solver.snap_throughs().unwrap_or_default();
-        return Ok(Solved {
-            points,
-            strokes: Some(strokes),
-            snaps,
-        });
+        let mut out = Columns::new(n, strokes.len());
+        out.push_points(&sidenotch::forces::stroke_rows(&solved));
+        out.snaps = solver.snap_throughs().unwrap_or_default();
+        out.stroke_mm = Some(strokes);
+        return Ok(out);
     }
     let forces = match forces {
         Some(f) => f,
         None => sidenotch::forces::default_forces(&mut solver)?,
     };
-    let points = if unload {
-        let mut series: Vec<(Phase, f64)> = forces.iter().map(|&f| (Phase::Load, f)).collect();
-        series.extend(forces.iter().rev().map(|&f| (Phase::Unload, f)));
-        solver.history_phased(&series)?
-    } else {
-        solver.history(&forces)?
+    let rows = forces.len() * if unload { 2 } else { 1 };
+    let mut out = Columns::new(n, rows);
+    let sequential = model.spec.options.solver == SolverKind::Sequential;
+    // A loading run: the states of `Solver::history`, which solves such a run with
+    // `loading_curve` too, taken as they are solved, without its bookkeeping of
+    // reversals. A run that fails goes through `history`, which names the tension.
+    let run = !unload && !sequential && forces.windows(2).all(|w| w[1] >= w[0]);
+    let streamed = run && {
+        // Each state's force_n is its requested tension.
+        let solved =
+            solver.loading_curve_each(&forces, |s| out.push(Phase::Load, s.force_n, Some(&s)));
+        match solved {
+            Ok(()) => true,
+            // A failed hook of an external load: its own error (taken from the load).
+            Err(e @ sidenotch::model::ModelError::Config { .. }) => return Err(e.into()),
+            Err(_) => {
+                out = Columns::new(n, rows);
+                false
+            }
+        }
     };
-    let snaps = solver.snap_throughs().unwrap_or_default();
-    Ok(Solved {
-        points,
-        strokes: None,
-        snaps,
-    })
-}
-
-/// One (rows × notches) array of `f` over the solved states (NaN where a row has no state).
-fn per_notch<'py>(
-    py: Python<'py>,
-    points: &[LoadPoint],
-    n: usize,
-    f: impl Fn(&NotchState) -> f64,
-) -> PyResult<Bound<'py, PyAny>> {
-    let mut v = Vec::with_capacity(points.len() * n);
-    for p in points {
-        match &p.state {
-            Some(s) => v.extend(s.notches.iter().map(&f)),
-            None => v.extend(std::iter::repeat_n(f64::NAN, n)),
-        }
+    if !streamed {
+        let points = if unload {
+            let mut series: Vec<(Phase, f64)> = forces.iter().map(|&f| (Phase::Load, f)).collect();
+            series.extend(forces.iter().rev().map(|&f| (Phase::Unload, f)));
+            solver.history_phased(&series)?
+        } else {
+            solver.history(&forces)?
+        };
+        out.push_points(&points);
     }
-    Ok(PyArray1::from_vec(py, v)
-        .reshape([points.len(), n])?
-        .into_any())
-}
-
-fn per_row<'py, T: numpy::Element + Copy>(
-    py: Python<'py>,
-    points: &[LoadPoint],
-    missing: T,
-    f: impl Fn(&State) -> T,
-) -> Bound<'py, PyAny> {
-    let v: Vec<T> = points
-        .iter()
-        .map(|p| p.state.as_ref().map_or(missing, &f))
-        .collect();
-    PyArray1::from_vec(py, v).into_any()
-}
-
-/// The arrays of a solved series (see `SimulationResult` in the stubs).
-fn arrays<'py>(py: Python<'py>, n: usize, s: &Solved) -> PyResult<Bound<'py, PyDict>> {
-    let points = &s.points;
-    let d = PyDict::new(py);
-    let rows = points.len();
-    let unloading: Vec<bool> = points.iter().map(|p| p.phase == Phase::Unload).collect();
-    d.set_item("unloading", PyArray1::from_vec(py, unloading))?;
-    d.set_item(
-        "force_n",
-        PyArray1::from_vec(py, points.iter().map(|p| p.force_n).collect()),
-    )?;
-    d.set_item("solved", per_row(py, points, false, |_| true))?;
-    d.set_item("theta_deg", per_row(py, points, f64::NAN, State::theta_deg))?;
-    d.set_item("f_app1_n", per_row(py, points, f64::NAN, |s| s.f_app1_n))?;
-    d.set_item(
-        "multiple_equilibria",
-        per_row(py, points, false, |s| s.multiple_equilibria),
-    )?;
-    d.set_item("stuck", per_row(py, points, false, |s| s.stuck))?;
-    d.set_item(
-        "theta_j_deg",
-        per_notch(py, points, n, |x| x.theta_rad.to_degrees())?,
-    )?;
-    for (name, f) in NOTCH_FIELDS {
-        d.set_item(name, per_notch(py, points, n, f)?)?;
-    }
-    let mut closed = Vec::with_capacity(rows * n);
-    let mut pts = Vec::with_capacity(rows * n * 8);
-    for p in points {
-        match &p.state {
-            Some(st) => {
-                for x in &st.notches {
-                    closed.push(x.closed);
-                    for o in [x.o0, x.o1, x.o2, x.o3] {
-                        pts.extend([o[0], o[1]]);
-                    }
-                }
-            }
-            None => {
-                closed.extend(std::iter::repeat_n(false, n));
-                pts.extend(std::iter::repeat_n(f64::NAN, n * 8));
-            }
-        }
-    }
-    d.set_item("closed", PyArray1::from_vec(py, closed).reshape([rows, n])?)?;
-    d.set_item(
-        "points",
-        PyArray1::from_vec(py, pts).reshape([rows, n, 4, 2])?,
-    )?;
-    // (row, why it has no state) of the rows without one.
-    let notes: Vec<(usize, String)> = points
-        .iter()
-        .enumerate()
-        .filter_map(|(k, p)| p.note.as_ref().map(|x| (k, x.to_string())))
-        .collect();
-    d.set_item("notes", notes)?;
-    if let Some(strokes) = &s.strokes {
-        d.set_item("stroke_mm", PyArray1::from_vec(py, strokes.clone()))?;
-    }
-    d.set_item("snap_throughs", to_python(py, &s.snaps)?)?;
-    Ok(d)
+    out.snaps = solver.snap_throughs().unwrap_or_default();
+    Ok(out)
 }
 
 /// Solve the instrument at every tension of `forces` [N] (default: 0 to the tension
@@ -235,8 +286,29 @@ pub fn simulate<'py>(
         check_budget(s.len(), n, "stroke_mm")?;
     }
     let inst = &inst.inner;
-    let solved = py
-        .detach(|| solve(inst, forces, unload, strokes))
-        .map_err(py_err)?;
-    arrays(py, n, &solved)
+    py.detach(|| solve(inst, forces, unload, strokes))
+        .map_err(py_err)?
+        .into_dict(py)
+}
+
+/// For the overhead benchmark (`crates/python/bench/simulate_overhead.py`): the time [ns]
+/// of the Rust benchmark's work, a new solver and `Solver::loading_curve` over `forces`,
+/// measured inside this process so that it can alternate with `simulate` calls (the
+/// solve and dropping its states, as the benchmark's iteration does).
+#[pyfunction]
+pub fn _time_loading_curve(
+    py: Python<'_>,
+    inst: PyRef<'_, PyInstrument>,
+    forces: PyArrayLike1<'_, f64, AllowTypeChange>,
+) -> PyResult<u64> {
+    let forces = series(Some(forces), "forces")?.unwrap_or_default();
+    check_budget(forces.len(), inst.inner.notches().len(), "forces")?;
+    let model = inst.inner.model();
+    py.detach(|| -> Result<u64, sidenotch::model::ModelError> {
+        let start = std::time::Instant::now();
+        let mut solver = Solver::new(model);
+        drop(std::hint::black_box(solver.loading_curve(&forces)?));
+        Ok(u64::try_from(start.elapsed().as_nanos()).unwrap_or(u64::MAX))
+    })
+    .map_err(py_err)
 }

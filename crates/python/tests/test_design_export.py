@@ -53,11 +53,21 @@ def test_design_evaluations_table(small_design):
         (dict(notches="many"), "notches"),
         (dict(tube=(2.0, 2.3)), "diameter"),
         (dict(material="unobtainium"), "unobtainium"),
+        (dict(material="linear:stiff"), "material: `stiff` is not a number \\(units: MPa, GPa\\)"),
+        (dict(material="no-such-curve.csv"), "material: no-such-curve.csv: "),
     ],
 )
 def test_bad_design_requests_are_input_errors(kwargs, cause):
     with pytest.raises(sidenotch.InputError, match=cause):
         sidenotch.design(target_deg=120, lumen_mm=15, **{**SMALL, **kwargs})
+
+
+def test_a_linear_material_takes_its_unit():
+    # The CLI's --material reading: linear:34GPa is 34 000 MPa, the same design.
+    a = sidenotch.design(target_deg=120, lumen_mm=15, material="linear:34GPa", **SMALL)
+    b = sidenotch.design(target_deg=120, lumen_mm=15, material="linear: 34000 MPa", **SMALL)
+    assert a.instrument.material == {"kind": "linear", "youngs_modulus_mpa": 34000.0}
+    assert a.config_toml == b.config_toml
 
 
 def test_export_writes_what_the_cli_writes(cli, tmp_path):
@@ -79,8 +89,9 @@ def test_export_is_one_transaction(tmp_path):
     first = sidenotch.export(inst, "dxf,gcode", out)
     assert len(first["files"]) == 2
     before = {p: (out / p).read_bytes() for p in os.listdir(out)}
-    with pytest.raises(sidenotch.InputError, match="exists"):
+    with pytest.raises(sidenotch.InputError, match="exists; pass force=True to overwrite it") as e:
         sidenotch.export(inst, "dxf,gcode", out)
+    assert "--" not in str(e.value)
     assert {p: (out / p).read_bytes() for p in os.listdir(out)} == before
     # A folder where a file should go is never replaced, even with force.
     (out / "sample-1.dxf").unlink()
@@ -115,3 +126,21 @@ def test_export_without_a_folder_writes_where_the_cli_would(tmp_path, monkeypatc
     )
     summary = sidenotch.export(inst, "dxf")
     assert [os.path.relpath(f) for f in summary["files"]] == [os.path.join("out", "export-wrist_a_2", "wrist_a_2.dxf")]
+
+
+@pytest.mark.parametrize(
+    "call, cause",
+    [
+        (lambda: sidenotch.design(target_deg=180, lumen_mm=12, spark_gap_mm=-1), "spark_gap_mm: -1 mm must be ≥ 0"),
+        (lambda: sidenotch.design(target_deg=180, lumen_mm=-12), "lumen_mm: -12 mm"),
+        (lambda: sidenotch.design(target_deg=180, lumen_mm=12, samples=10**9), "samples: 1000000000"),
+        (lambda: sidenotch.export(sidenotch.Instrument.sample("sample-1"), "all", "unused", lead_in_mm=1e9), "lead_in_mm: the lead-in"),
+    ],
+)
+def test_messages_name_the_python_arguments(call, cause):
+    # The library's messages name the command-line flags (--spark-gap); from Python they
+    # name the keyword argument that sets the same thing.
+    with pytest.raises(sidenotch.InputError) as e:
+        call()
+    assert str(e.value).startswith(cause), str(e.value)
+    assert "--" not in str(e.value)

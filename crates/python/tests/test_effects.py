@@ -124,6 +124,33 @@ def test_a_hook_that_raises_is_an_input_error_naming_the_effect():
         with_effect(base, "[effects.broken_hook]\nk = 0.1\n")
 
 
+class Brittle(sidenotch.Effect):
+    """A tip force that raises once notch 1 bends past a limit."""
+
+    name = "brittle_hook"
+    params = {"limit_rad": sidenotch.Param(0.2, range=(0, 3))}
+
+    def external_moments(self, shape):
+        if shape["theta_rad"][0] > self.limit_rad:
+            raise RuntimeError(f"notch 1 past {self.limit_rad} rad")
+        return [0.0] * len(shape["theta_rad"])
+
+
+def test_a_moments_hook_that_raises_mid_solve_is_that_effects_error(capfd):
+    sidenotch.register_effect(Brittle)
+    inst = with_effect(sidenotch.Instrument.sample("sample-1"), "[effects.brittle_hook]\nlimit_rad = 0.2\n")
+    # Below the limit it is a load like any other (here none).
+    small = inst.simulate([0.0, 0.05])
+    assert np.array_equal(small.theta_j_deg, sidenotch.Instrument.sample("sample-1").simulate([0.0, 0.05]).theta_j_deg)
+    with pytest.raises(sidenotch.InputError) as e:
+        inst.simulate([0.0, 2.0])
+    assert "effects.brittle_hook: external_moments() raised RuntimeError: notch 1 past 0.2 rad" in str(e.value)
+    # Said once, in the error: nothing printed at every evaluation.
+    assert capfd.readouterr().err == ""
+    # The next solve starts afresh: below the limit again, no stale failure.
+    assert np.array_equal(inst.simulate([0.0, 0.05]).theta_j_deg, small.theta_j_deg)
+
+
 @pytest.mark.parametrize(
     "make, cause",
     [

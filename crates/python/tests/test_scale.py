@@ -56,6 +56,20 @@ def test_threads(serial):
         check_same(serial, ex)
 
 
+def test_progress_counts_the_shards_as_they_come_in(serial):
+    study, points, inst = serial
+    calls = []
+    with ThreadPoolExecutor(2) as ex:
+        other = sidenotch.design_study(executor=ex, progress=lambda *a: calls.append(a), **STUDY)
+        assert other.best == study.best
+        assert calls == [(0, 4), (1, 4), (2, 4), (3, 4), (4, 4)]
+        calls.clear()
+        assert sidenotch.sweep(inst, GRID, target_deg=90, executor=ex, shards=2, progress=lambda *a: calls.append(a)) == points
+        assert calls == [(0, 2), (1, 2), (2, 2)]
+    with pytest.raises(sidenotch.InputError, match="progress"):
+        sidenotch.sweep(inst, GRID, target_deg=90, progress="yes")
+
+
 def test_spawned_processes(serial):
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as ex:
         check_same(serial, ex)

@@ -83,6 +83,42 @@ def test_agrees_with_the_cli_to_the_last_printed_digit(cli, tmp_path, name):
                 assert row[f"y_{corner}_{j + 1}_mm"] == num(r.points[k, j, c, 1])
 
 
+PER_NOTCH = [
+    "kappa_per_mm", "moment_nmm", "beam_moment_nmm", "contact_moment_nmm", "strain",
+    "neutral_axis_mm", "peak_tension_strain", "peak_compression_strain", "e_eq_mpa",
+    "beta_rad", "normal_force_n", "friction_force_n", "tension_n",
+]
+
+
+@pytest.mark.parametrize("name", ["sample-1", "sample-4"])
+def test_every_per_notch_quantity_equals_the_cli_json(cli, tmp_path, name):
+    # A loading run (solved state by state into the arrays) and a history (through
+    # Solver::history): the CLI's JSON prints every number in full.
+    config = CONFIGS / f"{name}.toml"
+    inst = sidenotch.Instrument.from_toml(config)
+    for unload, out in [(False, "load"), (True, "cycle")]:
+        args = ["simulate", "--config", config, "--forces", "0:2:0.25", "--print", "json", "--no-plot", "--out", tmp_path / out]
+        states = cli.json(*args, *(["--unload"] if unload else []))["states"]
+        r = inst.simulate(np.arange(9) * 0.25, unload=unload)
+        assert len(states) == len(r)
+        for k, st in enumerate(states):
+            assert st["theta_deg"] == r.theta_deg[k] and st["f_app1_n"] == r.f_app1_n[k]
+            for j, notch in enumerate(st["notches"]):
+                assert notch["theta_deg"] == r.theta_j_deg[k, j]
+                for field in PER_NOTCH:
+                    assert notch[field] == getattr(r, field)[k, j], (k, j, field)
+
+
+def test_a_loading_run_equals_the_loading_half_of_its_cycle():
+    inst = sidenotch.Instrument.sample("sample-3")
+    f = np.linspace(0.0, 4.0, 33)
+    run, cycle = inst.simulate(f), inst.simulate(f, unload=True)
+    for name in ["theta_deg", "f_app1_n", "multiple_equilibria", "stuck", "closed", "points", "theta_j_deg", *PER_NOTCH]:
+        assert np.array_equal(getattr(run, name), getattr(cycle, name)[:33]), name
+    # The per-notch arrays are views of one block: O0–O3 and θ_j of the same rows.
+    assert np.may_share_memory(run.points, run.theta_j_deg)
+
+
 def test_default_forces_close_every_notch():
     r = sidenotch.Instrument.sample("sample-1").simulate()
     assert len(r) == 41 and r.force_n[0] == 0.0

@@ -59,8 +59,11 @@ def test_fit_equals_the_cli(cli, inst, tmp_path):
 def test_diagnose_equals_the_cli(cli, inst):
     want = cli.json("diagnose", "--config", CONFIG, "--data", DATA, "--json", "--no-predictive")
     # Effects the other tests registered in this process are candidates here, not in the
-    # CLI: leave them out, and out of the list of what was skipped.
-    library = [c for c in sidenotch.candidates() if c not in ("deep_notch", "py_wrench", "soft_stock", "broken_hook")]
+    # CLI: leave them out (the CLI's are those it tried or skipped), and out of the list
+    # of what was skipped.
+    cli_names = {c["effect"] for c in want["candidates"]} | {s["effect"] for s in want["skipped"]}
+    library = [c for c in sidenotch.candidates() if c in cli_names]
+    assert {"depth_offset", "tip_wrench"} <= set(library)
     got = inst.diagnose(DATA, predictive=False, candidates=library)
     got["skipped"] = [s for s in got["skipped"] if s["effect"] in library]
     want.pop("seconds"), got.pop("seconds")
@@ -95,7 +98,9 @@ def test_calibrate_equals_the_cli(cli, tmp_path):
         (lambda i: i.fit(DATA, ["friction.mu", "friction.mu"]), "params: friction.mu is given twice"),
         (lambda i: i.fit(DATA, []), "params: name at least one parameter"),
         (lambda i: i.diagnose(DATA, candidates=["nope"]), "candidates: `nope` is not a candidate"),
-        (lambda i: i.diagnose(DATA, exclude=["nope"]), "--exclude nope"),
+        (lambda i: i.diagnose(DATA, exclude=["nope"]), "^exclude nope: not a candidate"),
+        (lambda i: i.fit(DATA, "friction.nope"), "^params friction.nope: friction has friction.mu"),
+        (lambda i: sidenotch.calibrate([(i, DATA)], shared=["friction.mu"], each=["friction.mu"]), "^each friction.mu: is also shared"),
         (lambda i: i.diagnose(DATA, bench=["couch"]), "bench couch: the bench items are insert and tip_contact"),
         (lambda i: sidenotch.calibrate([(i,)], shared=["friction.mu"]), r"sets\[0\]: expected \(Instrument, data\)"),
         (lambda i: sidenotch.calibrate([(i, DATA)], shared=["friction.mu"], leave_one_out=True), "at least two sets"),

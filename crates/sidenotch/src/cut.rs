@@ -5,7 +5,31 @@ use serde::Serialize;
 use sidenotch_export::{CutFile, CutSettings, Dialect, Export, Format, Profile, export};
 use sidenotch_model::Instrument;
 
-use crate::error::Result;
+use crate::error::{Error, Result};
+
+/// The largest machine dialect file read (a few hundred bytes in practice).
+pub const MAX_DIALECT_BYTES: u64 = 64 << 10;
+
+/// A machine dialect by name: a built-in one (`iso`, …) or a dialect file (read through a
+/// bounded reader). `field` names the argument in a refusal (`--dialect`).
+pub fn dialect(name: &str, field: &str) -> Result<Dialect> {
+    if let Some(d) = Dialect::built_in(name) {
+        return Ok(d);
+    }
+    let path = std::path::Path::new(name);
+    if !path.exists() {
+        return Err(Error::request(
+            field,
+            format!(
+                "`{}` is neither a built-in dialect ({}) nor a file",
+                sidenotch_files::quoted(name),
+                sidenotch_export::dialect::BUILT_IN.join(", ")
+            ),
+        ));
+    }
+    let text = sidenotch_files::read_text(path, MAX_DIALECT_BYTES, "a dialect file")?;
+    Ok(Dialect::from_toml_str(&text, &path.display().to_string())?)
+}
 
 /// What one export made (the `files` are filled in by whoever writes them).
 #[derive(Debug, Clone, Serialize)]

@@ -7,7 +7,7 @@ use clap::{Parser, ValueEnum};
 use sidenotch_model::Instrument;
 use sidenotch_optimizer::{DesignProblem, EnvelopeCriterion, Objective, base_instrument};
 
-use super::material::MaterialArg;
+use super::MaterialArg;
 use crate::error::input;
 use crate::quantity::{AngleRad, CountRange, ForceN, LengthMm, Share, TemperatureC, TubeSize};
 
@@ -260,7 +260,7 @@ impl DesignArgs {
             }
             None => {
                 let (od, id) = (self.tube.od_mm(), self.tube.id_mm());
-                base_instrument(od, id, &self.material.base()?, self.mu)?
+                base_instrument(od, id, &self.material.base("--material")?, self.mu)?
             }
         };
         let mut base = base;

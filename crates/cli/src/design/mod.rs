@@ -3,11 +3,11 @@
 
 mod args;
 mod figures;
-mod material;
 mod report;
 
 pub use args::DesignArgs;
-pub use material::MaterialArg;
+/// `--material`: the facade's material choice (a preset, a curve file or `linear:E`).
+pub use sidenotch::design::MaterialChoice as MaterialArg;
 
 use std::path::{Path, PathBuf};
 

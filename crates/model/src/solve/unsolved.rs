@@ -26,12 +26,16 @@ pub(super) const HINT_REST: &str = concat!(
 );
 
 /// A non-convergence at the state `at` the user asked for, as the input error
-/// [`ModelError::Unsolvable`] of the model's config (other errors unchanged).
+/// [`ModelError::Unsolvable`] of the model's config (other errors unchanged); where an
+/// external load failed meanwhile (a hook that raised), that load's config error instead.
 pub(crate) fn unsolved<'a>(
     model: &'a Model,
     at: impl FnOnce() -> String + 'a,
 ) -> impl FnOnce(ModelError) -> ModelError + 'a {
-    move |e| e.unsolvable_at(&model.spec.source, at, || HINT_FORCES.to_string())
+    move |e| match model.spec.loads.take_failure(&model.spec.source) {
+        Some(failure) => failure,
+        None => e.unsolvable_at(&model.spec.source, at, || HINT_FORCES.to_string()),
+    }
 }
 
 /// `F_t = 2.5 N (load phase)`: a state asked for, in messages.
@@ -53,6 +57,9 @@ pub(super) fn no_sequential_solution(model: &Model, force: f64, phase: Phase) ->
 /// A tension beyond the traced part of the path: the path stopped (tracer failure, the
 /// tension ceiling, the tip tension turning negative) before `force` was reached.
 pub(crate) fn too_high(model: &Model, path: &Path, force: f64) -> ModelError {
+    if let Some(failure) = model.spec.loads.take_failure(&model.spec.source) {
+        return failure;
+    }
     let top = number_below(path.max_tension());
     let why = match (path.stopped(), path.ended()) {
         (Some(why), _) => format!(

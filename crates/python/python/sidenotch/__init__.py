@@ -104,6 +104,8 @@ class SimulationResult:
       ``contact_moment_nmm``, ``strain``, ``neutral_axis_mm``, ``peak_tension_strain``,
       ``peak_compression_strain``, ``e_eq_mpa``, ``beta_rad``, ``normal_force_n``,
       ``friction_force_n``, ``tension_n``;
+    - the per-notch arrays and ``points`` are views into one (n, m, 22) block, filled in
+      one pass (``np.ascontiguousarray`` makes a contiguous copy where one is needed);
     - ``stroke_mm`` (n,) for a stroke series; ``snap_throughs``: list of dicts.
     """
 
@@ -247,6 +249,12 @@ class Instrument:
         if s is not None and s.ndim != 1:
             raise InputError(f"stroke_mm: expected a 1-D series, got shape {s.shape}")
         arrays = _native.simulate(self._native, f, unload=unload, stroke_mm=s)
+        block = arrays.pop("notch_values")
+        for k, name in enumerate(_native.NOTCH_COLUMNS):
+            arrays[name] = block[:, :, k]
+        arrays["points"] = block[:, :, len(_native.NOTCH_COLUMNS) :].reshape(
+            block.shape[0], block.shape[1], 4, 2
+        )
         arrays["phase"] = np.where(arrays.pop("unloading"), "unload", "load")
         notes: List[Optional[str]] = [None] * len(arrays["force_n"])
         for k, why in arrays["notes"]:

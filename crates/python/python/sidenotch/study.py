@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any, Callable, Dict, List, Optional, Sequence
 
-from . import Design, InputError, Instrument, _native
+from . import Design, InputError, Instrument, Progress, _native, _progress
 
 #: Most shards one study plans.
 MAX_SHARDS = 10_000
@@ -20,16 +20,30 @@ MAX_SHARDS = 10_000
 MAX_CANDIDATES = 10**9
 
 
-def _run(executor: Any, fn: Callable[..., Any], args: Sequence[tuple]) -> List[Any]:
-    """``fn(*a)`` for every ``a`` of ``args``, in order, on ``executor`` (None: here)."""
+def _run(executor: Any, fn: Callable[..., Any], args: Sequence[tuple], progress: Progress = None, what: str = "") -> List[Any]:
+    """``fn(*a)`` for every ``a`` of ``args``, in order, on ``executor`` (None: here);
+    ``progress(done, total)`` after each result, in shard order (``True``: a tqdm bar)."""
     if executor is None:
-        return [fn(*a) for a in args]
-    if hasattr(executor, "submit"):
+        results = (fn(*a) for a in args)
+    elif hasattr(executor, "submit"):
         futures = [executor.submit(fn, *a) for a in args]
-        return [f.result() for f in futures]
-    if hasattr(executor, "map"):
-        return list(executor.map(fn, *zip(*args)))
-    raise InputError(f"executor: expected something with submit or map, got {type(executor).__name__}")
+        results = (f.result() for f in futures)
+    elif hasattr(executor, "map"):
+        results = iter(executor.map(fn, *zip(*args)))
+    else:
+        raise InputError(f"executor: expected something with submit or map, got {type(executor).__name__}")
+    report, close = _progress(progress, what)
+    out: List[Any] = []
+    try:
+        if report is not None:
+            report(0, len(args))
+        for r in results:
+            out.append(r)
+            if report is not None:
+                report(len(out), len(args))
+    finally:
+        close()
+    return out
 
 
 def _design_shard(kwargs: Dict[str, Any]) -> Dict[str, Any]:
@@ -81,13 +95,16 @@ def design_study(
     executor: Any = None,
     seed: int = 1,
     notches: tuple = (4, 10),
+    progress: Progress = None,
     **options: Any,
 ) -> DesignStudy:
     """Search ``candidates`` space-filling designs (over every notch count of
     ``notches``) for ``target_deg`` in a ``lumen_mm`` lumen, split into ``shards``
     searches of their own seed (``seed``, ``seed + 1``, …), each refined and verified,
     run on ``executor``; the best verified design wins (ties: the lower seed). The other
-    options are those of :func:`sidenotch.design`."""
+    options are those of :func:`sidenotch.design`. ``progress`` is called as
+    ``progress(shards_done, shards)`` as the shards' results come in, in shard order
+    (``True``: a tqdm bar)."""
     if not (isinstance(shards, int) and 1 <= shards <= MAX_SHARDS):
         raise InputError(f"shards: {shards!r}: a whole number from 1 to {MAX_SHARDS}")
     if not (isinstance(candidates, int) and 1 <= candidates <= MAX_CANDIDATES):
@@ -98,7 +115,6 @@ def design_study(
     per = -(-candidates // (shards * counts))  # samples per notch count in each shard
     if per > 65_536:
         raise InputError(f"candidates: {candidates} over {shards} shards needs {per} samples per notch count and shard, at most 65536: use more shards")
-    options.pop("progress", None)
     args = [
         (dict(target_deg=target_deg, lumen_mm=lumen_mm, notches=tuple(notches), samples=per, seed=seed + k, reproducible=True, **options),)
         for k in range(shards)
@@ -107,7 +123,7 @@ def design_study(
     from . import design
 
     design(**args[0][0], _check_only=True)
-    results = _run(executor, _design_shard, args)
+    results = _run(executor, _design_shard, args, progress, "design study")
     objective = options.get("objective") or "force"
     ok = [r for r in results if r.get("ok")]
     best = None
@@ -138,12 +154,14 @@ def sweep(
     target_deg: float,
     executor: Any = None,
     shards: Optional[int] = None,
+    progress: Progress = None,
 ) -> List[Dict[str, Any]]:
     """The forward model at every point of the grid of ``vary`` ({parameter: values}, as
     ``sidenotch sweep --vary``; the last varies fastest): one record per point
     (Θ_max, force to the target, closing order, tip-first, strain, …). With an
     ``executor`` the first axis is split into ``shards`` ranges (default: one per value),
-    solved there; the records come back in grid order."""
+    solved there; the records come back in grid order. ``progress(shards_done,
+    shards)`` as for :func:`design_study`."""
     if not isinstance(inst, Instrument):
         raise InputError(f"inst: expected an Instrument, got {type(inst).__name__}")
     if not vary:
@@ -159,6 +177,6 @@ def sweep(
     bounds = [round(k * len(first) / n) for k in range(n + 1)]
     args = [(inst, [(first_name, first[bounds[k] : bounds[k + 1]])] + axes[1:], float(target_deg)) for k in range(n)]
     out: List[Dict[str, Any]] = []
-    for part in _run(executor, _sweep_shard, args):
+    for part in _run(executor, _sweep_shard, args, progress, "sweep"):
         out.extend(part)
     return out

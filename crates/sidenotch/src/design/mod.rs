@@ -3,9 +3,11 @@
 //! memory. `sidenotch-design` runs this and writes what it returns; a program (or the
 //! Python package) runs it the same way.
 
+mod material;
 mod summary;
 mod tables;
 
+pub use material::{MaterialChoice, MaterialSyntax};
 pub use summary::{SummaryOptions, round9, summary_json};
 pub use tables::{evaluations_csv, pareto_csv};
 
