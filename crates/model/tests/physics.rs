@@ -662,6 +662,23 @@ fn regression_reopening_inside_the_step_after_a_closure() {
     assert!(at.residuals.ok() && at.theta_deg() > 160.0);
 }
 
+/// Notch 2 reopens inside the step in which notch 3 closes (issue: a design that failed
+/// its own verification at 0.149 N): the reopening comes first on the path, and every
+/// state of the design's 400-tension verification grid meets the bounds.
+#[test]
+fn regression_a_reopening_before_a_closure_in_the_same_step() {
+    let model = regression("reopen-before-a-closure.toml");
+    let mut solver = Solver::new(&model);
+    let path = solver.loading_path().unwrap();
+    let kinds: Vec<PointKind> = (0..path.len()).map(|k| path.kind(k)).collect();
+    let reopen = kinds.iter().position(|k| *k == PointKind::Reopen(1));
+    let closure = kinds.iter().position(|k| *k == PointKind::Closure(2));
+    assert!(reopen.is_some() && reopen < closure, "{kinds:?}");
+    // 0 to 0.6 N: past the tension that closes every notch (0.369 N).
+    let states = solver.loading_curve(&grid(0.6, 400)).unwrap();
+    assert!(states.iter().all(|s| s.residuals.ok()));
+}
+
 #[test]
 fn regression_a_tracer_failure_far_above_the_asked_tensions_keeps_the_path_below() {
     let m = regression("tracer-stops-early.toml");

@@ -231,9 +231,10 @@ pub fn _design<'py>(
         callback: Callback(progress),
         stage: Mutex::new((String::new(), 0, 0, 0)),
     };
-    let run = py
-        .detach(|| design_and_verify(checked, &observer, &name, Path::new(DESIGN_CONFIG)))
-        .map_err(py_err)?;
+    let run = crate::pool::detach(py, || {
+        design_and_verify(checked, &observer, &name, Path::new(DESIGN_CONFIG))
+    })
+    .map_err(py_err)?;
     let d = PyDict::new(py);
     let cut = match &run.cut {
         Ok(c) => {
@@ -301,8 +302,9 @@ pub fn _sweep<'py>(
         callback: Callback(progress),
         stage: Mutex::new((String::new(), 0, 0, 0)),
     };
-    let points = py
-        .detach(|| sweep(base, &axes, target_deg.to_radians(), &observer))
-        .map_err(py_err)?;
+    let points = crate::pool::detach(py, || {
+        sweep(base, &axes, target_deg.to_radians(), &observer)
+    })
+    .map_err(py_err)?;
     crate::json::to_python(py, &points)
 }

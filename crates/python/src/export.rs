@@ -68,24 +68,23 @@ pub fn export<'py>(
     let s = self::settings(settings.unwrap_or(&empty))?;
     let d = sidenotch::cut::dialect(dialect, "dialect").map_err(py_err)?;
     let inner = &inst.inner;
-    let summary = py
-        .detach(|| -> Result<_, sidenotch::Error> {
-            let cut = cut_files(inner, &s, &d, &formats)?;
-            let mut out = Outputs::new(force);
-            let targets: Vec<PathBuf> = cut.files.iter().map(|f| out_dir.join(&f.name)).collect();
-            for t in &targets {
-                out.plan(t)?;
-            }
-            out.create_folder(&out_dir)?;
-            for (f, t) in cut.files.iter().zip(&targets) {
-                out.write(t, &f.bytes)?;
-            }
-            out.commit()?;
-            let mut summary = cut.summary.clone();
-            summary.files = targets.iter().map(|p| p.display().to_string()).collect();
-            Ok(summary)
-        })
-        .map_err(py_err)?;
+    let summary = crate::pool::detach(py, || -> Result<_, sidenotch::Error> {
+        let cut = cut_files(inner, &s, &d, &formats)?;
+        let mut out = Outputs::new(force);
+        let targets: Vec<PathBuf> = cut.files.iter().map(|f| out_dir.join(&f.name)).collect();
+        for t in &targets {
+            out.plan(t)?;
+        }
+        out.create_folder(&out_dir)?;
+        for (f, t) in cut.files.iter().zip(&targets) {
+            out.write(t, &f.bytes)?;
+        }
+        out.commit()?;
+        let mut summary = cut.summary.clone();
+        summary.files = targets.iter().map(|p| p.display().to_string()).collect();
+        Ok(summary)
+    })
+    .map_err(py_err)?;
     to_python(py, &summary)
 }
 

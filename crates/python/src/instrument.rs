@@ -34,7 +34,7 @@ impl PyInstrument {
     /// Read and validate a config file (TOML).
     #[staticmethod]
     fn from_toml(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        let inst = py.detach(|| Instrument::load(&path)).map_err(py_err)?;
+        let inst = crate::pool::detach(py, || Instrument::load(&path)).map_err(py_err)?;
         Ok(PyInstrument::new(inst))
     }
 

@@ -8,6 +8,7 @@ mod errors;
 mod export;
 mod instrument;
 mod json;
+mod pool;
 mod simulate;
 mod workflows;
 
@@ -17,6 +18,7 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _sidenotch(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
+    pool::init();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("SidenotchError", py.get_type::<errors::SidenotchError>())?;
     m.add("InputError", py.get_type::<errors::InputError>())?;

@@ -286,7 +286,7 @@ pub fn simulate<'py>(
         check_budget(s.len(), n, "stroke_mm")?;
     }
     let inst = &inst.inner;
-    py.detach(|| solve(inst, forces, unload, strokes))
+    crate::pool::detach(py, || solve(inst, forces, unload, strokes))
         .map_err(py_err)?
         .into_dict(py)
 }
@@ -304,7 +304,7 @@ pub fn _time_loading_curve(
     let forces = series(Some(forces), "forces")?.unwrap_or_default();
     check_budget(forces.len(), inst.inner.notches().len(), "forces")?;
     let model = inst.inner.model();
-    py.detach(|| -> Result<u64, sidenotch::model::ModelError> {
+    crate::pool::detach(py, || -> Result<u64, sidenotch::model::ModelError> {
         let start = std::time::Instant::now();
         let mut solver = Solver::new(model);
         drop(std::hint::black_box(solver.loading_curve(&forces)?));

@@ -82,9 +82,7 @@ pub fn compare_data<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let m = checked(&inst, data)?;
     let inst = &inst.inner;
-    let c = py
-        .detach(|| sidenotch::measure::compare(inst, &m))
-        .map_err(py_err)?;
+    let c = crate::pool::detach(py, || sidenotch::measure::compare(inst, &m)).map_err(py_err)?;
     let v = to_python(py, &c)?;
     v.set_item("ignored", m.ignored_notes())?;
     Ok(v)
@@ -109,9 +107,10 @@ pub fn fit<'py>(
         pin_rest_angles: !fit_rest_angles,
         ..FitSettings::default()
     };
-    let run = py
-        .detach(|| fit_with_report(inst, &m, &refs, settings, predictive))
-        .map_err(py_err)?;
+    let run = crate::pool::detach(py, || {
+        fit_with_report(inst, &m, &refs, settings, predictive)
+    })
+    .map_err(py_err)?;
     Ok((
         to_python(py, &run.report)?,
         PyInstrument::new(run.instrument),
@@ -145,9 +144,10 @@ pub fn diagnose<'py>(
     let cb = Callback(progress);
     let report = |done: usize, total: usize, name: &str| cb.call((done, total, name.to_string()));
     let t = std::time::Instant::now();
-    let g = py
-        .detach(|| run_diagnosis(&inst, &m, &exclude, &refit, mode, Some(&report)))
-        .map_err(py_err)?;
+    let g = crate::pool::detach(py, || {
+        run_diagnosis(&inst, &m, &exclude, &refit, mode, Some(&report))
+    })
+    .map_err(py_err)?;
     let seconds = t.elapsed().as_secs_f64();
     let v = if greedy {
         to_python(py, &g)?
@@ -227,9 +227,10 @@ pub fn _calibrate<'py>(
     let cb = Callback(progress);
     let report = |done: usize, total: usize| cb.call((done, total));
     let t = std::time::Instant::now();
-    let c = py
-        .detach(|| calibrate(&sets_v, &predict_v, leave_one_out, &settings, Some(&report)))
-        .map_err(py_err)?;
+    let c = crate::pool::detach(py, || {
+        calibrate(&sets_v, &predict_v, leave_one_out, &settings, Some(&report))
+    })
+    .map_err(py_err)?;
     let v = to_python(py, &c)?;
     v.set_item("seconds", t.elapsed().as_secs_f64())?;
     let wrap =

@@ -1,5 +1,5 @@
 """Studies on executors: a design study sharded by seed and a sweep sharded by ranges
-give the same result in series, on threads, on spawned processes and on a Dask
+give the same result in series, on threads, on spawned and forked processes and on a Dask
 LocalCluster of two workers."""
 
 import multiprocessing
@@ -72,6 +72,14 @@ def test_progress_counts_the_shards_as_they_come_in(serial):
 
 def test_spawned_processes(serial):
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as ex:
+        check_same(serial, ex)
+
+
+@pytest.mark.skipif("fork" not in multiprocessing.get_all_start_methods(), reason="no fork here")
+def test_forked_processes_after_parallel_work_here(serial):
+    # `serial` ran the design searches' parallel work in this process: a forked worker
+    # inherits that thread pool without its threads and must not wait on it.
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as ex:
         check_same(serial, ex)
 
 

@@ -289,9 +289,19 @@ impl Continuation<'_, '_> {
                     }
                 }
                 Some((_, kind)) => {
-                    h_prev = None;
                     // Incoming tangent at the event, in the current system.
                     self.tangent(&y_best, &t, &mut t_ev)?;
+                    // A closed notch whose contact moment is negative at the event has
+                    // reopened before it, inside the step, though the step's end (past
+                    // the event) shows no reopening: a shorter step finds it first.
+                    let noise = self.contact_noise();
+                    if (0..self.n).any(|j| self.closed >> j & 1 == 1 && self.contact(j) < -noise)
+                        && h > 4.0 * s.step_min
+                    {
+                        h *= 0.5;
+                        continue;
+                    }
+                    h_prev = None;
                     let h_ev: f64 = (0..dim).map(|i| t[i] * (y_best[i] - y[i])).sum();
                     let f_t = self.ev.tension();
                     self.push_segment(path, h_ev.max(0.0), &t, &t_ev);
@@ -438,6 +448,27 @@ impl Continuation<'_, '_> {
             .iter()
             .any(|&(j, lb, _)| here.lam[j] <= here.noise && here.lam_rate[j] > 0.0 && lb < 0.0)
             && h > 4.0 * step_min
+        {
+            return Events::Shorter;
+        }
+        // A contact moment above zero at both ends of the step that falls at its start
+        // and rises at its end has a minimum inside: where the cubic through the ends'
+        // values and rates dips below the noise, the notch reopened and closed again
+        // inside the step, which neither end shows. A shorter step.
+        let scale_b = {
+            let dot: f64 = step.ta.iter().zip(step.tb).map(|(a, b)| a * b).sum();
+            if dot.abs() > 1e-3 { 1.0 / dot } else { 0.0 }
+        };
+        let floor = -here.noise.max(next.noise);
+        if h > 4.0 * step_min
+            && lam_new.iter().any(|&(j, lb, rate_b)| {
+                let (la, rate_a) = (here.lam[j], here.lam_rate[j]);
+                la >= 0.0
+                    && lb >= 0.0
+                    && rate_a < 0.0
+                    && rate_b > 0.0
+                    && cubic_minimum(la, rate_a * h, lb, rate_b * h * scale_b) < floor
+            })
         {
             return Events::Shorter;
         }
@@ -733,4 +764,19 @@ impl Continuation<'_, '_> {
         path.tan_a.extend_from_slice(ta);
         path.tan_b.extend_from_slice(tb);
     }
+}
+
+/// Smallest value on [0, 1] of the cubic Hermite polynomial with end values `a`, `b` and
+/// end slopes (per unit of the interval) `da`, `db`, sampled at 33 points.
+fn cubic_minimum(a: f64, da: f64, b: f64, db: f64) -> f64 {
+    (0..=32)
+        .map(|k| {
+            let w = k as f64 / 32.0;
+            let (w2, w3) = (w * w, w * w * w);
+            (2.0 * w3 - 3.0 * w2 + 1.0) * a
+                + (w3 - 2.0 * w2 + w) * da
+                + (-2.0 * w3 + 3.0 * w2) * b
+                + (w3 - w2) * db
+        })
+        .fold(f64::INFINITY, f64::min)
 }
