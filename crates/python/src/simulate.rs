@@ -3,12 +3,11 @@
 
 use numpy::{AllowTypeChange, PyArray1, PyArrayLike1, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 use sidenotch::model::{LoadPoint, NotchState, Phase, Solver, SolverKind, State};
 
 use crate::errors::{input, py_err};
 use crate::instrument::PyInstrument;
-use crate::json::to_python;
 
 /// The per-notch numbers of a state, in the order of [`NOTCH_COLUMNS`] and then the
 /// points O0, O1, O2, O3 (x, y each): one row of the `notch_values` block.
@@ -140,7 +139,7 @@ impl Columns {
                 self.multiple.push(st.multiple_equilibria);
                 self.stuck.push(st.stuck);
                 for x in &st.notches {
-                    self.block.extend(notch_values(x));
+                    self.block.extend_from_slice(&notch_values(x));
                     self.closed.push(x.closed);
                 }
             }
@@ -188,7 +187,17 @@ impl Columns {
         if let Some(strokes) = self.stroke_mm {
             d.set_item("stroke_mm", PyArray1::from_vec(py, strokes))?;
         }
-        d.set_item("snap_throughs", to_python(py, &self.snaps)?)?;
+        // The fields of `SnapThrough`, built directly (a round trip through JSON costs
+        // more than the rest of this dict).
+        let snaps = PyList::empty(py);
+        for s in &self.snaps {
+            let x = PyDict::new(py);
+            x.set_item("force_n", s.force_n)?;
+            x.set_item("theta_before_rad", s.theta_before_rad)?;
+            x.set_item("theta_after_rad", s.theta_after_rad)?;
+            snaps.append(x)?;
+        }
+        d.set_item("snap_throughs", snaps)?;
         Ok(d)
     }
 }

@@ -49,6 +49,9 @@ __all__ = [
 ]
 
 PathLike = Union[str, "os.PathLike[str]"]
+
+#: Column of every per-notch quantity in the block a simulation returns (then O0–O3).
+_NOTCH_INDEX = {name: k for k, name in enumerate(_native.NOTCH_COLUMNS)}
 Progress = Union[None, bool, Callable[..., Any]]
 
 
@@ -112,21 +115,45 @@ class SimulationResult:
     arrays: Dict[str, Any] = field(repr=False)
 
     def __getattr__(self, name: str) -> Any:
-        try:
-            return self.arrays[name]
-        except KeyError:
-            raise AttributeError(name) from None
+        if name.startswith("__") or name == "arrays":
+            raise AttributeError(name)
+        a = self.arrays
+        if name not in a:
+            # Made on first access from what the native call returned: the per-notch
+            # views of its block, the phase names, the notes by row.
+            block = a["notch_values"]
+            k = _NOTCH_INDEX.get(name)
+            if k is not None:
+                a[name] = block[:, :, k]
+            elif name == "points":
+                a[name] = block[:, :, len(_NOTCH_INDEX) :].reshape(block.shape[0], block.shape[1], 4, 2)
+            elif name == "phase":
+                a[name] = np.where(a["unloading"], "unload", "load")
+            elif name == "notes":
+                notes: List[Optional[str]] = [None] * len(a["force_n"])
+                for row, why in a["note_rows"]:
+                    notes[row] = why
+                a[name] = notes
+            else:
+                raise AttributeError(name)
+        return a[name]
+
+    def __getstate__(self) -> Dict[str, Any]:
+        return {"arrays": self.arrays}
+
+    def __setstate__(self, state: Dict[str, Any]) -> None:
+        object.__setattr__(self, "arrays", state["arrays"])
 
     def __len__(self) -> int:
         return int(self.arrays["force_n"].shape[0])
 
     def __repr__(self) -> str:
-        n, m = self.arrays["theta_j_deg"].shape
+        n, m = self.arrays["notch_values"].shape[:2]
         return f"SimulationResult({n} tensions, {m} notches)"
 
     @property
     def n_notches(self) -> int:
-        return int(self.arrays["theta_j_deg"].shape[1])
+        return int(self.arrays["notch_values"].shape[1])
 
     def to_pandas(self):
         """One row per tension: phase, force_n, (stroke_mm), theta_deg, f_app1_n,
@@ -136,13 +163,13 @@ class SimulationResult:
         except ImportError as e:  # pragma: no cover - depends on the environment
             raise ImportError("to_pandas needs pandas: pip install pandas") from e
         a = self.arrays
-        cols: Dict[str, Any] = {"phase": np.asarray(a["phase"]), "force_n": a["force_n"]}
+        cols: Dict[str, Any] = {"phase": np.asarray(self.phase), "force_n": a["force_n"]}
         if "stroke_mm" in a:
             cols["stroke_mm"] = a["stroke_mm"]
         for k in ("theta_deg", "f_app1_n", "multiple_equilibria", "stuck"):
             cols[k] = a[k]
         for j in range(self.n_notches):
-            cols[f"theta_j_deg_{j + 1}"] = a["theta_j_deg"][:, j]
+            cols[f"theta_j_deg_{j + 1}"] = self.theta_j_deg[:, j]
         return pd.DataFrame(cols)
 
 
@@ -249,17 +276,7 @@ class Instrument:
         if s is not None and s.ndim != 1:
             raise InputError(f"stroke_mm: expected a 1-D series, got shape {s.shape}")
         arrays = _native.simulate(self._native, f, unload=unload, stroke_mm=s)
-        block = arrays.pop("notch_values")
-        for k, name in enumerate(_native.NOTCH_COLUMNS):
-            arrays[name] = block[:, :, k]
-        arrays["points"] = block[:, :, len(_native.NOTCH_COLUMNS) :].reshape(
-            block.shape[0], block.shape[1], 4, 2
-        )
-        arrays["phase"] = np.where(arrays.pop("unloading"), "unload", "load")
-        notes: List[Optional[str]] = [None] * len(arrays["force_n"])
-        for k, why in arrays["notes"]:
-            notes[k] = why
-        arrays["notes"] = notes
+        arrays["note_rows"] = arrays.pop("notes")
         return SimulationResult(arrays)
 
     def compare(self, data: Any) -> Dict[str, Any]:
