@@ -62,7 +62,6 @@ fn material(text: &str) -> PyResult<BaseMaterial> {
 }
 
 /// The problem the keyword arguments state (a `None` keeps the library's default).
-#[allow(clippy::too_many_arguments)]
 fn problem(
     target_deg: f64,
     lumen_mm: f64,

@@ -284,6 +284,25 @@ impl Continuation<'_, '_> {
     }
 }
 
+/// The factor on the end tangent `t_b` that makes it a slope `dy/dσ` along the segment
+/// started with `t_a`: `1 / (t_a · t_b)` (0 where the tangents are nearly orthogonal).
+pub(super) fn end_slope_scale(ta: &[f64], tb: &[f64]) -> f64 {
+    let dot: f64 = ta.iter().zip(tb).map(|(a, b)| a * b).sum();
+    if dot.abs() > 1e-3 { 1.0 / dot } else { 0.0 }
+}
+
+/// The cubic Hermite basis at `w ∈ [0, 1]`: weights of the start value, the start
+/// slope (× h), the end value and the end slope (× h).
+pub(super) fn hermite_weights(w: f64) -> [f64; 4] {
+    let (w2, w3) = (w * w, w * w * w);
+    [
+        2.0 * w3 - 3.0 * w2 + 1.0,
+        w3 - 2.0 * w2 + w,
+        -2.0 * w3 + 3.0 * w2,
+        w3 - w2,
+    ]
+}
+
 /// Cubic Hermite interpolation of the segment at `w = σ/h ∈ [0, 1]`, with end slopes
 /// `dy/dσ = t_a` at a and `t_b / (t_a · t_b)` at b.
 pub(super) fn hermite(
@@ -295,13 +314,8 @@ pub(super) fn hermite(
     w: f64,
     out: &mut [f64],
 ) {
-    let dot: f64 = ta.iter().zip(tb).map(|(a, b)| a * b).sum();
-    let scale_b = if dot.abs() > 1e-3 { 1.0 / dot } else { 0.0 };
-    let (w2, w3) = (w * w, w * w * w);
-    let h00 = 2.0 * w3 - 3.0 * w2 + 1.0;
-    let h10 = w3 - 2.0 * w2 + w;
-    let h01 = -2.0 * w3 + 3.0 * w2;
-    let h11 = w3 - w2;
+    let scale_b = end_slope_scale(ta, tb);
+    let [h00, h10, h01, h11] = hermite_weights(w);
     for i in 0..ya.len() {
         out[i] = h00 * ya[i] + h10 * h * ta[i] + h01 * yb[i] + h11 * h * tb[i] * scale_b;
     }

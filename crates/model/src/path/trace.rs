@@ -455,19 +455,14 @@ impl Continuation<'_, '_> {
         // and rises at its end has a minimum inside: where the cubic through the ends'
         // values and rates dips below the noise, the notch reopened and closed again
         // inside the step, which neither end shows. A shorter step.
-        let scale_b = {
-            let dot: f64 = step.ta.iter().zip(step.tb).map(|(a, b)| a * b).sum();
-            if dot.abs() > 1e-3 { 1.0 / dot } else { 0.0 }
-        };
         let floor = -here.noise.max(next.noise);
         if h > 4.0 * step_min
             && lam_new.iter().any(|&(j, lb, rate_b)| {
                 let (la, rate_a) = (here.lam[j], here.lam_rate[j]);
-                la >= 0.0
-                    && lb >= 0.0
-                    && rate_a < 0.0
-                    && rate_b > 0.0
-                    && cubic_minimum(la, rate_a * h, lb, rate_b * h * scale_b) < floor
+                la >= 0.0 && lb >= 0.0 && rate_a < 0.0 && rate_b > 0.0 && {
+                    let scale_b = super::locate::end_slope_scale(step.ta, step.tb);
+                    cubic_minimum(la, rate_a * h, lb, rate_b * h * scale_b) < floor
+                }
             })
         {
             return Events::Shorter;
@@ -771,12 +766,8 @@ impl Continuation<'_, '_> {
 fn cubic_minimum(a: f64, da: f64, b: f64, db: f64) -> f64 {
     (0..=32)
         .map(|k| {
-            let w = k as f64 / 32.0;
-            let (w2, w3) = (w * w, w * w * w);
-            (2.0 * w3 - 3.0 * w2 + 1.0) * a
-                + (w3 - 2.0 * w2 + w) * da
-                + (-2.0 * w3 + 3.0 * w2) * b
-                + (w3 - w2) * db
+            let [h00, h10, h01, h11] = super::locate::hermite_weights(k as f64 / 32.0);
+            h00 * a + h10 * da + h01 * b + h11 * db
         })
         .fold(f64::INFINITY, f64::min)
 }
