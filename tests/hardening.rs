@@ -420,7 +420,7 @@ fn budgets_are_checked_before_the_work() {
         &o,
         &["--forces", "notch states, at most 2000000", "larger STEP"],
     );
-    // JSON is larger per state: 10 001 tensions pass, 100 001 do not.
+    // Indented JSON is larger per state: 100 001 tensions (about 700 MB) do not pass.
     let o = sidenotch(
         dir,
         &[
@@ -428,6 +428,7 @@ fn budgets_are_checked_before_the_work() {
             "--forces",
             "0:1:0.00001",
             "--json",
+            "--pretty",
             "--no-plot",
             "--out",
             "s",

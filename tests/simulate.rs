@@ -360,3 +360,36 @@ fn print_json_and_csv_are_the_tables_of_json_and_of_a_pipe() {
     let o = sidenotch(tmp.path(), &["simulate", "--print", "yaml"]);
     common::assert_refused(&o, &["--print", "yaml"]);
 }
+
+#[test]
+fn the_json_is_compact_unless_pretty_and_the_same_either_way() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["simulate", "--forces", "0:1.5:0.1", "--unload", "--no-plot"];
+        args.extend_from_slice(extra);
+        let o = sidenotch(tmp.path(), &args);
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+        stdout(&o)
+    };
+    let compact = run(&["--json", "--out", "a"]);
+    let pretty = run(&["--json", "--pretty", "--out", "b"]);
+    assert_eq!(compact.lines().count(), 1, "compact: one line");
+    assert!(!compact.contains(": ") && !compact.contains(", "));
+    assert!(pretty.lines().count() > 1000, "pretty: a value per line");
+    assert!(
+        pretty.contains("\n  \"name\": \"sample-1\""),
+        "two-space indent"
+    );
+    let a: serde_json::Value = serde_json::from_str(&compact).unwrap();
+    let b: serde_json::Value = serde_json::from_str(&pretty).unwrap();
+    assert_eq!(a, b, "the layout changes the whitespace only");
+    // 16 loading and 16 unloading states, each with every notch.
+    let states = a["states"].as_array().unwrap();
+    assert_eq!(states.len(), 32);
+    assert!(
+        states
+            .iter()
+            .all(|s| s["notches"].as_array().unwrap().len() == 6)
+    );
+    assert_eq!(states[31]["phase"], "unload");
+}

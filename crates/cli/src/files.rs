@@ -143,6 +143,16 @@ impl Session {
         self.with(|o| o.write(path, bytes.as_ref()))
     }
 
+    /// Write `path` through `write`, given a buffered writer to its staged file (see
+    /// [`Session::write`]). The transaction's lock is held while it writes.
+    pub fn write_with(
+        &self,
+        path: &Path,
+        write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+    ) -> Result<()> {
+        self.with(|o| o.write_with(path, write))
+    }
+
     /// Write a CSV built in memory (see [`Session::write`]).
     pub fn write_csv(&self, path: &Path, w: csv::Writer<Vec<u8>>) -> Result<()> {
         let bytes = w

@@ -3,13 +3,14 @@
 mod summary;
 
 use std::io::{IsTerminal, Write};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use sidenotch_model::{LoadPoint, Phase, Solver};
 
 use sidenotch::forces::MAX_NOTCH_STATES;
+use sidenotch::tables::{self, JsonLayout};
 
 use crate::args::{load_instrument, output_dir};
 use crate::error::input;
@@ -59,6 +60,9 @@ pub struct SimulateArgs {
     /// asks for something else.
     #[arg(long, conflicts_with = "format")]
     pub json: bool,
+    /// Indent the JSON (two spaces, a value per line); it is compact by default.
+    #[arg(long)]
+    pub pretty: bool,
     /// What to print on standard output. Default: `json` with `--json`, otherwise
     /// `summary` on a terminal and `csv` when the output is a pipe or a file.
     #[arg(long, value_enum, value_name = "WHAT")]
@@ -104,7 +108,9 @@ pub fn run(a: SimulateArgs, session: &Session) -> Result<()> {
     }
     .with_context(|| format!("{}: solving", inst.source()))?;
     let snaps = solver.snap_throughs().unwrap_or_default();
-    let (text, dir, mut written) = write_table(session, &a, model, &snaps, &points, None)?;
+    let table = Table::new(&a, model, &snaps, &points, None);
+    let (dir, file) = table.write(session)?;
+    let mut written = vec![file.clone()];
     if !a.no_plot {
         written.extend(session.figure(&dir.join("shapes"), |b| {
             figures::simulate_figure(b, model, &mut solver, &points)
@@ -113,7 +119,7 @@ pub fn run(a: SimulateArgs, session: &Session) -> Result<()> {
     if print_mode(&a) == Print::Summary {
         print(&summary::forces(model, &points, &snaps, &written));
     } else {
-        print(&text);
+        table.print(session, &file);
         report(model, &points, &snaps, &written);
     }
     Ok(())
@@ -152,7 +158,9 @@ fn run_stroke(a: &SimulateArgs, strokes: &[f64], session: &Session) -> Result<()
         .with_context(|| format!("{}: solving", inst.source()))?;
     let snaps = solver.snap_throughs().unwrap_or_default();
     let points = sidenotch::forces::stroke_rows(&solved);
-    let (text, dir, mut written) = write_table(session, a, model, &snaps, &points, Some(strokes))?;
+    let table = Table::new(a, model, &snaps, &points, Some(strokes));
+    let (dir, file) = table.write(session)?;
+    let mut written = vec![file.clone()];
     if !a.no_plot {
         written.extend(session.figure(&dir.join("shapes"), |b| {
             figures::stroke_figure(b, model, &profile, &snaps, &solved)
@@ -162,7 +170,7 @@ fn run_stroke(a: &SimulateArgs, strokes: &[f64], session: &Session) -> Result<()
         print(&summary::strokes(model, &solved, &profile, &written));
         return Ok(());
     }
-    print(&text);
+    table.print(session, &file);
     let name = &model.spec.name;
     if let Some(last) = solved.last() {
         eprintln!(
@@ -203,7 +211,11 @@ fn check_budget(a: &SimulateArgs, states: usize, notches: usize) -> Result<()> {
     // Bytes per notch state of each layout (measured on sample 1, rounded up); a JSON
     // printed beside a CSV file is held too.
     let json = a.json || a.print == Some(Print::Json);
-    let per_cell: u64 = if json { 1200 } else { 200 };
+    let per_cell: u64 = match (json, a.pretty) {
+        (true, true) => 1200,
+        (true, false) => 800,
+        (false, _) => 200,
+    };
     let bytes = cells as u64 * per_cell;
     if bytes > MAX_TABLE_BYTES {
         return Err(input(format!(
@@ -239,44 +251,133 @@ fn plan_outputs(session: &Session, a: &SimulateArgs, name: &str) -> Result<()> {
     Ok(())
 }
 
-/// The table in the layout asked for (with a `stroke_mm` column when `strokes` are given),
-/// written to the output folder: `(text to print, folder, files written)`. The text is the
-/// file's, or the other layout when `--print` asks for it.
-fn write_table(
-    session: &Session,
-    a: &SimulateArgs,
-    model: &sidenotch_model::Model,
-    snaps: &[sidenotch_model::SnapThrough],
-    points: &[LoadPoint],
-    strokes: Option<&[f64]>,
-) -> Result<(String, PathBuf, Vec<PathBuf>)> {
-    let source = a
-        .config
-        .as_ref()
-        .map(|p| p.display().to_string())
-        .unwrap_or_else(|| "<embedded sample-1>".into());
-    let render = |json: bool| {
+/// The table of one run and how to write it.
+struct Table<'a> {
+    args: &'a SimulateArgs,
+    model: &'a sidenotch_model::Model,
+    source: String,
+    snaps: &'a [sidenotch_model::SnapThrough],
+    points: &'a [LoadPoint],
+    strokes: Option<&'a [f64]>,
+    /// Standard output has the table already.
+    printed: std::cell::Cell<bool>,
+}
+
+impl<'a> Table<'a> {
+    fn new(
+        args: &'a SimulateArgs,
+        model: &'a sidenotch_model::Model,
+        snaps: &'a [sidenotch_model::SnapThrough],
+        points: &'a [LoadPoint],
+        strokes: Option<&'a [f64]>,
+    ) -> Self {
+        let source = args
+            .config
+            .as_ref()
+            .map(|p| p.display().to_string())
+            .unwrap_or_else(|| "<embedded sample-1>".into());
+        Table {
+            args,
+            model,
+            source,
+            snaps,
+            points,
+            strokes,
+            printed: std::cell::Cell::new(false),
+        }
+    }
+
+    /// The table as JSON or in the `--format` layout, written to `w` as it is made.
+    fn render(&self, json: bool, w: &mut dyn Write) -> std::io::Result<()> {
+        let (model, points, strokes) = (self.model, self.points, self.strokes);
         if json {
-            sidenotch::tables::table_json(model, &source, snaps, points, strokes)
+            let layout = if self.args.pretty {
+                JsonLayout::Pretty
+            } else {
+                JsonLayout::Compact
+            };
+            tables::write_table_json(w, layout, model, &self.source, self.snaps, points, strokes)
         } else {
-            match a.format {
-                Format::Table => sidenotch::tables::table_csv(model, points, strokes),
-                Format::Measurements => sidenotch::tables::measurements_csv(points),
+            match self.args.format {
+                Format::Table => tables::write_table_csv(w, model, points, strokes),
+                Format::Measurements => tables::write_measurements_csv(w, points),
             }
         }
-    };
-    let text = render(a.json);
-    let (dir, file) = table_target(a, &model.spec.name);
-    session.create_dir(&dir)?;
-    let table_path = dir.join(file);
-    session.write(&table_path, &text)?;
-    let shown = match (print_mode(a), a.json) {
-        (Print::Csv, true) => render(false),
-        (Print::Json, false) => render(true),
-        (Print::Summary, _) => String::new(),
-        _ => text,
-    };
-    Ok((shown, dir, vec![table_path]))
+    }
+
+    /// Write the table file (with a `stroke_mm` column when strokes are given) into the
+    /// output folder: `(folder, file)`.
+    /// When standard output gets the table file's bytes and nothing is drawn after the
+    /// table, both are written in one pass (a figure that fails after the table was
+    /// printed would leave a table on standard output for a run that failed).
+    fn write(&self, session: &Session) -> Result<(PathBuf, PathBuf)> {
+        let (dir, file) = table_target(self.args, &self.model.spec.name);
+        session.create_dir(&dir)?;
+        let path = dir.join(file);
+        let same = matches!(
+            (print_mode(self.args), self.args.json),
+            (Print::Csv, false) | (Print::Json, true)
+        );
+        if same && self.args.no_plot {
+            session.write_with(&path, |w| {
+                let mut both = Tee {
+                    file: w,
+                    stdout: Some(std::io::stdout().lock()),
+                };
+                self.render(self.args.json, &mut both)?;
+                both.flush()
+            })?;
+            self.printed.set(true);
+        } else {
+            session.write_with(&path, |w| self.render(self.args.json, w))?;
+        }
+        Ok((dir, path))
+    }
+
+    /// Print what `--print` asks for (unless [`Table::write`] did): the file's bytes, or
+    /// the other layout. A closed pipe (e.g. `| head`) is not an error.
+    fn print(&self, session: &Session, file: &Path) {
+        if self.printed.get() {
+            return;
+        }
+        let mut stdout = std::io::stdout().lock();
+        let _ = match (print_mode(self.args), self.args.json) {
+            (Print::Summary, _) => Ok(()),
+            (Print::Csv, true) => self.render(false, &mut stdout),
+            (Print::Json, false) => self.render(true, &mut stdout),
+            _ => std::fs::File::open(session.current(file))
+                .and_then(|mut f| std::io::copy(&mut f, &mut stdout).map(drop)),
+        };
+        let _ = stdout.flush();
+    }
+}
+
+/// A writer to a file and to standard output at once; standard output is dropped at its
+/// first error (a closed pipe), the file's errors are the write's.
+struct Tee<'w> {
+    file: &'w mut dyn Write,
+    stdout: Option<std::io::StdoutLock<'static>>,
+}
+
+impl Write for Tee<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.file.write_all(buf)?;
+        if let Some(out) = &mut self.stdout
+            && out.write_all(buf).is_err()
+        {
+            self.stdout = None;
+        }
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        if let Some(out) = &mut self.stdout
+            && out.flush().is_err()
+        {
+            self.stdout = None;
+        }
+        self.file.flush()
+    }
 }
 
 /// The report on standard error that goes with a printed table.

@@ -243,6 +243,20 @@ impl Outputs {
         std::fs::write(&staged, bytes).map_err(write_err(target))
     }
 
+    /// Write `target` through `write`, which is given a buffered writer to the staged file
+    /// (staged until [`Outputs::commit`]): for content made as it is written.
+    pub fn write_with(
+        &mut self,
+        target: &Path,
+        write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+    ) -> Result<(), FileError> {
+        let staged = self.stage(target)?;
+        let file = std::fs::File::create(&staged).map_err(write_err(target))?;
+        let mut out = std::io::BufWriter::with_capacity(1 << 16, file);
+        write(&mut out).map_err(write_err(target))?;
+        std::io::Write::flush(&mut out).map_err(write_err(target))
+    }
+
     /// Where `target`'s content is now: its staged file, if it was written in this run.
     pub fn staged_path(&self, target: &Path) -> Option<&Path> {
         self.staged.get(target).map(PathBuf::as_path)

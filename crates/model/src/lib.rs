@@ -97,7 +97,8 @@ pub use params::ParamRef;
 pub use path::{Continuation, Crossing, Fold, Path, PathSettings, PathState, PointKind};
 pub use section::{Cut, Section, SectionInertia, SegmentSeries};
 pub use solve::{
-    LoadPoint, LoadingProbe, Reach, SnapThrough, Solver, StrokeFold, StrokePoint, StrokeProfile,
+    LoadPoint, LoadingProbe, PARALLEL_STATES, Reach, SnapThrough, Solver, StrokeFold, StrokePoint,
+    StrokeProfile,
 };
 pub use state::{NotchState, Residuals, State};
 pub use unconverged::{FailedState, NoState};

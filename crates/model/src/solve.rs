@@ -2,6 +2,7 @@
 //! friction, hysteresis and the static-friction stick rule, and whole load histories
 //! (docs/model.md §5). Traced paths are cached per phase and material law.
 
+use rayon::prelude::*;
 use serde::Serialize;
 
 use crate::chain::{Chain, ChainEval, Law};
@@ -22,6 +23,13 @@ use crate::path::{Continuation, Crossing, Fold, Path, PathSettings, PathState};
 use crate::sequential::{self, SequentialOutcome};
 use crate::state::State;
 use crate::unconverged::{FailedState, NoState};
+
+/// Tensions from which a loading curve is solved on every core.
+pub const PARALLEL_STATES: usize = 1024;
+/// Tensions solved together by one thread.
+const PARALLEL_BLOCK: usize = 256;
+/// Blocks solved in parallel before their states are handed over.
+const PARALLEL_WINDOW: usize = 8;
 
 /// One force of a load history and what the solver found there.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -276,19 +284,54 @@ impl<'m> Solver<'m> {
             check_force(f)?;
         }
         let model = self.model;
+        let settings = self.settings;
         self.traced_loading_path()?;
         let path = self.load.path.as_ref().expect("traced");
         let chain = &self.load.chain;
-        let mut cont = Continuation::new(chain, self.settings);
-        let mut ev = ChainEval::new(chain.len());
-        for &f in forces {
-            let c = path
-                .first_crossing(f)
-                .ok_or_else(|| too_high(model, path, f))?;
-            let mut s = Self::finish_with(chain, &mut cont, &mut ev, path, c, f)
-                .map_err(unsolved(model, || at_force(f, Phase::Load)))?;
-            s.multiple_equilibria = path.crosses_again_after(c, f);
-            visit(s);
+        // The states of a block of tensions, with one workspace, up to the first that
+        // fails (and its error).
+        let block = |fs: &[f64]| -> (Vec<State>, Option<ModelError>) {
+            let mut cont = Continuation::new(chain, settings);
+            let mut ev = ChainEval::new(chain.len());
+            let mut out = Vec::with_capacity(fs.len());
+            for &f in fs {
+                let solved = path
+                    .first_crossing(f)
+                    .ok_or_else(|| too_high(model, path, f))
+                    .and_then(|c| {
+                        let mut s = Self::finish_with(chain, &mut cont, &mut ev, path, c, f)
+                            .map_err(unsolved(model, || at_force(f, Phase::Load)))?;
+                        s.multiple_equilibria = path.crosses_again_after(c, f);
+                        Ok(s)
+                    });
+                match solved {
+                    Ok(s) => out.push(s),
+                    Err(e) => return (out, Some(e)),
+                }
+            }
+            (out, None)
+        };
+        // Every state is solved on the traced path on its own: a long curve is solved in
+        // blocks on every core, a window of blocks at a time, and handed over in order
+        // (an external load runs the caller's code, so its curve stays on one thread).
+        let parallel = forces.len() >= PARALLEL_STATES && model.spec.loads.is_empty();
+        let window = if parallel {
+            PARALLEL_BLOCK * PARALLEL_WINDOW
+        } else {
+            forces.len().max(1)
+        };
+        for fs in forces.chunks(window) {
+            let solved: Vec<(Vec<State>, Option<ModelError>)> = if parallel {
+                fs.par_chunks(PARALLEL_BLOCK).map(block).collect()
+            } else {
+                vec![block(fs)]
+            };
+            for (states, failed) in solved {
+                states.into_iter().for_each(&mut visit);
+                if let Some(e) = failed {
+                    return Err(e);
+                }
+            }
         }
         Ok(())
     }

@@ -1,22 +1,110 @@
 //! Tables of solved states: the CSV and JSON of `sidenotch simulate` (docs/formats.md §3)
 //! and the measurement CSV of docs/formats.md §2.
+//!
+//! Each table is written to an [`io::Write`](std::io::Write) as it is made: the rows are
+//! formatted in blocks of [`BLOCK_ROWS`], the blocks of a window of [`WINDOW_BLOCKS`] in
+//! parallel, and written in order, so that a table of 10⁴ states is never held whole and
+//! its formatting takes every core. The `String` forms are for callers that want the
+//! text.
 
+use std::io::{self, Write};
+
+use rayon::prelude::*;
 use serde::Serialize;
-use sidenotch_model::{LoadPoint, Model, Residuals, SnapThrough, State};
+use serde::ser::Serializer;
+use sidenotch_model::{LoadPoint, Model, NotchState, Residuals, SnapThrough, State};
 
-pub use sidenotch_measure::data::num;
+pub use sidenotch_measure::data::{num, push_num};
 
-fn closed_list(s: &State) -> String {
-    s.closed_notches()
-        .iter()
-        .map(|j| j.to_string())
-        .collect::<Vec<_>>()
-        .join(";")
+/// Rows formatted together, by one thread.
+pub const BLOCK_ROWS: usize = 128;
+
+/// Blocks formatted in parallel before they are written (a window of rows held at once).
+pub const WINDOW_BLOCKS: usize = 8;
+
+/// Write one record per item of `items` to `w`, in order: `format(i, item, out)` appends
+/// the record of item `i` to `out`. Blocks of [`BLOCK_ROWS`] are formatted in parallel,
+/// a window of [`WINDOW_BLOCKS`] at a time, on a thread of their own, while this thread
+/// writes the window before (at most two windows wait to be written).
+fn write_blocks<W: Write + ?Sized, T: Sync>(
+    w: &mut W,
+    items: &[T],
+    format: impl Fn(usize, &T, &mut String) + Sync,
+) -> io::Result<()> {
+    let window = BLOCK_ROWS * WINDOW_BLOCKS;
+    std::thread::scope(|scope| {
+        let (done_tx, done_rx) = std::sync::mpsc::sync_channel::<Vec<String>>(1);
+        let (spare_tx, spare_rx) = std::sync::mpsc::channel::<Vec<String>>();
+        let format = &format;
+        scope.spawn(move || {
+            for (k, rows) in items.chunks(window).enumerate() {
+                // Buffers come back once written (fresh ones would be fresh pages for the
+                // kernel to fault in, every window).
+                let mut buffers = spare_rx.try_recv().unwrap_or_default();
+                buffers.resize_with(rows.len().div_ceil(BLOCK_ROWS), String::new);
+                buffers
+                    .par_iter_mut()
+                    .zip(rows.par_chunks(BLOCK_ROWS))
+                    .enumerate()
+                    .for_each(|(b, (out, block))| {
+                        out.clear();
+                        let first = k * window + b * BLOCK_ROWS;
+                        for (i, item) in block.iter().enumerate() {
+                            format(first + i, item, out);
+                        }
+                    });
+                // The writer stopped (an error): nothing more to format.
+                if done_tx.send(buffers).is_err() {
+                    return;
+                }
+            }
+        });
+        for buffers in done_rx {
+            for b in &buffers {
+                w.write_all(b.as_bytes())?;
+            }
+            let _ = spare_tx.send(buffers);
+        }
+        Ok(())
+    })
+}
+
+/// Append `,` and the number `x`.
+fn field(out: &mut String, x: f64) {
+    out.push(',');
+    push_num(out, x);
+}
+
+/// The text a writer into memory produced (the tables write UTF-8 only).
+fn into_text(write: impl FnOnce(&mut Vec<u8>) -> io::Result<()>) -> String {
+    let mut bytes = Vec::new();
+    // Writing to memory does not fail, and the writers write valid UTF-8.
+    let _ = write(&mut bytes);
+    String::from_utf8(bytes).unwrap_or_else(|e| String::from_utf8_lossy(e.as_bytes()).into_owned())
+}
+
+fn push_closed(out: &mut String, s: &State) {
+    for (i, j) in s.closed_notches().iter().enumerate() {
+        if i > 0 {
+            out.push(';');
+        }
+        out.push_str(&j.to_string());
+    }
 }
 
 /// The per-force table: Θ, every θ_j, every point O0–O3, F_app1, closed notches; with
 /// `strokes` (one per point) a first column `stroke_mm`.
 pub fn table_csv(model: &Model, points: &[LoadPoint], strokes: Option<&[f64]>) -> String {
+    into_text(|w| write_table_csv(w, model, points, strokes))
+}
+
+/// [`table_csv`], written to `w` as it is made.
+pub fn write_table_csv<W: Write + ?Sized>(
+    w: &mut W,
+    model: &Model,
+    points: &[LoadPoint],
+    strokes: Option<&[f64]>,
+) -> io::Result<()> {
     let n = model.len();
     let mut head = Vec::new();
     if strokes.is_some() {
@@ -39,91 +127,189 @@ pub fn table_csv(model: &Model, points: &[LoadPoint], strokes: Option<&[f64]>) -
             head.push(format!("y_{p}_{j}_mm"));
         }
     }
-    let mut out = head.join(",");
-    out.push('\n');
-    for (i, lp) in points.iter().enumerate() {
-        let mut row = Vec::with_capacity(head.len());
+    w.write_all(head.join(",").as_bytes())?;
+    w.write_all(b"\n")?;
+    let empty = ",".repeat(5 + n + 8 * n);
+    write_blocks(w, points, |i, lp, out| {
         if let Some(u) = strokes {
-            row.push(num(u[i]));
+            push_num(out, u[i]);
+            out.push(',');
         }
-        row.push(lp.phase.as_str().to_string());
-        row.push(num(lp.force_n));
+        out.push_str(lp.phase.as_str());
+        field(out, lp.force_n);
         match &lp.state {
             Some(s) => {
-                row.push("ok".into());
-                row.push(num(s.theta_deg()));
-                row.push(num(s.f_app1_n));
-                row.push(closed_list(s));
-                row.push(s.multiple_equilibria.to_string());
-                row.push(s.stuck.to_string());
-                row.extend(s.notches.iter().map(|nt| num(nt.theta_rad.to_degrees())));
+                out.push_str(",ok");
+                field(out, s.theta_deg());
+                field(out, s.f_app1_n);
+                out.push(',');
+                push_closed(out, s);
+                out.push_str(if s.multiple_equilibria {
+                    ",true"
+                } else {
+                    ",false"
+                });
+                out.push_str(if s.stuck { ",true" } else { ",false" });
+                for nt in &s.notches {
+                    field(out, nt.theta_rad.to_degrees());
+                }
                 for nt in &s.notches {
                     for p in [nt.o0, nt.o1, nt.o2, nt.o3] {
-                        row.push(num(p[0]));
-                        row.push(num(p[1]));
+                        field(out, p[0]);
+                        field(out, p[1]);
                     }
                 }
             }
             None => {
-                row.push("no_solution".into());
-                row.extend(std::iter::repeat_n(String::new(), 5 + n + 8 * n));
+                out.push_str(",no_solution");
+                out.push_str(&empty);
             }
         }
-        out += &row.join(",");
         out.push('\n');
-    }
-    out
+    })
 }
 
 /// The states as measurements (docs/formats.md §2, trial 1): Θ, every θ_j and the corners
 /// O2/O3 of every notch, so that a simulation can be fed to `compare`.
 pub fn measurements_csv(points: &[LoadPoint]) -> String {
-    let mut out = String::from("phase,trial,force_N,quantity,notch,value\n");
-    for lp in points {
-        let Some(s) = &lp.state else { continue };
-        let (ph, f) = (lp.phase.as_str(), num(lp.force_n));
-        out += &format!("{ph},1,{f},theta_deg,,{}\n", num(s.theta_deg()));
+    into_text(|w| write_measurements_csv(w, points))
+}
+
+/// [`measurements_csv`], written to `w` as it is made.
+pub fn write_measurements_csv<W: Write + ?Sized>(
+    w: &mut W,
+    points: &[LoadPoint],
+) -> io::Result<()> {
+    w.write_all(b"phase,trial,force_N,quantity,notch,value\n")?;
+    write_blocks(w, points, |_, lp, out| {
+        let Some(s) = &lp.state else { return };
+        let mut lead = format!("{},1,", lp.phase.as_str());
+        push_num(&mut lead, lp.force_n);
+        let mut row = |quantity: &str, notch: Option<usize>, x: f64| {
+            out.push_str(&lead);
+            out.push(',');
+            out.push_str(quantity);
+            out.push(',');
+            if let Some(j) = notch {
+                out.push_str(&j.to_string());
+            }
+            field(out, x);
+            out.push('\n');
+        };
+        row("theta_deg", None, s.theta_deg());
         for (j, nt) in s.notches.iter().enumerate() {
-            let j = j + 1;
-            out += &format!(
-                "{ph},1,{f},theta_j_deg,{j},{}\n",
-                num(nt.theta_rad.to_degrees())
-            );
-            out += &format!("{ph},1,{f},x_O2_mm,{j},{}\n", num(nt.o2[0]));
-            out += &format!("{ph},1,{f},y_O2_mm,{j},{}\n", num(nt.o2[1]));
-            out += &format!("{ph},1,{f},x_O3_mm,{j},{}\n", num(nt.o3[0]));
-            out += &format!("{ph},1,{f},y_O3_mm,{j},{}\n", num(nt.o3[1]));
+            let j = Some(j + 1);
+            row("theta_j_deg", j, nt.theta_rad.to_degrees());
+            row("x_O2_mm", j, nt.o2[0]);
+            row("y_O2_mm", j, nt.o2[1]);
+            row("x_O3_mm", j, nt.o3[0]);
+            row("y_O3_mm", j, nt.o3[1]);
         }
+    })
+}
+
+/// A number of a notch's state.
+type NotchNumber = fn(&NotchState) -> f64;
+/// A point of a notch's state \[mm\].
+type NotchPoint = fn(&NotchState) -> [f64; 2];
+
+/// The numbers of a notch's JSON record after `notch`, in order (then `closed` and the
+/// points `o0_mm`–`o3_mm`).
+const NOTCH_NUMBERS: [(&str, NotchNumber); 14] = [
+    ("theta_deg", |n| n.theta_rad.to_degrees()),
+    ("kappa_per_mm", |n| n.kappa_per_mm),
+    ("moment_nmm", |n| n.moment_nmm),
+    ("beam_moment_nmm", |n| n.beam_moment_nmm),
+    ("contact_moment_nmm", |n| n.contact_moment_nmm),
+    ("strain", |n| n.strain),
+    ("neutral_axis_mm", |n| n.neutral_axis_mm),
+    ("peak_tension_strain", |n| n.peak_tension_strain),
+    ("peak_compression_strain", |n| n.peak_compression_strain),
+    ("e_eq_mpa", |n| n.e_eq_mpa),
+    ("beta_rad", |n| n.beta_rad),
+    ("normal_force_n", |n| n.normal_force_n),
+    ("friction_force_n", |n| n.friction_force_n),
+    ("tension_n", |n| n.tension_n),
+];
+
+/// The points of a notch's JSON record.
+const NOTCH_POINTS: [(&str, NotchPoint); 4] = [
+    ("o0_mm", |n| n.o0),
+    ("o1_mm", |n| n.o1),
+    ("o2_mm", |n| n.o2),
+    ("o3_mm", |n| n.o3),
+];
+
+/// Notch `j` (from 1) of a state, serialized as [`NOTCH_NUMBERS`] say.
+struct NotchJson<'a>(usize, &'a NotchState);
+
+impl Serialize for NotchJson<'_> {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let n = self.1;
+        let mut m = ser.serialize_map(Some(2 + NOTCH_NUMBERS.len() + NOTCH_POINTS.len()))?;
+        m.serialize_entry("notch", &self.0)?;
+        for (key, value) in NOTCH_NUMBERS {
+            m.serialize_entry(key, &value(n))?;
+        }
+        m.serialize_entry("closed", &n.closed)?;
+        for (key, value) in NOTCH_POINTS {
+            m.serialize_entry(key, &value(n))?;
+        }
+        m.end()
     }
-    out
+}
+
+/// Append a JSON number as serde_json writes it (`null` when not finite).
+fn push_json_number(out: &mut String, x: f64) {
+    if x.is_finite() {
+        out.push_str(zmij::Buffer::new().format_finite(x));
+    } else {
+        out.push_str("null");
+    }
+}
+
+/// Append the compact JSON of notch `j` (from 1): the bytes serde_json writes for
+/// [`NotchJson`], without its machinery (a table of 10⁴ states has 10⁶ numbers).
+fn push_notch_json(out: &mut String, j: usize, n: &NotchState) {
+    out.push_str("{\"notch\":");
+    out.push_str(&j.to_string());
+    for (key, value) in NOTCH_NUMBERS {
+        out.push_str(",\"");
+        out.push_str(key);
+        out.push_str("\":");
+        push_json_number(out, value(n));
+    }
+    out.push_str(if n.closed {
+        ",\"closed\":true"
+    } else {
+        ",\"closed\":false"
+    });
+    for (key, value) in NOTCH_POINTS {
+        let [x, y] = value(n);
+        out.push_str(",\"");
+        out.push_str(key);
+        out.push_str("\":[");
+        push_json_number(out, x);
+        out.push(',');
+        push_json_number(out, y);
+        out.push(']');
+    }
+    out.push('}');
+}
+
+/// The notches of one state, serialized one by one.
+struct NotchesJson<'a>(Option<&'a State>);
+
+impl Serialize for NotchesJson<'_> {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        let notches = self.0.map(|s| s.notches.as_slice()).unwrap_or_default();
+        ser.collect_seq(notches.iter().enumerate().map(|(j, n)| NotchJson(j + 1, n)))
+    }
 }
 
 #[derive(Serialize)]
-struct NotchJson {
-    notch: usize,
-    theta_deg: f64,
-    kappa_per_mm: f64,
-    moment_nmm: f64,
-    beam_moment_nmm: f64,
-    contact_moment_nmm: f64,
-    strain: f64,
-    neutral_axis_mm: f64,
-    peak_tension_strain: f64,
-    peak_compression_strain: f64,
-    e_eq_mpa: f64,
-    beta_rad: f64,
-    normal_force_n: f64,
-    friction_force_n: f64,
-    tension_n: f64,
-    closed: bool,
-    o0_mm: [f64; 2],
-    o1_mm: [f64; 2],
-    o2_mm: [f64; 2],
-    o3_mm: [f64; 2],
-}
-
-#[derive(Serialize)]
-struct StateJson {
+struct StateJson<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     stroke_mm: Option<f64>,
     phase: &'static str,
@@ -140,7 +326,43 @@ struct StateJson {
     stuck: bool,
     #[serde(skip_serializing_if = "Option::is_none")]
     residuals: Option<Residuals>,
-    notches: Vec<NotchJson>,
+    notches: NotchesJson<'a>,
+}
+
+/// The states, serialized one by one.
+struct StatesJson<'a> {
+    points: &'a [LoadPoint],
+    strokes: Option<&'a [f64]>,
+}
+
+impl Serialize for StatesJson<'_> {
+    fn serialize<S: Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        ser.collect_seq(
+            self.points
+                .iter()
+                .enumerate()
+                .map(|(i, lp)| state_json(i, lp, self.strokes)),
+        )
+    }
+}
+
+/// The JSON record of point `i`.
+fn state_json<'a>(i: usize, lp: &'a LoadPoint, strokes: Option<&[f64]>) -> StateJson<'a> {
+    let s = lp.state.as_ref();
+    StateJson {
+        stroke_mm: strokes.and_then(|u| u.get(i).copied()),
+        phase: lp.phase.as_str(),
+        force_n: lp.force_n,
+        status: if s.is_some() { "ok" } else { "no_solution" },
+        note: lp.note.as_ref().map(ToString::to_string),
+        theta_deg: s.map(|s| s.theta_deg()),
+        f_app1_n: s.map(|s| s.f_app1_n),
+        closed: s.map(|s| s.closed_notches()).unwrap_or_default(),
+        multiple_equilibria: s.is_some_and(|s| s.multiple_equilibria),
+        stuck: s.is_some_and(|s| s.stuck),
+        residuals: s.map(|s| s.residuals),
+        notches: NotchesJson(s),
+    }
 }
 
 #[derive(Serialize)]
@@ -158,11 +380,21 @@ struct ReportJson<'a> {
     theta_max_deg: f64,
     backbone_height_mm: f64,
     snap_throughs: Vec<SnapJson>,
-    states: Vec<StateJson>,
+    states: StatesJson<'a>,
+}
+
+/// How a JSON document is laid out.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum JsonLayout {
+    /// One line, no spaces: the default of the large tables.
+    #[default]
+    Compact,
+    /// Indented by two spaces, a value per line (`--pretty`).
+    Pretty,
 }
 
 /// The machine-readable report of `simulate --json` (with `strokes`, one per point, each
-/// state also carries its `stroke_mm`).
+/// state also carries its `stroke_mm`), compact.
 pub fn table_json(
     model: &Model,
     config: &str,
@@ -170,56 +402,30 @@ pub fn table_json(
     points: &[LoadPoint],
     strokes: Option<&[f64]>,
 ) -> String {
-    let states = points
-        .iter()
-        .enumerate()
-        .map(|(i, lp)| {
-            let s = lp.state.as_ref();
-            StateJson {
-                stroke_mm: strokes.map(|u| u[i]),
-                phase: lp.phase.as_str(),
-                force_n: lp.force_n,
-                status: if s.is_some() { "ok" } else { "no_solution" },
-                note: lp.note.as_ref().map(ToString::to_string),
-                theta_deg: s.map(|s| s.theta_deg()),
-                f_app1_n: s.map(|s| s.f_app1_n),
-                closed: s.map(|s| s.closed_notches()).unwrap_or_default(),
-                multiple_equilibria: s.is_some_and(|s| s.multiple_equilibria),
-                stuck: s.is_some_and(|s| s.stuck),
-                residuals: s.map(|s| s.residuals),
-                notches: s
-                    .map(|s| {
-                        s.notches
-                            .iter()
-                            .enumerate()
-                            .map(|(j, n)| NotchJson {
-                                notch: j + 1,
-                                theta_deg: n.theta_rad.to_degrees(),
-                                kappa_per_mm: n.kappa_per_mm,
-                                moment_nmm: n.moment_nmm,
-                                beam_moment_nmm: n.beam_moment_nmm,
-                                contact_moment_nmm: n.contact_moment_nmm,
-                                strain: n.strain,
-                                neutral_axis_mm: n.neutral_axis_mm,
-                                peak_tension_strain: n.peak_tension_strain,
-                                peak_compression_strain: n.peak_compression_strain,
-                                e_eq_mpa: n.e_eq_mpa,
-                                beta_rad: n.beta_rad,
-                                normal_force_n: n.normal_force_n,
-                                friction_force_n: n.friction_force_n,
-                                tension_n: n.tension_n,
-                                closed: n.closed,
-                                o0_mm: n.o0,
-                                o1_mm: n.o1,
-                                o2_mm: n.o2,
-                                o3_mm: n.o3,
-                            })
-                            .collect()
-                    })
-                    .unwrap_or_default(),
-            }
-        })
-        .collect();
+    into_text(|w| {
+        write_table_json(
+            w,
+            JsonLayout::Compact,
+            model,
+            config,
+            snaps,
+            points,
+            strokes,
+        )
+    })
+}
+
+/// [`table_json`] in the given layout, written to `w` a state at a time, ending in a
+/// newline.
+pub fn write_table_json<W: Write + ?Sized>(
+    w: &mut W,
+    layout: JsonLayout,
+    model: &Model,
+    config: &str,
+    snaps: &[SnapThrough],
+    points: &[LoadPoint],
+    strokes: Option<&[f64]>,
+) -> io::Result<()> {
     let report = ReportJson {
         name: &model.spec.name,
         config,
@@ -237,9 +443,62 @@ pub fn table_json(
                 theta_after_deg: s.theta_after_rad.to_degrees(),
             })
             .collect(),
-        states,
+        states: StatesJson { points, strokes },
     };
-    serde_json::to_string_pretty(&report).expect("the report serializes") + "\n"
+    match layout {
+        JsonLayout::Pretty => {
+            let mut out = io::BufWriter::with_capacity(1 << 16, w);
+            serde_json::to_writer_pretty(&mut out, &report).map_err(io::Error::from)?;
+            out.write_all(b"\n")?;
+            out.flush()
+        }
+        JsonLayout::Compact => {
+            // The report without its states ends in `[]}`: the states go between, each
+            // serialized on its own (compact JSON has no whitespace to keep in step).
+            let head = serde_json::to_vec(&ReportJson {
+                states: StatesJson {
+                    points: &[],
+                    strokes,
+                },
+                ..report
+            })
+            .map_err(io::Error::from)?;
+            w.write_all(&head[..head.len().saturating_sub(2)])?;
+            let failed = std::sync::Mutex::new(None);
+            write_blocks(w, points, |i, lp, out| {
+                if i > 0 {
+                    out.push(',');
+                }
+                // The record without its notches ends in `[]}`: they go between.
+                let record = StateJson {
+                    notches: NotchesJson(None),
+                    ..state_json(i, lp, strokes)
+                };
+                match serde_json::to_string(&record) {
+                    Ok(text) => {
+                        out.push_str(&text[..text.len().saturating_sub(2)]);
+                        let notches = lp.state.as_ref().map(|s| s.notches.as_slice());
+                        for (j, n) in notches.unwrap_or_default().iter().enumerate() {
+                            if j > 0 {
+                                out.push(',');
+                            }
+                            push_notch_json(out, j + 1, n);
+                        }
+                        out.push_str("]}");
+                    }
+                    Err(e) => {
+                        if let Ok(mut f) = failed.lock() {
+                            f.get_or_insert(e);
+                        }
+                    }
+                }
+            })?;
+            if let Some(e) = failed.into_inner().ok().flatten() {
+                return Err(io::Error::from(e));
+            }
+            w.write_all(b"]}\n")
+        }
+    }
 }
 
 #[cfg(test)]
@@ -287,6 +546,59 @@ mod tests {
             "{theta} vs {}",
             first.theta_deg()
         );
+    }
+
+    #[test]
+    fn a_table_larger_than_a_window_is_written_whole_and_in_order() {
+        let inst = samples::instrument("sample-1").expect("embedded sample");
+        // More rows than a window of blocks, the last block partial.
+        let forces: Vec<f64> = (0..=2500).map(|k| 2.0 * k as f64 / 2500.0).collect();
+        let points = Solver::new(inst.model())
+            .history(&forces)
+            .expect("sample 1 solves");
+        let csv = table_csv(inst.model(), &points, None);
+        assert!(forces.len() > BLOCK_ROWS * WINDOW_BLOCKS);
+        let lines: Vec<&str> = csv.lines().collect();
+        assert_eq!(lines.len(), 1 + forces.len());
+        let columns = lines[0].split(',').count();
+        for (line, f) in lines[1..].iter().zip(&forces) {
+            assert_eq!(line.split(',').count(), columns, "{line}");
+            assert_eq!(line.split(',').nth(1), Some(num(*f).as_str()));
+        }
+        let json = table_json(inst.model(), "sample-1", &[], &points, None);
+        let mut pretty = Vec::new();
+        write_table_json(
+            &mut pretty,
+            JsonLayout::Pretty,
+            inst.model(),
+            "sample-1",
+            &[],
+            &points,
+            None,
+        )
+        .expect("written to memory");
+        // The states written block by block are the report serialized whole.
+        let whole = ReportJson {
+            name: &inst.model().spec.name,
+            config: "sample-1",
+            solver: "path",
+            theta_max_deg: inst.model().theta_max_total().to_degrees(),
+            backbone_height_mm: inst.model().backbone_height_mm(),
+            snap_throughs: Vec::new(),
+            states: StatesJson {
+                points: &points,
+                strokes: None,
+            },
+        };
+        assert_eq!(
+            json,
+            serde_json::to_string(&whole).expect("serializes") + "\n"
+        );
+        let a: serde_json::Value = serde_json::from_str(&json).expect("compact JSON");
+        let b: serde_json::Value = serde_json::from_slice(&pretty).expect("pretty JSON");
+        assert_eq!(a, b);
+        assert_eq!(json.lines().count(), 1);
+        assert_eq!(a["states"].as_array().map(Vec::len), Some(forces.len()));
     }
 
     #[test]

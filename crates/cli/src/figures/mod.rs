@@ -43,9 +43,24 @@ pub fn spread(len: usize, k: usize) -> Vec<usize> {
     v
 }
 
+/// Most markers a figure draws for the rows of a table: a longer table is shown by every
+/// k-th row, first and last included (the curves beside them are the model's own).
+pub const MAX_MARKERS: usize = 250;
+
+/// The rows of a table of `len` rows a figure marks ([`MAX_MARKERS`] at most) and the
+/// series label that says so.
+pub fn marked_rows(len: usize, label: &str) -> (Vec<usize>, String) {
+    if len <= MAX_MARKERS {
+        return ((0..len).collect(), label.to_string());
+    }
+    let rows = spread(len, MAX_MARKERS);
+    let shown = format!("{label}, {} of {len} rows", rows.len());
+    (rows, shown)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::spread;
+    use super::{MAX_MARKERS, marked_rows, spread};
 
     #[test]
     fn spread_picks_first_and_last() {
@@ -53,5 +68,17 @@ mod tests {
         assert_eq!(spread(3, 7), vec![0, 1, 2]);
         assert_eq!(spread(0, 3), Vec::<usize>::new());
         assert_eq!(spread(41, 7), vec![0, 7, 13, 20, 27, 33, 40]);
+    }
+
+    #[test]
+    fn a_long_table_is_marked_by_a_spread_of_its_rows() {
+        let (rows, label) = marked_rows(10_001, "table");
+        assert_eq!(rows.len(), MAX_MARKERS);
+        assert_eq!((rows[0], rows[MAX_MARKERS - 1]), (0, 10_000));
+        assert_eq!(label, format!("table, {MAX_MARKERS} of 10001 rows"));
+        assert_eq!(
+            marked_rows(40, "table"),
+            ((0..40).collect(), "table".into())
+        );
     }
 }

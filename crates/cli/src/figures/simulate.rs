@@ -67,10 +67,11 @@ pub fn simulate_figure(
             .filter(|p| p.phase == phase)
             .filter_map(|p| p.state.as_ref().map(|s| (p.force_n, s.theta_deg())))
             .collect();
+        let (rows, label) = super::marked_rows(pts.len(), label);
         if !pts.is_empty() {
             series.push(Series {
-                label: label.into(),
-                points: pts,
+                label,
+                points: rows.into_iter().map(|i| pts[i]).collect(),
                 style: Style::Markers,
                 color,
                 ..Series::default()
@@ -185,11 +186,12 @@ pub fn stroke_figure(
         }
         record = record.max(f);
     }
+    let (rows, label) = super::marked_rows(solved.len(), "table");
     series.push(Series {
-        label: "table".into(),
-        points: solved
-            .iter()
-            .map(|p| (p.stroke_mm, p.state.force_n))
+        label,
+        points: rows
+            .into_iter()
+            .map(|i| (solved[i].stroke_mm, solved[i].state.force_n))
             .collect(),
         style: Style::Markers,
         color: 2,

@@ -312,22 +312,10 @@ impl Measurements {
     }
 }
 
-/// A number with up to 9 decimals, trailing zeros trimmed (nm, n°, nN resolution);
-/// empty for a non-finite value.
-pub fn num(x: f64) -> String {
-    if !x.is_finite() {
-        return String::new();
-    }
-    let s = format!("{x:.9}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
-}
-
+mod decimal;
 mod parse;
+
+pub use decimal::{num, push_num};
 
 #[cfg(test)]
 mod tests;
