@@ -74,7 +74,7 @@ fn report() {
             fmt(cycle, 1.0, "ms", 1e6),
         );
     }
-    body += "\nTargets (issue 2): under 5 µs per force along a curve, under 100 µs for one force from rest.\n";
+    body += "\nTargets: under 5 µs per force along a curve, under 100 µs for one force from rest (issue 2); 1 µs and 20 µs (issue 15, not met: docs/performance.md says where the time goes).\n";
     body += "For scale: the paper's MATLAB needed 1.87 s per force.\n";
     sidenotch_bench::write_section(env!("CARGO_MANIFEST_DIR"), "model", &body);
 }

@@ -107,7 +107,7 @@ fn report() {
         wall,
         out.evaluations as f64 / wall
     );
-    body += "\nTargets (issue 4): the default run under 30 s; ≥ 20 000 full load-curve evaluations per second on 2 cores.\n";
+    body += "\nTargets: the default run under 30 s; ≥ 20 000 full load-curve evaluations per second on 2 cores (issue 4); ≥ 50 000 (issue 15, not met: docs/performance.md counts the evaluations of a candidate part by part).\n";
     sidenotch_bench::write_section(env!("CARGO_MANIFEST_DIR"), "design", &body);
 }
 
