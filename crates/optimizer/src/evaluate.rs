@@ -107,6 +107,17 @@ pub fn constraint_names(problem: &DesignProblem, n: usize) -> Vec<String> {
     v
 }
 
+/// How many constraints an n-notch design has (the length of [`constraint_names`]).
+pub fn constraint_count(problem: &DesignProblem, n: usize) -> usize {
+    4 + usize::from(problem.max_overbend_rad.is_some())
+        + n
+        + if problem.tip_first {
+            n.saturating_sub(1)
+        } else {
+            0
+        }
+}
+
 /// Evaluates candidates of one problem (shared by every thread).
 #[derive(Debug, Clone)]
 pub struct Evaluator<'p> {
@@ -182,12 +193,11 @@ impl<'p> Evaluator<'p> {
     /// Evaluate the candidate of dimensions `x` \[mm\].
     pub fn evaluate(&self, layout: &Layout, x: &[f64]) -> Evaluation {
         let n = layout.n;
-        let names = constraint_names(self.problem, n);
         let fail = |why: String| Evaluation {
             n,
             x: x.to_vec(),
             responses: None,
-            g: vec![FAILED; names.len()],
+            g: vec![FAILED; constraint_count(self.problem, n)],
             objectives: [FAILED; 3],
             failure: Some(why),
         };
@@ -337,5 +347,40 @@ impl<'p> Evaluator<'p> {
             r.peak_strain / p.strain_limit,
         ];
         (g, objectives)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::DepthRange;
+    use crate::problem::BaseMaterial;
+
+    #[test]
+    fn the_constraint_count_is_that_of_the_names_and_of_every_evaluation() {
+        let base = crate::problem::base_instrument(
+            2.3,
+            2.0,
+            &BaseMaterial::Preset("niti-annealed".into()),
+            0.2,
+        )
+        .expect("the default tube");
+        let mut p = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+        for (overbend, tip_first) in [(None, false), (Some(0.3), false), (Some(0.3), true)] {
+            p.max_overbend_rad = overbend;
+            p.tip_first = tip_first;
+            for n in [1, 4, 7] {
+                assert_eq!(constraint_count(&p, n), constraint_names(&p, n).len());
+            }
+            let layout = Layout::new(&p, 6, DepthRange::of(&p).expect("depths"));
+            let s = sidenotch_model::samples::instrument("sample-2").expect("sample");
+            let e = Evaluator::new(&p).evaluate(&layout, &Layout::x_of(s.notches()));
+            assert_eq!(e.g.len(), constraint_count(&p, 6), "{:?}", e.failure);
+            // Dimensions no instrument has: every constraint at the failure value.
+            let bad = vec![-1.0; layout.dim()];
+            let f = Evaluator::new(&p).evaluate(&layout, &bad);
+            assert!(f.failure.is_some());
+            assert_eq!(f.g, vec![FAILED; constraint_count(&p, 6)]);
+        }
     }
 }

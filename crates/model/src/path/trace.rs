@@ -76,30 +76,20 @@ struct Here {
 }
 
 impl Continuation<'_, '_> {
-    fn here(&self, t: &[f64]) -> Here {
-        Here {
-            f_t: self.ev.tension(),
-            rate: self.tension_rate(t),
-            lam: (0..self.n)
-                .map(|j| {
-                    if self.closed >> j & 1 == 1 {
-                        self.contact(j)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
-            lam_rate: (0..self.n)
-                .map(|j| {
-                    if self.closed >> j & 1 == 1 {
-                        self.contact_rate(j, t)
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
-            noise: self.contact_noise(),
+    /// What the tracer knows at the loaded point, along the tangent `t`, into `out` (its
+    /// vectors reused: the tracer does this at every step).
+    fn here_into(&self, t: &[f64], out: &mut Here) {
+        out.f_t = self.ev.tension();
+        out.rate = self.tension_rate(t);
+        out.lam.clear();
+        out.lam_rate.clear();
+        for j in 0..self.n {
+            let closed = self.closed >> j & 1 == 1;
+            out.lam.push(if closed { self.contact(j) } else { 0.0 });
+            out.lam_rate
+                .push(if closed { self.contact_rate(j, t) } else { 0.0 });
         }
+        out.noise = self.contact_noise();
     }
 
     /// Contact moments within this of zero are zero to the corrector at the loaded point
@@ -157,7 +147,19 @@ impl Continuation<'_, '_> {
         e0[0] = 1.0;
         let mut t = vec![0.0; dim];
         self.tangent(&y, &e0, &mut t)?;
-        let mut here = self.here(&t);
+        let mut here = Here {
+            f_t: 0.0,
+            rate: 0.0,
+            lam: Vec::with_capacity(n),
+            lam_rate: Vec::with_capacity(n),
+            noise: 0.0,
+        };
+        self.here_into(&t, &mut here);
+        let mut next = Here {
+            lam: Vec::with_capacity(n),
+            lam_rate: Vec::with_capacity(n),
+            ..here
+        };
         self.push_point(path, &y, here.f_t, PointKind::Rest);
         let mut h = s.step_initial;
         let mut y_new = vec![0.0; dim];
@@ -202,7 +204,7 @@ impl Continuation<'_, '_> {
                 }
                 self.switch(kind, &y, &mut t)?;
                 path.points[last].closed = self.closed;
-                here = self.here(&t);
+                self.here_into(&t, &mut here);
                 h_prev = None;
                 continue;
             }
@@ -228,7 +230,7 @@ impl Continuation<'_, '_> {
                 continue;
             }
             // The chain is evaluated at y_new: tension, its rate, contact moments there.
-            let next = self.here(&t_new);
+            self.here_into(&t_new, &mut next);
             let rate_a = match after_fold {
                 Some(sign) => sign * f64::MIN_POSITIVE,
                 None => here.rate,
@@ -283,7 +285,7 @@ impl Continuation<'_, '_> {
                     t_prev.copy_from_slice(&t);
                     h_prev = Some(h);
                     std::mem::swap(&mut t, &mut t_new);
-                    here = next;
+                    std::mem::swap(&mut here, &mut next);
                     if turn < 0.5 * s.max_turn_rad {
                         h = (1.5 * h).min(s.step_max);
                     }
@@ -324,7 +326,7 @@ impl Continuation<'_, '_> {
                     std::mem::swap(&mut t, &mut t_ev);
                     // Evaluated at y by the tangent (fold) or by the switch (contact).
                     fresh = true;
-                    here = self.here(&t);
+                    self.here_into(&t, &mut here);
                 }
             }
             if let Some(why) = self.end_reason(path, &mut record, &mut record_upto) {
