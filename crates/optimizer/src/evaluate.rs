@@ -126,6 +126,10 @@ pub struct Evaluator<'p> {
     refine_window_mm: (f64, f64),
 }
 
+/// Residual of the exploration's corrector relative to the moments (and the force
+/// queries' relative to the tension).
+pub const EXPLORE_TOL_REL: f64 = 1e-8;
+
 /// Share of the lumen above which the exploration refines the envelope.
 pub const EXPLORE_REFINE_SHARE: f64 = 0.85;
 
@@ -154,9 +158,15 @@ impl<'p> Evaluator<'p> {
     /// lumen and the lumen (elsewhere the largest stored point, a lower bound, ranks the
     /// candidate: well inside, or already outside; every candidate the refinement starts
     /// from is evaluated again in full).
+    ///
+    /// Its corrector stops at [`EXPLORE_TOL_REL`] of the moments present (10⁻¹³ in full):
+    /// the exploration only ranks candidates, and 12 % of a path's evaluations go to the
+    /// last digits (docs/performance.md).
     pub fn for_exploration(mut self) -> Self {
         let d = self.problem.lumen_mm;
         self.refine_window_mm = (EXPLORE_REFINE_SHARE * d, d);
+        self.settings.tol_moment_rel = self.settings.tol_moment_rel.max(EXPLORE_TOL_REL);
+        self.settings.tol_force_rel = self.settings.tol_force_rel.max(EXPLORE_TOL_REL);
         self
     }
 
@@ -355,6 +365,40 @@ mod tests {
     use super::*;
     use crate::layout::DepthRange;
     use crate::problem::BaseMaterial;
+
+    #[test]
+    fn the_exploration_ranks_with_the_full_evaluation_s_numbers() {
+        let base = crate::problem::base_instrument(
+            2.3,
+            2.0,
+            &BaseMaterial::Preset("niti-annealed".into()),
+            0.2,
+        )
+        .expect("the default tube");
+        let p = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+        let full = Evaluator::new(&p);
+        // The envelope refined everywhere, as in full: only the tolerances differ.
+        let explore = Evaluator {
+            refine_window_mm: (0.0, f64::INFINITY),
+            ..full.clone().for_exploration()
+        };
+        assert_eq!(explore.path_settings().tol_moment_rel, EXPLORE_TOL_REL);
+        assert!(full.path_settings().tol_moment_rel < EXPLORE_TOL_REL);
+        for name in ["sample-1", "sample-2", "sample-3", "sample-4"] {
+            let s = sidenotch_model::samples::instrument(name).expect("sample");
+            let n = s.notches().len();
+            let layout = Layout::new(&p, n, DepthRange::of(&p).expect("depths"));
+            let x = Layout::x_of(s.notches());
+            let (a, b) = (full.evaluate(&layout, &x), explore.evaluate(&layout, &x));
+            assert_eq!(a.feasible(), b.feasible(), "{name}");
+            for (ga, gb) in a.g.iter().zip(&b.g) {
+                assert!((ga - gb).abs() <= 1e-6, "{name}: {:?} vs {:?}", a.g, b.g);
+            }
+            for (oa, ob) in a.objectives.iter().zip(&b.objectives) {
+                assert!((oa - ob).abs() <= 1e-6 * oa.abs().max(1.0), "{name}");
+            }
+        }
+    }
 
     #[test]
     fn the_constraint_count_is_that_of_the_names_and_of_every_evaluation() {
