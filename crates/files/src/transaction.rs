@@ -49,6 +49,9 @@ fn write_err(path: &Path) -> impl Fn(std::io::Error) -> FileError + '_ {
     }
 }
 
+/// Attempts at removing a staging folder that something writes into meanwhile.
+const STAGING_REMOVAL_TRIES: usize = 20;
+
 fn parent_of(target: &Path) -> PathBuf {
     match target.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
@@ -324,9 +327,26 @@ impl Outputs {
         Ok(())
     }
 
+    /// Remove the staging folders. A figure drawn outside the lock (see
+    /// `Session::figure` of the CLI) may add files to a folder while it is being
+    /// removed: each folder is first renamed away (what is written to its old path
+    /// afterwards fails), then removed, again a few times if it still fails.
     fn remove_staging(&mut self) {
         for s in self.staging.values() {
-            let _ = std::fs::remove_dir_all(s);
+            let mut gone = s.clone().into_os_string();
+            gone.push(".removed");
+            let gone = PathBuf::from(gone);
+            let doomed = if std::fs::rename(s, &gone).is_ok() {
+                &gone
+            } else {
+                s
+            };
+            for _ in 0..STAGING_REMOVAL_TRIES {
+                match std::fs::remove_dir_all(doomed) {
+                    Err(e) if e.kind() != std::io::ErrorKind::NotFound => continue,
+                    _ => break,
+                }
+            }
         }
         self.staging.clear();
     }

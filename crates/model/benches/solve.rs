@@ -17,6 +17,10 @@ fn forces(fmax: f64) -> Vec<f64> {
 }
 
 fn benches(c: &mut Criterion) {
+    let one_core = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a pool of one thread");
     for (name, _, fmax) in samples::SAMPLES {
         let model = samples::instrument(name).expect("sample").model().clone();
         let f = forces(fmax);
@@ -26,6 +30,15 @@ fn benches(c: &mut Criterion) {
             b.iter(|| {
                 let mut s = Solver::new(&model);
                 black_box(s.loading_curve(black_box(&f)).expect("solves"))
+            })
+        });
+        // The same curve with one thread: the states are solved in blocks on every core.
+        g.bench_function("loading_curve_1000_one_core", |b| {
+            b.iter(|| {
+                one_core.install(|| {
+                    let mut s = Solver::new(&model);
+                    black_box(s.loading_curve(black_box(&f)).expect("solves"))
+                })
             })
         });
         g.bench_function("one_force_from_rest", |b| {
@@ -49,17 +62,16 @@ fn benches(c: &mut Criterion) {
 fn report() {
     let mut body = String::new();
     body += "## Forward model\n\n";
-    body += &format!(
-        "Machine: {} (benchmarks run on one core).\n",
-        sidenotch_bench::machine()
-    );
+    body += &format!("Machine: {}.\n", sidenotch_bench::machine());
     body += "Command: `cargo bench -p sidenotch-model --bench solve`. Each figure is criterion's estimate (as it prints it); ";
-    body += "a solver is created inside every iteration, so each includes tracing the path from rest.\n\n";
-    body += "| sample | 1000-force loading curve | per force | one force from rest (0.5 F_max) | load + unload, 2000 forces |\n";
-    body += "|---|---|---|---|---|\n";
+    body += "a solver is created inside every iteration, so each includes tracing the path from rest (on one core). ";
+    body += "A curve of 512 tensions or more is then solved in blocks on every core; the one-core column runs the same curve in a pool of one thread.\n\n";
+    body += "| sample | 1000-force loading curve | per force | per force, one core | one force from rest (0.5 F_max) | load + unload, 2000 forces |\n";
+    body += "|---|---|---|---|---|---|\n";
     for (name, _, fmax) in samples::SAMPLES {
         let g = format!("model/{name}");
         let curve = sidenotch_bench::estimate_ns(&g, "loading_curve_1000");
+        let curve_one = sidenotch_bench::estimate_ns(&g, "loading_curve_1000_one_core");
         let one = sidenotch_bench::estimate_ns(&g, "one_force_from_rest");
         let cycle = sidenotch_bench::estimate_ns(&g, "load_unload_2000");
         let fmt = |v: Option<f64>, div: f64, unit: &str, scale: f64| match v {
@@ -67,14 +79,15 @@ fn report() {
             None => "n/a".into(),
         };
         body += &format!(
-            "| {name} (0–{fmax} N) | {} | {} | {} | {} |\n",
+            "| {name} (0–{fmax} N) | {} | {} | {} | {} | {} |\n",
             fmt(curve, 1.0, "ms", 1e6),
             fmt(curve, FORCES as f64, "µs", 1e3),
+            fmt(curve_one, FORCES as f64, "µs", 1e3),
             fmt(one, 1.0, "µs", 1e3),
             fmt(cycle, 1.0, "ms", 1e6),
         );
     }
-    body += "\nTargets: under 5 µs per force along a curve, under 100 µs for one force from rest (issue 2); 1 µs and 20 µs (issue 15, not met: docs/performance.md says where the time goes).\n";
+    body += "\nTargets: under 5 µs per force along a curve, under 100 µs for one force from rest (issue 2); 1 µs per force and 20 µs from rest (issue 15; docs/performance.md says where the time goes).\n";
     body += "For scale: the paper's MATLAB needed 1.87 s per force.\n";
     sidenotch_bench::write_section(env!("CARGO_MANIFEST_DIR"), "model", &body);
 }

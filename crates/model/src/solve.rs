@@ -24,10 +24,11 @@ use crate::sequential::{self, SequentialOutcome};
 use crate::state::State;
 use crate::unconverged::{FailedState, NoState};
 
-/// Tensions from which a loading curve is solved on every core.
-pub const PARALLEL_STATES: usize = 1024;
+/// Tensions from which a loading curve is solved on every core (four blocks: below, the
+/// states cost less than handing blocks to other threads would save).
+pub const PARALLEL_STATES: usize = 4 * PARALLEL_BLOCK;
 /// Tensions solved together by one thread.
-const PARALLEL_BLOCK: usize = 256;
+const PARALLEL_BLOCK: usize = 128;
 /// Blocks solved in parallel before their states are handed over.
 const PARALLEL_WINDOW: usize = 8;
 

@@ -52,8 +52,9 @@ fn a_failure_in_a_long_curve_comes_after_every_state_before_it() {
         .iter()
         .position(|&f| alone.loading(f).is_err())
         .expect("2 N is above the ceiling");
+    // Inside a block of 128 tensions, not at its start.
     assert!(
-        first_failing > 1000 && first_failing % 256 != 0,
+        first_failing > 1000 && first_failing % 128 != 0,
         "{first_failing}"
     );
     let mut seen = Vec::new();

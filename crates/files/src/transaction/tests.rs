@@ -149,3 +149,46 @@ fn a_failed_commit_undoes_every_move() {
     assert_eq!(names(tmp.path()), ["a.csv", "locked"]);
     assert!(names(&locked).is_empty());
 }
+
+#[test]
+fn an_abort_removes_a_staging_folder_that_is_being_written_into() {
+    // A figure drawn outside the lock keeps adding files while an interrupt aborts.
+    for round in 0..20 {
+        let tmp = tempfile::tempdir().unwrap();
+        let out = tmp.path().join("run");
+        let mut tx = Outputs::new(false);
+        tx.create_folder(&out).unwrap();
+        let staged = tx.stage(&out.join("table.csv")).unwrap();
+        std::fs::write(&staged, b"rows").unwrap();
+        let folder = staged.parent().unwrap().to_path_buf();
+        let writer = {
+            let folder = folder.clone();
+            std::thread::spawn(move || {
+                // Until the folder is gone (creating a file in it then fails), at most
+                // a million files.
+                let mut k = 0;
+                while k < 1_000_000
+                    && std::fs::write(folder.join(format!(".shapes.{k}.partial.svg")), b"<svg/>")
+                        .is_ok()
+                {
+                    k += 1;
+                }
+                k
+            })
+        };
+        while std::fs::read_dir(&folder).map_or(0, |d| d.count()) < 50 {
+            std::thread::yield_now();
+        }
+        tx.abort();
+        let written = writer.join().unwrap();
+        assert!(
+            (49..1_000_000).contains(&written),
+            "round {round}: {written}"
+        );
+        assert!(!folder.exists(), "round {round}: {:?}", names(&folder));
+        assert!(
+            !out.exists(),
+            "round {round}: the run's folder is removed too"
+        );
+    }
+}
