@@ -259,8 +259,6 @@ struct Table<'a> {
     snaps: &'a [sidenotch_model::SnapThrough],
     points: &'a [LoadPoint],
     strokes: Option<&'a [f64]>,
-    /// Standard output has the table already.
-    printed: std::cell::Cell<bool>,
 }
 
 impl<'a> Table<'a> {
@@ -283,7 +281,6 @@ impl<'a> Table<'a> {
             snaps,
             points,
             strokes,
-            printed: std::cell::Cell::new(false),
         }
     }
 
@@ -307,39 +304,17 @@ impl<'a> Table<'a> {
 
     /// Write the table file (with a `stroke_mm` column when strokes are given) into the
     /// output folder: `(folder, file)`.
-    /// When standard output gets the table file's bytes and nothing is drawn after the
-    /// table, both are written in one pass (a figure that fails after the table was
-    /// printed would leave a table on standard output for a run that failed).
     fn write(&self, session: &Session) -> Result<(PathBuf, PathBuf)> {
         let (dir, file) = table_target(self.args, &self.model.spec.name);
         session.create_dir(&dir)?;
         let path = dir.join(file);
-        let same = matches!(
-            (print_mode(self.args), self.args.json),
-            (Print::Csv, false) | (Print::Json, true)
-        );
-        if same && self.args.no_plot {
-            session.write_with(&path, |w| {
-                let mut both = Tee {
-                    file: w,
-                    stdout: Some(std::io::stdout().lock()),
-                };
-                self.render(self.args.json, &mut both)?;
-                both.flush()
-            })?;
-            self.printed.set(true);
-        } else {
-            session.write_with(&path, |w| self.render(self.args.json, w))?;
-        }
+        session.write_with(&path, |w| self.render(self.args.json, w))?;
         Ok((dir, path))
     }
 
-    /// Print what `--print` asks for (unless [`Table::write`] did): the file's bytes, or
-    /// the other layout. A closed pipe (e.g. `| head`) is not an error.
+    /// Print what `--print` asks for: the file's bytes, or the other layout. A closed pipe
+    /// (e.g. `| head`) is not an error.
     fn print(&self, session: &Session, file: &Path) {
-        if self.printed.get() {
-            return;
-        }
         let mut stdout = std::io::stdout().lock();
         let _ = match (print_mode(self.args), self.args.json) {
             (Print::Summary, _) => Ok(()),
@@ -349,34 +324,6 @@ impl<'a> Table<'a> {
                 .and_then(|mut f| std::io::copy(&mut f, &mut stdout).map(drop)),
         };
         let _ = stdout.flush();
-    }
-}
-
-/// A writer to a file and to standard output at once; standard output is dropped at its
-/// first error (a closed pipe), the file's errors are the write's.
-struct Tee<'w> {
-    file: &'w mut dyn Write,
-    stdout: Option<std::io::StdoutLock<'static>>,
-}
-
-impl Write for Tee<'_> {
-    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.file.write_all(buf)?;
-        if let Some(out) = &mut self.stdout
-            && out.write_all(buf).is_err()
-        {
-            self.stdout = None;
-        }
-        Ok(buf.len())
-    }
-
-    fn flush(&mut self) -> std::io::Result<()> {
-        if let Some(out) = &mut self.stdout
-            && out.flush().is_err()
-        {
-            self.stdout = None;
-        }
-        self.file.flush()
     }
 }
 

@@ -314,25 +314,21 @@ impl<'m> Solver<'m> {
         };
         // Every state is solved on the traced path on its own: a long curve is solved in
         // blocks on every core, a window of blocks at a time, and handed over in order
-        // (an external load runs the caller's code, so its curve stays on one thread).
-        let parallel = forces.len() >= PARALLEL_STATES && model.spec.loads.is_empty();
-        let window = if parallel {
-            PARALLEL_BLOCK * PARALLEL_WINDOW
-        } else {
-            forces.len().max(1)
+        // (an external load runs the caller's code, so its curve stays on one thread,
+        // handed over block by block).
+        let mut hand_over = |(states, failed): (Vec<State>, Option<ModelError>)| {
+            states.into_iter().for_each(&mut visit);
+            failed.map_or(Ok(()), Err)
         };
-        for fs in forces.chunks(window) {
-            let solved: Vec<(Vec<State>, Option<ModelError>)> = if parallel {
-                fs.par_chunks(PARALLEL_BLOCK).map(block).collect()
-            } else {
-                vec![block(fs)]
-            };
-            for (states, failed) in solved {
-                states.into_iter().for_each(&mut visit);
-                if let Some(e) = failed {
-                    return Err(e);
-                }
+        if forces.len() >= PARALLEL_STATES && model.spec.loads.is_empty() {
+            for fs in forces.chunks(PARALLEL_BLOCK * PARALLEL_WINDOW) {
+                let solved: Vec<_> = fs.par_chunks(PARALLEL_BLOCK).map(block).collect();
+                solved.into_iter().try_for_each(&mut hand_over)?;
             }
+        } else {
+            forces
+                .chunks(PARALLEL_BLOCK)
+                .try_for_each(|fs| hand_over(block(fs)))?;
         }
         Ok(())
     }

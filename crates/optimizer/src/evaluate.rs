@@ -366,8 +366,8 @@ mod tests {
     use crate::layout::DepthRange;
     use crate::problem::BaseMaterial;
 
-    #[test]
-    fn the_exploration_ranks_with_the_full_evaluation_s_numbers() {
+    /// The problem of `sidenotch-design --target 180deg --lumen 12mm`.
+    fn default_problem() -> DesignProblem {
         let base = crate::problem::base_instrument(
             2.3,
             2.0,
@@ -375,7 +375,12 @@ mod tests {
             0.2,
         )
         .expect("the default tube");
-        let p = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+        DesignProblem::new(std::f64::consts::PI, 12.0, base)
+    }
+
+    #[test]
+    fn the_exploration_ranks_with_the_full_evaluation_s_numbers() {
+        let p = default_problem();
         let full = Evaluator::new(&p);
         // The envelope refined everywhere, as in full: only the tolerances differ.
         let explore = Evaluator {
@@ -402,14 +407,7 @@ mod tests {
 
     #[test]
     fn the_constraint_count_is_that_of_the_names_and_of_every_evaluation() {
-        let base = crate::problem::base_instrument(
-            2.3,
-            2.0,
-            &BaseMaterial::Preset("niti-annealed".into()),
-            0.2,
-        )
-        .expect("the default tube");
-        let mut p = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+        let mut p = default_problem();
         for (overbend, tip_first) in [(None, false), (Some(0.3), false), (Some(0.3), true)] {
             p.max_overbend_rad = overbend;
             p.tip_first = tip_first;
