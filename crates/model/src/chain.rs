@@ -8,7 +8,7 @@ use crate::error::Result;
 use crate::external::Shape;
 use crate::fiber::{FiberTable, Reversal};
 use crate::friction::{Phase, wrap_angle};
-use crate::kinematics::{Pose, next_frame, tooth_point};
+use crate::kinematics::{Bend, Pose};
 use crate::model::Model;
 use crate::state::{NotchState, Residuals, State};
 
@@ -375,6 +375,18 @@ impl<'m> Chain<'m> {
     /// The full reported state at a solution (Eqs. 29–34 and docs/model.md §6).
     pub fn state(&self, f_app1: f64, theta: &[f64], closed: u64, ev: &mut ChainEval) -> State {
         self.eval(f_app1, theta, ev);
+        self.state_evaluated(f_app1, theta, closed, ev)
+    }
+
+    /// [`Chain::state`] from `ev`, which holds this chain's evaluation at exactly
+    /// `(f_app1, theta)` (the corrector's last one, reused).
+    pub fn state_evaluated(
+        &self,
+        f_app1: f64,
+        theta: &[f64],
+        closed: u64,
+        ev: &ChainEval,
+    ) -> State {
         let model = self.model;
         let n = self.len();
         let mu = model.spec.wire.mu;
@@ -447,15 +459,17 @@ impl<'m> Chain<'m> {
                 nm.section.l_c_mm,
             );
             let th = theta[j];
-            let (d, _) = crate::kinematics::beam_top(l, th);
-            let (p2, _) = tooth_point(l, th, 0.0, lc);
-            let (p3, _) = tooth_point(l, th, h, lc);
+            // One bend for the beam's top, its tooth and the next frame.
+            let bend = Bend::new(th);
+            let (d, _) = bend.beam_top(l);
+            let (p2, _) = bend.tooth_point(l, 0.0, lc);
+            let (p3, _) = bend.tooth_point(l, h, lc);
             let s = &mut notches[j];
             s.o0 = pose.origin;
             s.o1 = pose.apply(d);
             s.o2 = pose.apply(p2);
             s.o3 = pose.apply(p3);
-            pose = pose.then(&next_frame(l, h, th));
+            pose = pose.then(&bend.next_frame(l, h, th));
         }
         res.force_scale_n = ev.tension().abs();
         res.moment_scale_nmm = ev.moment_scale();

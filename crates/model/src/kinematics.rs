@@ -75,6 +75,17 @@ impl Bend {
             [dd[0] - s * x - c * y, dd[1] + c * x - s * y],
         )
     }
+
+    /// Eq. (29) for this bend of angle `theta` (see [`next_frame`]).
+    #[inline]
+    pub fn next_frame(&self, l_mm: f64, h_mm: f64, theta: f64) -> Pose {
+        let (d, _) = self.beam_top(l_mm);
+        Pose::of_bend(
+            self,
+            theta,
+            [d[0] + h_mm * self.cos, d[1] + h_mm * self.sin],
+        )
+    }
 }
 
 /// Eqs. (20)–(21): top of a beam of length `l_mm` bent by θ (see [`Bend::beam_top`]).
@@ -83,8 +94,8 @@ pub fn beam_top(l_mm: f64, theta: f64) -> (Point, Point) {
     Bend::new(theta).beam_top(l_mm)
 }
 
-/// A tooth point of {1,j} in {0,j} (see [`Bend::tooth_point`]).
-#[inline]
+/// A tooth point of {1,j} in {0,j} (see [`Bend::tooth_point`]; the tests' shorthand).
+#[cfg(test)]
 pub fn tooth_point(l_mm: f64, theta: f64, x: f64, y: f64) -> (Point, Point) {
     Bend::new(theta).tooth_point(l_mm, x, y)
 }
@@ -120,6 +131,17 @@ impl Pose {
         }
     }
 
+    /// Pose of the rotation of `bend` and origin `origin` (its sine and cosine reused).
+    #[inline]
+    pub fn of_bend(bend: &Bend, angle: f64, origin: Point) -> Pose {
+        Pose {
+            angle,
+            origin,
+            cos: bend.cos,
+            sin: bend.sin,
+        }
+    }
+
     /// Map a point of this frame to the reference frame.
     #[inline]
     pub fn apply(&self, p: Point) -> Point {
@@ -141,9 +163,7 @@ impl Pose {
 /// T = [R(θ_j) | D_j + h_j (cos θ_j, sin θ_j)]
 /// ```
 pub fn next_frame(l_mm: f64, h_mm: f64, theta: f64) -> Pose {
-    let b = Bend::new(theta);
-    let (d, _) = b.beam_top(l_mm);
-    Pose::new(theta, [d[0] + h_mm * b.cos, d[1] + h_mm * b.sin])
+    Bend::new(theta).next_frame(l_mm, h_mm, theta)
 }
 
 #[cfg(test)]

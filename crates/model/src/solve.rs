@@ -179,7 +179,13 @@ impl<'m> Solver<'m> {
                 at(),
             ));
         }
-        let mut s = chain.state(ps.f_app1_n, &ps.theta, ps.closed, ev);
+        // The query's corrector usually ended at the state: its evaluation is reused.
+        let mut s = match cont.evaluated_at(ps.f_app1_n, &ps.theta) {
+            Some(here) if std::ptr::eq(chain, cont.chain()) => {
+                chain.state_evaluated(ps.f_app1_n, &ps.theta, ps.closed, here)
+            }
+            _ => chain.state(ps.f_app1_n, &ps.theta, ps.closed, ev),
+        };
         s.residuals.force_n = (s.force_n - target).abs();
         s.residuals.force_scale_n = target;
         s.force_n = target;

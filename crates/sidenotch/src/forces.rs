@@ -12,8 +12,7 @@ pub const MAX_NOTCH_STATES: usize = 2_000_000;
 pub fn default_forces(solver: &mut Solver) -> Result<Vec<f64>> {
     let path = solver.loading_path()?;
     if !path.is_complete() {
-        let top = path.max_tension();
-        return Ok((0..=40).map(|k| top * k as f64 / 40.0).collect());
+        return Ok(up_to(path.max_tension()));
     }
     let top = (0..path.len()).map(|k| path.tension(k)).fold(0.0, f64::max);
     let nice = nice_ceiling(top * 1.05);
@@ -31,6 +30,14 @@ pub fn stroke_rows(solved: &[StrokePoint]) -> Vec<LoadPoint> {
             state: Some(p.state.clone()),
             note: None,
         })
+        .collect()
+}
+
+/// 0 → `top` in 40 steps, the last exactly `top` (`top · 40 / 40` can round one unit
+/// above it: beyond a path that stops there).
+fn up_to(top: f64) -> Vec<f64> {
+    (0..=40)
+        .map(|k| if k == 40 { top } else { top * k as f64 / 40.0 })
         .collect()
 }
 
@@ -52,6 +59,19 @@ fn nice_ceiling(x: f64) -> f64 {
 mod tests {
     use super::*;
     use sidenotch_model::samples;
+
+    #[test]
+    fn a_range_to_where_a_path_stops_ends_exactly_there() {
+        // 29.688379844458073 · 40 / 40 rounds one unit above it.
+        let top = 29.688379844458073_f64;
+        let naive = top * 40.0 / 40.0;
+        assert!(naive > top, "the example no longer rounds up: {naive}");
+        let r = up_to(top);
+        assert_eq!(r.len(), 41);
+        assert_eq!(r[40], top);
+        assert!(r.windows(2).all(|w| w[0] < w[1]));
+        assert_eq!(r[20], top * 20.0 / 40.0);
+    }
 
     #[test]
     fn nice_ceilings() {
