@@ -19,6 +19,7 @@
 use crate::unconverged::{FailedState, Stop};
 use serde::Serialize;
 
+mod events;
 mod locate;
 mod rest;
 mod system;

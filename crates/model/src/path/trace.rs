@@ -2,7 +2,6 @@
 //! events (a notch closes or reopens) and folds located inside the steps.
 
 use crate::error::{ModelError, Result};
-use crate::roots::{Bracket, brent};
 
 use super::system::{Constraint, Continuation};
 use super::{Path, PointData, PointKind, SegData};
@@ -10,7 +9,7 @@ use crate::unconverged::Stop;
 
 /// Steps at or below this (scaled arclength) cross a corner of the path whatever its
 /// turn: a kink of a beam law (a strain crossing ε_bu, a wrap angle leaving zero).
-const CORNER_STEP: f64 = 1e-6;
+pub(super) const CORNER_STEP: f64 = 1e-6;
 
 /// Largest distance of the corrected point from the predicted one, per unit step.
 const MAX_CORRECTION: f64 = 0.2;
@@ -498,7 +497,7 @@ impl Continuation<'_, '_> {
                 PointKind::FoldMin
             };
             if event_error.is_none() {
-                match self.locate_fold(step, rate_a, next.rate, y_ev) {
+                match self.locate_fold(step, (here.f_t, rate_a), (next.f_t, next.rate), y_ev) {
                     Ok(sig) => offer(sig, kind, false, y_ev, y_best),
                     Err(e) => event_error = Some(e),
                 }
@@ -601,128 +600,6 @@ impl Continuation<'_, '_> {
         Ok(())
     }
 
-    /// Locate a contact event of notch j on the step: directly by Newton on
-    /// `R = 0, θ_j = θ_max` from the linear estimate, by Brent's method on σ if that fails.
-    /// Returns σ and the event state in `out`.
-    fn locate_contact(
-        &mut self,
-        st: Step<'_>,
-        j: usize,
-        ea: f64,
-        eb: f64,
-        out: &mut [f64],
-    ) -> Result<f64> {
-        let dim = self.n + 1;
-        let (ya, ta, h) = (st.ya, st.ta, st.h);
-        let theta_max = self.chain.model.notches[j].theta_max;
-        let w = ea / (ea - eb);
-        super::locate::hermite(ya, ta, st.yb, st.tb, h, w, out);
-        self.pin_closed(out);
-        let guess = out.to_vec();
-        if self.snap(j, out).is_ok() {
-            let sigma: f64 = (0..dim).map(|i| ta[i] * (out[i] - ya[i])).sum();
-            let dist = (0..dim)
-                .map(|i| (out[i] - guess[i]).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            if sigma >= -1e-9 * h && sigma <= h * (1.0 + 1e-9) && dist <= h {
-                return Ok(sigma.clamp(0.0, h));
-            }
-        }
-        // Fallback: bracketed root of the event function along the step, then snap.
-        let closing = self.closed >> j & 1 == 0;
-        let mut yy = vec![0.0; dim];
-        let sigma = brent(
-            |sig| {
-                self.point_at(st, sig, &mut yy)?;
-                Ok::<f64, ModelError>(if closing {
-                    yy[1 + j] - theta_max
-                } else {
-                    self.contact(j)
-                })
-            },
-            Bracket::new(0.0, ea, h, eb),
-            1e-13 * h,
-            100,
-        )?;
-        self.point_at(st, sigma, out)?;
-        self.snap(j, out)?;
-        Ok(sigma)
-    }
-
-    /// Put notch j exactly at θ_max with its beam in equilibrium (R = 0 with j open).
-    fn snap(&mut self, j: usize, y: &mut [f64]) -> Result<()> {
-        let saved = self.closed;
-        self.set_closed(saved & !(1u64 << j));
-        y[1 + j] = self.chain.model.notches[j].theta_max;
-        let value = y[1 + j];
-        let r = self.correct(y, Constraint::Theta { j, value });
-        self.set_closed(saved);
-        r.map(|_| ())
-    }
-
-    /// Fold: root of dF_t/ds along the step (Brent's method on σ). The state in `out`.
-    ///
-    /// The fold is located to 1e-4 of the step: the tension there is then within
-    /// ~1e-8·|F''|·h² of the true extremum, far below the force resolution.
-    fn locate_fold(&mut self, st: Step<'_>, ra: f64, rb: f64, out: &mut [f64]) -> Result<f64> {
-        let dim = self.n + 1;
-        let h = st.h;
-        let mut tt = vec![0.0; dim];
-        // Regula falsi with the Illinois modification on the rate dF_t/ds(σ); every trial
-        // point starts from the last one moved along its tangent (warm start), and the
-        // state at the returned σ is the last one corrected.
-        let (mut a, mut fa, mut b, mut fb) = (0.0, ra, h, rb);
-        let mut last: Option<(f64, Vec<f64>, Vec<f64>)> = None;
-        let mut side = 0i8;
-        let ftol = 1e-12 * ra.abs().max(rb.abs());
-        let mut sigma = h * ra / (ra - rb);
-        for _ in 0..60 {
-            match &last {
-                None => super::locate::hermite(st.ya, st.ta, st.yb, st.tb, h, sigma / h, out),
-                Some((s0, y0, t0)) => {
-                    let along: f64 = st.ta.iter().zip(t0.iter()).map(|(p, q)| p * q).sum();
-                    let step = if along.abs() > 1e-3 {
-                        (sigma - s0) / along
-                    } else {
-                        0.0
-                    };
-                    for i in 0..dim {
-                        out[i] = y0[i] + step * t0[i];
-                    }
-                }
-            }
-            self.correct_on_step(st, sigma, out)?;
-            self.tangent_here(st.ta, &mut tt, st.ya)?;
-            let r = self.tension_rate(&tt);
-            let prev_sigma = last.as_ref().map(|l| l.0);
-            last = Some((sigma, out.to_vec(), tt.clone()));
-            if r.abs() <= ftol || prev_sigma.is_some_and(|p| (p - sigma).abs() <= 1e-6 * h) {
-                return Ok(sigma);
-            }
-            if (r > 0.0) == (fa > 0.0) {
-                a = sigma;
-                fa = r;
-                if side == -1 {
-                    fb *= 0.5;
-                }
-                side = -1;
-            } else {
-                b = sigma;
-                fb = r;
-                if side == 1 {
-                    fa *= 0.5;
-                }
-                side = 1;
-            }
-            sigma = (a * fb - b * fa) / (fb - fa);
-            if !(sigma > a.min(b) && sigma < a.max(b)) {
-                sigma = 0.5 * (a + b);
-            }
-        }
-        Err(self.fail("fold not located along the step", st.ya))
-    }
-
     /// The corrected point at arclength σ of a step, guessed by Hermite interpolation.
     pub(super) fn point_at(&mut self, st: Step<'_>, sigma: f64, out: &mut [f64]) -> Result<()> {
         super::locate::hermite(st.ya, st.ta, st.yb, st.tb, st.h, sigma / st.h, out);
@@ -730,7 +607,12 @@ impl Continuation<'_, '_> {
     }
 
     /// Correct the guess in `out` onto the curve at arclength σ of the step.
-    fn correct_on_step(&mut self, st: Step<'_>, sigma: f64, out: &mut [f64]) -> Result<()> {
+    pub(super) fn correct_on_step(
+        &mut self,
+        st: Step<'_>,
+        sigma: f64,
+        out: &mut [f64],
+    ) -> Result<()> {
         self.pin_closed(out);
         self.correct(
             out,

@@ -75,25 +75,38 @@ fn a_stiff_tube_is_traced_to_full_closure() {
     assert_eq!(states.last().unwrap().closed_notches().len(), 6);
 }
 
-/// The tip-first example under a small tip load has a fold pair of zero length on its
-/// loading path (the tension touches a level and rises again): no snap-through, and no
-/// NaN from a segment without length.
+/// The tip-first example under a small tip load: the tension touches a level at a fold
+/// and rises again. The fold locator once stored it as a fold pair of zero length (max,
+/// min, max at one point); it is one fold now, no two stored folds coincide, there is no
+/// snap-through backwards and no NaN from a segment without length.
 #[test]
-fn a_fold_pair_of_no_length_is_no_snap_through() {
+fn a_fold_where_the_tension_touches_a_level_is_one_fold() {
     let text = include_str!("../../../../configs/examples/tip-first.toml")
         .replace("[effects]\n", "[effects]\ntip_load = { force_n = 0.05 }\n");
     let model = model_of(&text);
     let mut solver = Solver::new(&model);
     let path = solver.loading_path().unwrap().clone();
-    let pair = (1..path.len() - 1).any(|k| {
+    let touching = (1..path.len() - 1).find(|&k| {
+        matches!(path.kind(k), crate::PointKind::FoldMax)
+            && (path.tension(k) - 0.349055686833).abs() < 1e-9
+    });
+    let k = touching.expect("the case no longer has its fold at 0.349 N");
+    assert_eq!(path.kind(k + 1), crate::PointKind::Closure(1));
+    let coincident_folds = (1..path.len() - 1).any(|k| {
+        let fold = |k: usize| {
+            matches!(
+                path.kind(k),
+                crate::PointKind::FoldMax | crate::PointKind::FoldMin
+            )
+        };
         let same_angles = path
             .theta(k)
             .iter()
             .zip(path.theta(k + 1))
             .all(|(a, b)| (a - b).abs() <= 1e-9);
-        same_angles && (path.tension(k) - path.tension(k + 1)).abs() <= 1e-12
+        fold(k) && fold(k + 1) && same_angles
     });
-    assert!(pair, "the case no longer has a fold pair of no length");
+    assert!(!coincident_folds, "two folds stored at one point");
     let snaps = solver.snap_throughs().unwrap();
     for s in &snaps {
         assert!(s.theta_after_rad > s.theta_before_rad, "{s:?}");

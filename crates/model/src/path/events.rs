@@ -1,0 +1,232 @@
+//! Events located inside a traced step: a notch reaching θ_max (or its contact moment
+//! reaching zero) and a fold of the tension.
+
+use crate::error::{ModelError, Result};
+use crate::roots::{Bracket, brent};
+
+use super::system::{Constraint, Continuation};
+use super::trace::{CORNER_STEP, Step};
+
+impl Continuation<'_, '_> {
+    /// Locate a contact event of notch j on the step: directly by Newton on
+    /// `R = 0, θ_j = θ_max` from the linear estimate, by Brent's method on σ if that fails.
+    /// Returns σ and the event state in `out`.
+    pub(super) fn locate_contact(
+        &mut self,
+        st: Step<'_>,
+        j: usize,
+        ea: f64,
+        eb: f64,
+        out: &mut [f64],
+    ) -> Result<f64> {
+        let dim = self.n + 1;
+        let (ya, ta, h) = (st.ya, st.ta, st.h);
+        let theta_max = self.chain.model.notches[j].theta_max;
+        let w = ea / (ea - eb);
+        super::locate::hermite(ya, ta, st.yb, st.tb, h, w, out);
+        self.pin_closed(out);
+        let guess = out.to_vec();
+        if self.snap(j, out).is_ok() {
+            let sigma: f64 = (0..dim).map(|i| ta[i] * (out[i] - ya[i])).sum();
+            let dist = (0..dim)
+                .map(|i| (out[i] - guess[i]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            if sigma >= -1e-9 * h && sigma <= h * (1.0 + 1e-9) && dist <= h {
+                return Ok(sigma.clamp(0.0, h));
+            }
+        }
+        // Fallback: bracketed root of the event function along the step, then snap.
+        let closing = self.closed >> j & 1 == 0;
+        let mut yy = vec![0.0; dim];
+        let sigma = brent(
+            |sig| {
+                self.point_at(st, sig, &mut yy)?;
+                Ok::<f64, ModelError>(if closing {
+                    yy[1 + j] - theta_max
+                } else {
+                    self.contact(j)
+                })
+            },
+            Bracket::new(0.0, ea, h, eb),
+            1e-13 * h,
+            100,
+        )?;
+        self.point_at(st, sigma, out)?;
+        self.snap(j, out)?;
+        Ok(sigma)
+    }
+
+    /// Put notch j exactly at θ_max with its beam in equilibrium (R = 0 with j open).
+    fn snap(&mut self, j: usize, y: &mut [f64]) -> Result<()> {
+        let saved = self.closed;
+        self.set_closed(saved & !(1u64 << j));
+        y[1 + j] = self.chain.model.notches[j].theta_max;
+        let value = y[1 + j];
+        let r = self.correct(y, Constraint::Theta { j, value });
+        self.set_closed(saved);
+        r.map(|_| ())
+    }
+
+    /// Fold: root of dF_t/ds along the step, from the step's ends `(F_t, dF_t/ds)`. The
+    /// state in `out`.
+    ///
+    /// The first trial is the extremum of the cubic Hermite of F_t(σ) through the ends'
+    /// tensions and rates; then the secant through the last two trials on the rate, kept
+    /// inside the bracket (regula falsi with the Illinois modification where it would
+    /// leave it), until the next trial would move by at most 1e-6 of the step (the tension is then
+    /// within ~1e-12·|F''|·h² of the true extremum, far below the force resolution).
+    pub(super) fn locate_fold(
+        &mut self,
+        st: Step<'_>,
+        (f_a, ra): (f64, f64),
+        (f_b, rb): (f64, f64),
+        out: &mut [f64],
+    ) -> Result<f64> {
+        let dim = self.n + 1;
+        let h = st.h;
+        let mut tt = vec![0.0; dim];
+        // Regula falsi with the Illinois modification on the rate dF_t/ds(σ); every trial
+        // point starts from the last one moved along its tangent (warm start), and the
+        // state at the returned σ is the last one corrected.
+        let (mut a, mut fa, mut b, mut fb) = (0.0, ra, h, rb);
+        let mut last: Option<(f64, Vec<f64>, Vec<f64>)> = None;
+        let mut side = 0i8;
+        let mut trial: Option<(f64, f64)> = None;
+        let ftol = 1e-12 * ra.abs().max(rb.abs());
+        let mut sigma = h * hermite_extremum(f_a, h * ra, f_b, h * rb).unwrap_or(ra / (ra - rb));
+        for _ in 0..60 {
+            match &last {
+                None => super::locate::hermite(st.ya, st.ta, st.yb, st.tb, h, sigma / h, out),
+                Some((s0, y0, t0)) => {
+                    let along: f64 = st.ta.iter().zip(t0.iter()).map(|(p, q)| p * q).sum();
+                    let step = if along.abs() > 1e-3 {
+                        (sigma - s0) / along
+                    } else {
+                        0.0
+                    };
+                    for i in 0..dim {
+                        out[i] = y0[i] + step * t0[i];
+                    }
+                }
+            }
+            self.correct_on_step(st, sigma, out)?;
+            self.tangent_here(st.ta, &mut tt, st.ya)?;
+            // A trial whose tangent has turned from the step's start by more than the step
+            // may turn in all: the path bends inside the step more than its ends show, and
+            // the orientation there is not to be trusted. A shorter step (not across a
+            // corner, which turns whatever its length).
+            let along: f64 = st.ta.iter().zip(&tt).map(|(p, q)| p * q).sum();
+            if along < self.settings.max_turn_rad.cos() && h > CORNER_STEP {
+                return Err(self.fail("the path turns inside the step more than at its ends", out));
+            }
+            let r = self.tension_rate(&tt);
+            if r.abs() <= ftol {
+                return Ok(sigma);
+            }
+            let here = sigma;
+            if (r > 0.0) == (fa > 0.0) {
+                a = sigma;
+                fa = r;
+                if side == -1 {
+                    fb *= 0.5;
+                }
+                side = -1;
+            } else {
+                b = sigma;
+                fb = r;
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            }
+            // The secant through the last two trials where it stays inside the bracket
+            // (it converges faster than the bracket's far end allows), else the bracket's.
+            let secant = trial.and_then(|(sp, rp): (f64, f64)| {
+                let next = here - r * (here - sp) / (r - rp);
+                (next > a.min(b) && next < a.max(b)).then_some(next)
+            });
+            trial = Some((here, r));
+            sigma = secant.unwrap_or((a * fb - b * fa) / (fb - fa));
+            if !(sigma > a.min(b) && sigma < a.max(b)) {
+                sigma = 0.5 * (a + b);
+            }
+            // The next trial would move by at most 1e-6 of the step: this point is the fold.
+            if (sigma - here).abs() <= 1e-6 * h {
+                return Ok(here);
+            }
+            match &mut last {
+                Some((s0, y0, t0)) => {
+                    *s0 = here;
+                    y0.copy_from_slice(out);
+                    t0.copy_from_slice(&tt);
+                }
+                None => last = Some((here, out.to_vec(), tt.clone())),
+            }
+        }
+        Err(self.fail("fold not located along the step", st.ya))
+    }
+}
+
+/// The extremum inside (0, 1) of the cubic Hermite polynomial with end values `a`, `b`
+/// and end slopes (per unit of the interval) `da`, `db` of opposite signs: the root of its
+/// derivative `A w² + B w + C` there, with `A = 6 (a − b) + 3 (da + db)`,
+/// `B = −6 (a − b) − 4 da − 2 db`, `C = da` (None where there is none inside).
+fn hermite_extremum(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
+    let qa = 6.0 * (a - b) + 3.0 * (da + db);
+    let qb = -6.0 * (a - b) - 4.0 * da - 2.0 * db;
+    let qc = da;
+    let inside = |w: f64| (w > 0.0 && w < 1.0).then_some(w);
+    if qa.abs() <= 1e-12 * (qb.abs() + qc.abs()) {
+        return inside(-qc / qb);
+    }
+    let disc = qb * qb - 4.0 * qa * qc;
+    if !(disc >= 0.0) {
+        return None;
+    }
+    // The stable pair of roots: q = −(B + sign(B) √disc) / 2, w = q / A and C / q.
+    let q = -0.5 * (qb + disc.sqrt().copysign(qb));
+    let roots = [q / qa, if q != 0.0 { qc / q } else { f64::NAN }];
+    // The derivative changes sign between the ends: exactly one root lies inside.
+    roots.into_iter().find_map(inside)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::locate::hermite_weights;
+
+    /// The Hermite cubic's value at w.
+    fn cubic(a: f64, da: f64, b: f64, db: f64, w: f64) -> f64 {
+        let [h00, h10, h01, h11] = hermite_weights(w);
+        h00 * a + h10 * da + h01 * b + h11 * db
+    }
+
+    #[test]
+    fn the_hermite_extremum_is_where_the_cubic_turns() {
+        // w − w²: symmetric, its maximum at one half.
+        assert!((hermite_extremum(0.0, 1.0, 0.0, -1.0).unwrap() - 0.5).abs() < 1e-15);
+        for &(a, da, b, db) in &[
+            (0.0, 1.0, 0.2, -0.5),
+            (1.0, 0.3, 1.05, -2.0),
+            (0.0, -0.4, -0.1, 0.9),
+            (0.0, 1e-3, 0.0005, -1e-3),
+            // Nearly quadratic (A ≈ 0).
+            (0.0, 1.0, 0.5, -0.0),
+        ] {
+            let Some(w) = hermite_extremum(a, da, b, db) else {
+                assert_eq!(db, 0.0, "no extremum for {a} {da} {b} {db}");
+                continue;
+            };
+            assert!(w > 0.0 && w < 1.0, "{w}");
+            let e = 1e-6;
+            let slope = (cubic(a, da, b, db, w + e) - cubic(a, da, b, db, w - e)) / (2.0 * e);
+            assert!(
+                slope.abs() <= 1e-8 * (da.abs() + db.abs()),
+                "{a} {da} {b} {db}: slope {slope:e} at {w}"
+            );
+        }
+        // Slopes of one sign: no extremum inside.
+        assert_eq!(hermite_extremum(0.0, 1.0, 1.0, 1.0), None);
+    }
+}
