@@ -194,7 +194,7 @@ fn hermite_extremum(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::path::locate::hermite_weights;
+    use crate::path::locate::{hermite_weights, tension_inverse};
 
     /// The Hermite cubic's value at w.
     fn cubic(a: f64, da: f64, b: f64, db: f64, w: f64) -> f64 {
@@ -228,5 +228,28 @@ mod tests {
         }
         // Slopes of one sign: no extremum inside.
         assert_eq!(hermite_extremum(0.0, 1.0, 1.0, 1.0), None);
+    }
+
+    #[test]
+    fn the_tension_inverse_meets_the_target_on_the_cubic() {
+        for &(a, da, b, db) in &[
+            (0.0, 1.0, 1.0, 1.0),
+            (0.1, 0.05, 0.3, 0.6),
+            (2.0, -0.1, 1.0, -3.0),
+            (0.0, 3.0, 1.0, 0.0),
+        ] {
+            for k in 0..=10 {
+                let target = a + (b - a) * k as f64 / 10.0;
+                let w = tension_inverse((a, da), (b, db), target);
+                assert!((0.0..=1.0).contains(&w), "{w}");
+                let got = cubic(a, da, b, db, w);
+                assert!(
+                    (got - target).abs() <= 1e-12 * (a.abs() + b.abs()),
+                    "{a} {da} {b} {db}: F({w}) = {got} for {target}"
+                );
+            }
+        }
+        // Slopes of no use: the linear inverse interpolation.
+        assert_eq!(tension_inverse((0.0, f64::NAN), (2.0, 1.0), 0.5), 0.25);
     }
 }

@@ -11,7 +11,6 @@ use super::{Crossing, Path, PathState};
 impl Continuation<'_, '_> {
     /// The equilibrium at tension `target` at a crossing of the path.
     pub fn state_at(&mut self, path: &Path, c: Crossing, target: f64) -> Result<PathState> {
-        let n = self.n;
         match c {
             Crossing::Point(k) => Ok(PathState {
                 f_app1_n: path.points[k].f_app1,
@@ -21,13 +20,13 @@ impl Continuation<'_, '_> {
             Crossing::Tail => {
                 let k = path.points.len() - 1;
                 let closed = path.closed_at(k);
-                let theta = path.theta(k).to_vec();
-                // Every notch closed: F_t = F_app1 E_n with fixed angles.
-                self.chain.eval(1.0, &theta, &mut self.ev);
-                let e_n = self.ev.capstan[n - 1];
+                let theta = path.theta(k);
+                // Every notch closed: F_t = F_app1 E_n with fixed angles (the evaluation
+                // at the last point is kept for the next state on the tail).
+                self.load_at_angles(theta, |e_n| target / e_n);
                 Ok(PathState {
-                    f_app1_n: target / e_n,
-                    theta,
+                    f_app1_n: self.ev.f_app1,
+                    theta: theta.to_vec(),
                     closed,
                 })
             }
@@ -89,8 +88,10 @@ impl Continuation<'_, '_> {
             // e.g. a fold pair where the tension only touches a level): its end.
             return Ok(end_state(path, k + 1));
         }
-        // Guess by cubic Hermite interpolation at σ from linear inverse interpolation.
-        let w = ((target - fa) / (fb - fa)).clamp(0.0, 1.0);
+        // Guess by cubic Hermite interpolation at the σ where the cubic of F_t(σ) through
+        // the ends' tensions and rates meets the target.
+        let [ra, rb] = seg.rates;
+        let w = tension_inverse((fa, h * ra), (fb, h * rb * end_slope_scale(ta, tb)), target);
         hermite(ya, ta, yb, tb, h, w, y);
         self.pin_closed(y);
         natural.copy_from_slice(y);
@@ -282,6 +283,48 @@ impl Continuation<'_, '_> {
             &path.tan_b[k * dim..(k + 1) * dim],
         )
     }
+}
+
+/// Where on [0, 1] the cubic Hermite of end values and slopes (per unit of the interval)
+/// `(fa, da)`, `(fb, db)` equals `target`, `fa ≤ target ≤ fb` or the reverse: Newton's
+/// method from the linear inverse interpolation, kept inside the bracket by bisection
+/// (the linear value where the cubic is of no use, e.g. non-finite slopes). A guess only:
+/// the query corrects it onto the curve.
+pub(super) fn tension_inverse((fa, da): (f64, f64), (fb, db): (f64, f64), target: f64) -> f64 {
+    let linear = ((target - fa) / (fb - fa)).clamp(0.0, 1.0);
+    if !(da.is_finite() && db.is_finite() && linear.is_finite()) {
+        return linear;
+    }
+    let rising = fb > fa;
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    let mut w = linear;
+    for _ in 0..30 {
+        let [h00, h10, h01, h11] = hermite_weights(w);
+        let g = h00 * fa + h10 * da + h01 * fb + h11 * db - target;
+        if g.abs() <= 1e-15 * (fa.abs() + fb.abs()) {
+            return w;
+        }
+        // The cubic's slope: d/dw of the Hermite weights.
+        let slope = (6.0 * w * w - 6.0 * w) * (fa - fb)
+            + (3.0 * w * w - 4.0 * w + 1.0) * da
+            + (3.0 * w * w - 2.0 * w) * db;
+        if (g < 0.0) == rising {
+            lo = w;
+        } else {
+            hi = w;
+        }
+        let next = w - g / slope;
+        let next = if next > lo && next < hi && next.is_finite() {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
+        if (next - w).abs() <= 1e-14 {
+            return next;
+        }
+        w = next;
+    }
+    w
 }
 
 /// The factor on the end tangent `t_b` that makes it a slope `dy/dσ` along the segment

@@ -206,6 +206,10 @@ struct SegData {
     closed: u64,
     /// Arclength parameter range `σ ∈ [0, h]`, `σ = t_a · (y − y_a)`.
     h: f64,
+    /// dF_t/ds at the start along `t_a` and at the end along `t_b` \[N per unit
+    /// arclength\]: with the end tensions, the cubic of F_t(σ) a force query inverts for
+    /// its first guess.
+    rates: [f64; 2],
 }
 
 /// A traced equilibrium path of one chain (phase and material law).

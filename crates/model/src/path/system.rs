@@ -124,6 +124,19 @@ impl<'c, 'm> Continuation<'c, 'm> {
         self.jacobian_ready = false;
     }
 
+    /// The chain at the angles `theta` and the tension at the tip `f_app1` of
+    /// `f_app1_of(E_n)` (a state on the tail beyond full closure): every quantity of the
+    /// evaluation but the wire's moment depends on the angles alone, so an evaluation at
+    /// these angles is reused and only the tension set.
+    pub(super) fn load_at_angles(&mut self, theta: &[f64], f_app1_of: impl Fn(f64) -> f64) {
+        if !(self.ev.evaluations > 0 && self.theta[..] == *theta) {
+            self.theta.copy_from_slice(theta);
+            self.chain.eval(self.ev.f_app1, theta, &mut self.ev);
+        }
+        self.ev.f_app1 = f_app1_of(self.ev.capstan[self.n - 1]);
+        self.jacobian_ready = false;
+    }
+
     /// The chain's evaluation, when this workspace last evaluated it at exactly
     /// `(f_app1, theta)` (a query's converged point): a state can be built from it
     /// without evaluating the chain again.

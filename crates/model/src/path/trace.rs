@@ -278,7 +278,7 @@ impl Continuation<'_, '_> {
                 None => {
                     // The chain is still evaluated at y_new, the new current point.
                     fresh = true;
-                    self.push_segment(path, h, &t, &t_new);
+                    self.push_segment(path, h, (&t, here.rate), (&t_new, next.rate));
                     self.push_point(path, &y_new, next.f_t, PointKind::Step);
                     std::mem::swap(&mut y, &mut y_new);
                     t_prev.copy_from_slice(&t);
@@ -305,7 +305,9 @@ impl Continuation<'_, '_> {
                     h_prev = None;
                     let h_ev: f64 = (0..dim).map(|i| t[i] * (y_best[i] - y[i])).sum();
                     let f_t = self.ev.tension();
-                    self.push_segment(path, h_ev.max(0.0), &t, &t_ev);
+                    // The chain is evaluated at the event by its tangent.
+                    let rate_ev = self.tension_rate(&t_ev);
+                    self.push_segment(path, h_ev.max(0.0), (&t, here.rate), (&t_ev, rate_ev));
                     self.push_point(path, &y_best, f_t, kind);
                     y.copy_from_slice(&y_best);
                     match kind {
@@ -635,10 +637,18 @@ impl Continuation<'_, '_> {
         path.thetas.extend_from_slice(&y[1..=self.n]);
     }
 
-    fn push_segment(&self, path: &mut Path, h: f64, ta: &[f64], tb: &[f64]) {
+    /// A segment of arclength `h` with its end tangents and the tension's rates along them.
+    fn push_segment(
+        &self,
+        path: &mut Path,
+        h: f64,
+        (ta, ra): (&[f64], f64),
+        (tb, rb): (&[f64], f64),
+    ) {
         path.segs.push(SegData {
             closed: self.closed,
             h,
+            rates: [ra, rb],
         });
         path.tan_a.extend_from_slice(ta);
         path.tan_b.extend_from_slice(tb);
