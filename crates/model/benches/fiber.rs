@@ -55,8 +55,11 @@ fn benches(c: &mut Criterion) {
             g.bench_function("curve_queries", |b| {
                 b.iter(|| black_box(traced.loading_curve(black_box(&f)).expect("solves")))
             });
+            // Building the model from its spec (sections, laws, the fiber tables); a clone
+            // of a built model would share its tables and measure nothing of this.
+            let spec = inst.model().spec.clone();
             g.bench_function("build_model", |b| {
-                b.iter(|| black_box(inst.model().clone()))
+                b.iter(|| black_box(Model::new(black_box(spec.clone())).expect("builds")))
             });
             g.finish();
         }
