@@ -74,7 +74,7 @@ pub fn solve_bordered_lower(a: &[f64], b: &mut [f64], n: usize, work: &mut [f64]
             return false;
         }
     }
-    let (u, v) = work[..2 * n].split_at_mut(n);
+    let (u, v) = work[..2 * m].split_at_mut(m);
     for r in 0..m {
         let row = &a[r * n..r * n + n];
         let d = row[1 + r];
@@ -91,23 +91,36 @@ pub fn solve_bordered_lower(a: &[f64], b: &mut [f64], n: usize, work: &mut [f64]
         u[r] = su * inv;
         v[r] = sv * inv;
     }
-    let last = &a[m * n..m * n + n];
-    let (mut num, mut den) = (b[m], last[0]);
-    let mut size = last[0].abs();
+    finish_bordered(&a[m * n..m * n + n], u, v, b)
+}
+
+/// The last step of a bordered solve, given `u = L⁻¹ b` and `v = L⁻¹ c` (c the bordered
+/// column) for the first `m = u.len()` rows and the bordering row `l` (`l[0]` in the
+/// bordered column): `x_0 = (b_m − l·u) / (l_0 − l·v)`, `x_θ = u − v x_0`, into `b`.
+///
+/// Returns `false`, leaving `b` untouched, where the pivot `l_0 − l·v` is below 1e-6 of
+/// its terms or a result is not a finite number.
+pub fn finish_bordered(border: &[f64], u: &[f64], v: &[f64], b: &mut [f64]) -> bool {
+    let m = u.len();
+    let (mut num, mut den) = (b[m], border[0]);
+    let mut size = border[0].abs();
     for c in 0..m {
-        num -= last[1 + c] * u[c];
-        den -= last[1 + c] * v[c];
-        size += (last[1 + c] * v[c]).abs();
+        num -= border[1 + c] * u[c];
+        den -= border[1 + c] * v[c];
+        size += (border[1 + c] * v[c]).abs();
     }
     if !(den.abs() > 1e-6 * size) {
         return false;
     }
     let x0 = num / den;
+    if !x0.is_finite() || (0..m).any(|c| !(u[c] - v[c] * x0).is_finite()) {
+        return false;
+    }
     b[0] = x0;
     for c in 0..m {
         b[1 + c] = u[c] - v[c] * x0;
     }
-    b[..n].iter().all(|x| x.is_finite())
+    true
 }
 
 #[cfg(test)]

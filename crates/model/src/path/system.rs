@@ -3,7 +3,7 @@
 
 use crate::chain::{Chain, ChainEval};
 use crate::error::{ModelError, Result};
-use crate::linalg::{solve_bordered_lower, solve_in_place};
+use crate::linalg::{finish_bordered, solve_bordered_lower, solve_in_place};
 use crate::unconverged::FailedState;
 
 use super::PathSettings;
@@ -545,25 +545,7 @@ impl Structured {
             wb_min = wb_min.min(self.w_before[r]);
             wb_max = wb_max.max(self.w_before[r]);
         }
-        let (mut num, mut den) = (b[m], border[0]);
-        let mut size = border[0].abs();
-        for c in 0..m {
-            num -= border[1 + c] * u[c];
-            den -= border[1 + c] * v[c];
-            size += (border[1 + c] * v[c]).abs();
-        }
-        if !(den.abs() > 1e-6 * size) {
-            return false;
-        }
-        let x0 = num / den;
-        if !x0.is_finite() || (0..m).any(|c| !(u[c] - v[c] * x0).is_finite()) {
-            return false;
-        }
-        b[0] = x0;
-        for c in 0..m {
-            b[1 + c] = u[c] - v[c] * x0;
-        }
-        true
+        finish_bordered(border, u, v, b)
     }
 
     /// The same Jacobian as the first m rows of the dense bordered matrix `mat`
