@@ -148,18 +148,18 @@ impl<'m> Solver<'m> {
     ) -> Result<State> {
         let mut cont = Continuation::new(chain, settings);
         let mut ev = ChainEval::new(chain.len());
-        Self::finish_with(chain, &mut cont, &mut ev, path, c, target)
+        Self::finish_with(&mut cont, &mut ev, path, c, target)
     }
 
     /// [`Solver::finish`] with a workspace reused across queries.
     fn finish_with(
-        chain: &Chain<'_>,
         cont: &mut Continuation<'_, '_>,
         ev: &mut ChainEval,
         path: &Path,
         c: Crossing,
         target: f64,
     ) -> Result<State> {
+        let chain = cont.chain();
         let ps: PathState = cont.state_at(path, c, target)?;
         let at = || FailedState::new(chain.phase, ps.f_app1_n, &ps.theta, ps.closed);
         // An open notch beyond its closure angle means a closure was missed.
@@ -179,13 +179,7 @@ impl<'m> Solver<'m> {
                 at(),
             ));
         }
-        // The query's corrector usually ended at the state: its evaluation is reused.
-        let mut s = match cont.evaluated_at(ps.f_app1_n, &ps.theta) {
-            Some(here) if std::ptr::eq(chain, cont.chain()) => {
-                chain.state_evaluated(ps.f_app1_n, &ps.theta, ps.closed, here)
-            }
-            _ => chain.state(ps.f_app1_n, &ps.theta, ps.closed, ev),
-        };
+        let mut s = cont.state(&ps, ev);
         s.residuals.force_n = (s.force_n - target).abs();
         s.residuals.force_scale_n = target;
         s.force_n = target;
@@ -306,7 +300,7 @@ impl<'m> Solver<'m> {
                     .first_crossing(f)
                     .ok_or_else(|| too_high(model, path, f))
                     .and_then(|c| {
-                        let mut s = Self::finish_with(chain, &mut cont, &mut ev, path, c, f)
+                        let mut s = Self::finish_with(&mut cont, &mut ev, path, c, f)
                             .map_err(unsolved(model, || at_force(f, Phase::Load)))?;
                         s.multiple_equilibria = path.crosses_again_after(c, f);
                         Ok(s)

@@ -211,13 +211,11 @@ mod tests {
             (1.0, 0.3, 1.05, -2.0),
             (0.0, -0.4, -0.1, 0.9),
             (0.0, 1e-3, 0.0005, -1e-3),
-            // Nearly quadratic (A ≈ 0).
-            (0.0, 1.0, 0.5, -0.0),
+            // A quadratic (A = 0): the extremum at 2/3.
+            (0.0, 1.0, 0.25, -0.5),
         ] {
-            let Some(w) = hermite_extremum(a, da, b, db) else {
-                assert_eq!(db, 0.0, "no extremum for {a} {da} {b} {db}");
-                continue;
-            };
+            let w = hermite_extremum(a, da, b, db)
+                .unwrap_or_else(|| panic!("no extremum for {a} {da} {b} {db}"));
             assert!(w > 0.0 && w < 1.0, "{w}");
             let e = 1e-6;
             let slope = (cubic(a, da, b, db, w + e) - cubic(a, da, b, db, w - e)) / (2.0 * e);
@@ -226,6 +224,7 @@ mod tests {
                 "{a} {da} {b} {db}: slope {slope:e} at {w}"
             );
         }
+        assert!((hermite_extremum(0.0, 1.0, 0.25, -0.5).unwrap() - 2.0 / 3.0).abs() < 1e-15);
         // Slopes of one sign: no extremum inside.
         assert_eq!(hermite_extremum(0.0, 1.0, 1.0, 1.0), None);
     }

@@ -23,9 +23,9 @@ impl Continuation<'_, '_> {
                 let theta = path.theta(k);
                 // Every notch closed: F_t = F_app1 E_n with fixed angles (the evaluation
                 // at the last point is kept for the next state on the tail).
-                self.load_at_angles(theta, |e_n| target / e_n);
+                let f_app1_n = self.load_tail(theta, target);
                 Ok(PathState {
-                    f_app1_n: self.ev.f_app1,
+                    f_app1_n,
                     theta: theta.to_vec(),
                     closed,
                 })

@@ -6,7 +6,8 @@ use crate::error::{ModelError, Result};
 use crate::linalg::{finish_bordered, solve_bordered_lower, solve_in_place};
 use crate::unconverged::FailedState;
 
-use super::PathSettings;
+use super::{PathSettings, PathState};
+use crate::state::State;
 
 /// Absolute floor of the arclength constraint's residual `|t · (y − y0) − σ|` (scaled
 /// units: F_app1 / F_ref and rad).
@@ -42,11 +43,8 @@ pub struct Continuation<'c, 'm> {
     pub(super) f_scale: f64,
     pub(super) ev: ChainEval,
     theta: Vec<f64>,
-    /// The Jacobian of the open notches' residuals by its structure (no external load),
-    /// see [`Continuation::fill_jacobian`].
-    jac: Structured,
     /// The dense bordered matrix (row-major): filled for an external load, or for the
-    /// LU fallback.
+    /// LU fallback (see [`Continuation::solve`]).
     mat: Vec<f64>,
     /// The bordering row of the system (the constraint's gradient).
     border: Vec<f64>,
@@ -57,8 +55,6 @@ pub struct Continuation<'c, 'm> {
     pub(super) open: Vec<usize>,
     /// Closed notches (bit j).
     pub(super) closed: u64,
-    /// True when `mat` rows 0..m hold the Jacobian at the last loaded point.
-    jacobian_ready: bool,
     /// Scratch vectors of the force queries (ends of the segment, natural iterate).
     pub(super) query: [Vec<f64>; 4],
 }
@@ -75,7 +71,6 @@ impl<'c, 'm> Continuation<'c, 'm> {
             f_scale: chain.model.force_scale_n,
             ev: ChainEval::new(n),
             theta: vec![0.0; n],
-            jac: Structured::new(n),
             mat: vec![0.0; dim * dim],
             border: vec![0.0; dim],
             rhs: vec![0.0; dim],
@@ -83,7 +78,6 @@ impl<'c, 'm> Continuation<'c, 'm> {
             work: vec![0.0; 2 * dim],
             open: Vec::with_capacity(n),
             closed: 0,
-            jacobian_ready: false,
             query: [
                 vec![0.0; dim],
                 vec![0.0; dim],
@@ -104,7 +98,6 @@ impl<'c, 'm> Continuation<'c, 'm> {
                 self.open.push(j);
             }
         }
-        self.jacobian_ready = false;
     }
 
     /// Put the closed notches' angles exactly at θ_max (after an interpolation).
@@ -121,33 +114,39 @@ impl<'c, 'm> Continuation<'c, 'm> {
         self.theta.copy_from_slice(&y[1..=self.n]);
         self.chain
             .eval(y[0] * self.f_scale, &self.theta, &mut self.ev);
-        self.jacobian_ready = false;
     }
 
-    /// The chain at the angles `theta` and the tension at the tip `f_app1` of
-    /// `f_app1_of(E_n)` (a state on the tail beyond full closure): every quantity of the
-    /// evaluation but the wire's moment depends on the angles alone, so an evaluation at
-    /// these angles is reused and only the tension set.
-    pub(super) fn load_at_angles(&mut self, theta: &[f64], f_app1_of: impl Fn(f64) -> f64) {
+    /// The chain at the angles `theta` of the tail beyond full closure, with the tension
+    /// at the tip that makes the wire's tension `tension`, `F_app1 = F_t / E_n`; returns
+    /// that F_app1. Every quantity of the evaluation but the wire's moment depends on the
+    /// angles alone, so an evaluation at these angles is reused and only F_app1 set.
+    pub(super) fn load_tail(&mut self, theta: &[f64], tension: f64) -> f64 {
         if !(self.ev.evaluations > 0 && self.theta[..] == *theta) {
             self.theta.copy_from_slice(theta);
             self.chain.eval(self.ev.f_app1, theta, &mut self.ev);
         }
-        self.ev.f_app1 = f_app1_of(self.ev.capstan[self.n - 1]);
-        self.jacobian_ready = false;
-    }
-
-    /// The chain's evaluation, when this workspace last evaluated it at exactly
-    /// `(f_app1, theta)` (a query's converged point): a state can be built from it
-    /// without evaluating the chain again.
-    pub fn evaluated_at(&self, f_app1: f64, theta: &[f64]) -> Option<&ChainEval> {
-        (self.ev.evaluations > 0 && self.ev.f_app1 == f_app1 && self.theta[..] == *theta)
-            .then_some(&self.ev)
+        self.ev.f_app1 = tension / self.ev.capstan[self.n - 1];
+        self.ev.f_app1
     }
 
     /// The chain this workspace evaluates.
     pub fn chain(&self) -> &'c Chain<'m> {
         self.chain
+    }
+
+    /// The reported state at the located `ps` ([`Chain::state`]): from the workspace's
+    /// evaluation when it is at exactly that point (a query's corrector usually ends
+    /// there), else evaluating the chain into `ev`.
+    pub fn state(&self, ps: &PathState, ev: &mut ChainEval) -> State {
+        let here = self.ev.evaluations > 0
+            && self.ev.f_app1 == ps.f_app1_n
+            && self.theta[..] == ps.theta[..];
+        if here {
+            self.chain
+                .state_evaluated(ps.f_app1_n, &ps.theta, ps.closed, &self.ev)
+        } else {
+            self.chain.state(ps.f_app1_n, &ps.theta, ps.closed, ev)
+        }
     }
 
     /// The moment residual the corrector reaches at the loaded point \[N·mm\]:
@@ -174,93 +173,37 @@ impl<'c, 'm> Continuation<'c, 'm> {
             .fold(0.0, f64::max)
     }
 
-    /// Solve the bordered system (the Jacobian's rows, the bordering row in `border`, the
-    /// right-hand side in `rhs`, dimension `dim`) into `rhs`: without an external load
-    /// the O(m) solve of the structured Jacobian when it is well conditioned, else the
-    /// dense O(m²) triangular solve, else the LU with pivoting.
+    /// Solve the bordered system at the loaded point (the Jacobian of the open notches'
+    /// residuals, the bordering row in `border`, the right-hand side in `rhs`, dimension
+    /// `dim`) into `rhs`. Without an external load, the O(m) solve of [`Structured`]
+    /// when it is well conditioned; else the Jacobian is filled densely (the external
+    /// loads' part added) for the O(m²) triangular solve, or the LU with pivoting.
     fn solve(&mut self, dim: usize) -> bool {
-        let dense = self.dense_loads();
-        if !dense
-            && self.jac.solve(
-                self.ev.f_app1,
-                &self.border[..dim],
-                &mut self.rhs[..dim],
-                &mut self.work,
-            )
-        {
+        let jac = Structured::new(self.chain, &self.ev, &self.open);
+        let loads = !self.chain.model.spec.loads.is_empty();
+        if !loads && jac.solve(&self.border[..dim], &mut self.rhs[..dim], &mut self.work) {
             return true;
         }
-        if !dense {
-            self.jac
-                .fill_dense(self.ev.f_app1, &mut self.mat[..dim * dim]);
-        }
-        let last = (dim - 1) * dim;
-        self.mat[last..last + dim].copy_from_slice(&self.border[..dim]);
-        solve_bordered_lower(
-            &self.mat[..dim * dim],
-            &mut self.rhs[..dim],
-            dim,
-            &mut self.work,
-        ) || solve_in_place(&mut self.mat[..dim * dim], &mut self.rhs[..dim], dim)
-    }
-
-    /// True when the model has external loads: their moments depend on the angles in
-    /// no structure the O(m) solve knows, so the Jacobian is filled densely.
-    #[inline]
-    fn dense_loads(&self) -> bool {
-        !self.chain.model.spec.loads.is_empty()
-    }
-
-    /// Fill the Jacobian ∂R/∂y of the open notches at the loaded point (reduced) and
-    /// `rhs` with −R.
-    ///
-    /// ```text
-    /// ∂R_j/∂y_0 = −m_j F_ref,
-    /// ∂R_j/∂θ_i = δ_ij M'_beam,j − F_app1 ∂m_j/∂θ_i [i ≤ j] − ∂M_ext,j/∂θ_i
-    /// ```
-    ///
-    /// The wire's part is lower triangular and of rank two below the diagonal,
-    /// `∂m_j/∂θ_i = β'_i (c_i E_i + sμ (W_j − W_{i−1}))`, and is kept by its factors
-    /// (O(m), see [`Structured`]). An external load fixed in the base frame fills the
-    /// rest: then the matrix is filled densely.
-    fn fill_jacobian(&mut self) {
-        let m = self.open.len();
-        let dim = m + 1;
-        let f = self.ev.f_app1;
-        let ev = &self.ev;
-        if self.dense_loads() {
+        let mat = &mut self.mat[..dim * dim];
+        jac.fill_dense(mat);
+        if loads {
+            // ∂R_j/∂θ_i −= ∂M_ext,j/∂θ_i: a load fixed in the base frame fills the rest.
             for (r, &j) in self.open.iter().enumerate() {
-                let wj = ev.wsum[j];
-                let row = &mut self.mat[r * dim..(r + 1) * dim];
-                row[0] = -ev.lever[j] * self.f_scale;
                 for (c, &i) in self.open.iter().enumerate() {
-                    let wire = if i < j {
-                        -f * self.chain.dlever_parts(ev, i, wj)
-                    } else if i == j {
-                        ev.dbeam_moment[j] - f * self.chain.dlever_parts(ev, i, wj)
-                    } else {
-                        0.0
-                    };
-                    row[1 + c] = wire - ev.dexternal(j, i);
+                    mat[r * dim + 1 + c] -= self.ev.dexternal(j, i);
                 }
             }
-        } else {
-            let jac = &mut self.jac;
-            jac.sign_mu = self.chain.sign_mu();
-            for (r, &j) in self.open.iter().enumerate() {
-                jac.col0[r] = -ev.lever[j] * self.f_scale;
-                jac.diag[r] = ev.dbeam_moment[j] - f * self.chain.dlever_parts(ev, j, ev.wsum[j]);
-                jac.dbeta[r] = ev.dbeta[j];
-                jac.ce[r] = self.chain.tooth_lever(j) * ev.capstan[j];
-                jac.w[r] = ev.wsum[j];
-                jac.w_before[r] = if j == 0 { 0.0 } else { ev.wsum[j - 1] };
-            }
-            jac.m = m;
         }
+        mat[(dim - 1) * dim..].copy_from_slice(&self.border[..dim]);
+        solve_bordered_lower(mat, &mut self.rhs[..dim], dim, &mut self.work)
+            || solve_in_place(mat, &mut self.rhs[..dim], dim)
+    }
+
+    /// `rhs` of the open notches: −R at the loaded point.
+    fn fill_residuals(&mut self) {
         for (r, &j) in self.open.iter().enumerate() {
-            self.rhs[r] = -ev.residual(j);
+            self.rhs[r] = -self.ev.residual(j);
         }
-        self.jacobian_ready = true;
     }
 
     /// Newton corrector for R(y) = 0 plus one constraint; `y` is updated in place.
@@ -273,7 +216,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
             self.load(y);
             let m = self.open.len();
             let dim = m + 1;
-            self.fill_jacobian();
+            self.fill_residuals();
             let mut done = self.max_residual() <= self.moment_tol();
             match con {
                 Constraint::Arc { t, y0, sigma } => {
@@ -315,7 +258,6 @@ impl<'c, 'm> Continuation<'c, 'm> {
             if !self.solve(dim) {
                 return Err(self.fail("singular Jacobian in the corrector", y));
             }
-            self.jacobian_ready = false;
             let mut step = self.rhs[0].abs();
             y[0] += self.rhs[0];
             for (c, &i) in self.open.iter().enumerate() {
@@ -372,11 +314,8 @@ impl<'c, 'm> Continuation<'c, 'm> {
         self.tangent_here(prev, out, y)
     }
 
-    /// Tangent at the loaded point (reusing its Jacobian when it is ready).
+    /// Tangent at the loaded point.
     pub(super) fn tangent_here(&mut self, prev: &[f64], out: &mut [f64], y: &[f64]) -> Result<()> {
-        if !self.jacobian_ready {
-            self.fill_jacobian();
-        }
         let m = self.open.len();
         let dim = m + 1;
         self.rhs[..m].iter_mut().for_each(|v| *v = 0.0);
@@ -385,7 +324,6 @@ impl<'c, 'm> Continuation<'c, 'm> {
             self.border[1 + c] = prev[1 + i];
         }
         self.rhs[m] = 1.0;
-        self.jacobian_ready = false;
         if !self.solve(dim) {
             return Err(self.fail("singular tangent system", y));
         }
@@ -431,39 +369,27 @@ impl<'c, 'm> Continuation<'c, 'm> {
     }
 }
 
-/// The Jacobian of the open notches' residuals in the wire's structure (no external
-/// load), row r for the r-th open notch j, column c for the c-th open notch i < j:
+/// The Jacobian of the open notches' residuals at an evaluation, read from it where it is
+/// needed, row r for the r-th open notch j, column c for the c-th open notch i:
 ///
 /// ```text
-/// ∂R_j/∂y_0 = col0_r,   ∂R_j/∂θ_j = diag_r,
-/// ∂R_j/∂θ_i = −F_app1 β'_i (c_i E_i + sμ (W_j − W_{i−1}))
+/// ∂R_j/∂y_0 = −m_j F_ref,   ∂R_j/∂θ_i = δ_ij M'_beam,j − F_app1 ∂m_j/∂θ_i [i ≤ j]
+/// ∂m_j/∂θ_i = β'_i (c_i E_i + sμ (W_j − W_{i−1}))             (Chain::dlever_parts)
 /// ```
 ///
-/// Lower triangular and of rank two below the diagonal, so that the bordered system is
-/// solved in O(m).
-struct Structured {
-    /// Open rows.
-    m: usize,
-    /// `sμ`.
-    sign_mu: f64,
-    /// `∂R_j/∂y_0 = −m_j F_ref`.
-    col0: Vec<f64>,
-    /// `∂R_j/∂θ_j`.
-    diag: Vec<f64>,
-    /// `β'_j`.
-    dbeta: Vec<f64>,
-    /// `c_j E_j`.
-    ce: Vec<f64>,
-    /// `W_j`.
-    w: Vec<f64>,
-    /// `W_{j−1}` (0 for the tip notch).
-    w_before: Vec<f64>,
+/// The wire's part: lower triangular and of rank two below the diagonal, so that the
+/// bordered system is solved in O(m) (an external load's part is not in it).
+struct Structured<'a, 'm> {
+    chain: &'a Chain<'m>,
+    ev: &'a ChainEval,
+    open: &'a [usize],
+    f_scale: f64,
 }
 
 /// The sums below the diagonal of one row of `L` times a vector x, carried down the
-/// rows: `a_r = Σ_{c<r} β'_c (c_c E_c + sμ (W_r − W_{c−1})) x_c`, `b_r = Σ_{c<r} β'_c x_c`.
-/// From row r to r + 1 only differences of W enter,
-/// `a_{r+1} = a_r + sμ (W_{r+1} − W_r) b_r + β'_r (c_r E_r + sμ (W_{r+1} − W_{r−1})) x_r`,
+/// rows: `a_r = Σ_{c<r} ∂m_{j_r}/∂θ_{i_c} x_c`, `b_r = Σ_{c<r} β'_{i_c} x_c`. From row r
+/// to r + 1 only differences of W enter,
+/// `a_{r+1} = a_r + sμ (W_{j_{r+1}} − W_{j_r}) b_r + ∂m_{j_{r+1}}/∂θ_{i_r} x_r`,
 /// so nothing cancels against a large W (a long or much bent chain).
 #[derive(Clone, Copy, Default)]
 struct RowSums {
@@ -471,94 +397,109 @@ struct RowSums {
     b: f64,
 }
 
-impl Structured {
-    fn new(n: usize) -> Structured {
+impl<'a, 'm> Structured<'a, 'm> {
+    /// The Jacobian of `chain` at its evaluation `ev`, rows and columns the notches `open`.
+    fn new(chain: &'a Chain<'m>, ev: &'a ChainEval, open: &'a [usize]) -> Self {
         Structured {
-            m: 0,
-            sign_mu: 0.0,
-            col0: vec![0.0; n],
-            diag: vec![0.0; n],
-            dbeta: vec![0.0; n],
-            ce: vec![0.0; n],
-            w: vec![0.0; n],
-            w_before: vec![0.0; n],
+            chain,
+            ev,
+            open,
+            f_scale: chain.model.force_scale_n,
         }
     }
 
-    /// `∂m_j/∂θ_i / 1` of row r, column c < r (without the factor −F_app1).
+    /// `∂R_j/∂y_0` of row r.
+    #[inline]
+    fn col0(&self, r: usize) -> f64 {
+        -self.ev.lever[self.open[r]] * self.f_scale
+    }
+
+    /// `∂m_j/∂θ_i` of row r, column c ≤ r.
     #[inline]
     fn lever_rate(&self, r: usize, c: usize) -> f64 {
-        self.dbeta[c] * (self.ce[c] + self.sign_mu * (self.w[r] - self.w_before[c]))
+        self.chain
+            .dlever_parts(self.ev, self.open[c], self.ev.wsum[self.open[r]])
+    }
+
+    /// `∂R_j/∂θ_j` of row r.
+    #[inline]
+    fn diag(&self, r: usize) -> f64 {
+        self.ev.dbeam_moment[self.open[r]] - self.ev.f_app1 * self.lever_rate(r, r)
     }
 
     /// Advance the sums of row r (which has just solved `x_r`) to row r + 1.
     #[inline]
     fn advance(&self, s: RowSums, r: usize, x_r: f64) -> RowSums {
-        let dw = self.w[r + 1] - self.w[r];
+        let wsum = &self.ev.wsum;
+        let dw = wsum[self.open[r + 1]] - wsum[self.open[r]];
         RowSums {
-            a: s.a + self.sign_mu * dw * s.b + self.lever_rate(r + 1, r) * x_r,
-            b: s.b + self.dbeta[r] * x_r,
+            a: s.a + self.chain.sign_mu() * dw * s.b + self.lever_rate(r + 1, r) * x_r,
+            b: s.b + self.ev.dbeta[self.open[r]] * x_r,
         }
     }
 
     /// The bordered system `[col0 | L; border] x = b` in O(m), as
     /// [`solve_bordered_lower`] solves it on the dense matrix: `u = L⁻¹ b`,
-    /// `v = L⁻¹ col0`, `x_0 = (b_m − l·u) / (l_0 − l·v)`, `x_θ = u − v x_0`, with the sums
-    /// below the diagonal carried down the rows ([`RowSums`]).
+    /// `v = L⁻¹ col0`, then [`finish_bordered`], with the sums below the diagonal carried
+    /// down the rows ([`RowSums`]).
     ///
     /// Returns `false`, leaving `b` untouched, where a diagonal entry is below 1e-6 of a
     /// bound on its row's largest entry, or the bordering pivot below 1e-6 of its terms
     /// (near a fold of one section): the caller then solves the dense system.
     /// `work` needs `2 m` entries.
-    fn solve(&self, f_app1: f64, border: &[f64], b: &mut [f64], work: &mut [f64]) -> bool {
-        let m = self.m;
+    fn solve(&self, border: &[f64], b: &mut [f64], work: &mut [f64]) -> bool {
+        let (ev, m) = (self.ev, self.open.len());
+        let f_app1 = ev.f_app1;
         let (u, v) = work[..2 * m].split_at_mut(m);
         let (mut su, mut sv) = (RowSums::default(), RowSums::default());
-        // Bounds of |β'_c c_c E_c|, |β'_c| and W_{c−1} over the rows above.
+        // Bounds of |β'_i c_i E_i|, |β'_i| and W_{i−1} over the rows above.
         let (mut ce_max, mut db_max) = (0.0f64, 0.0f64);
         let (mut wb_min, mut wb_max) = (f64::INFINITY, f64::NEG_INFINITY);
-        let (f_abs, smu_abs) = (f_app1.abs(), self.sign_mu.abs());
+        let (f_abs, smu_abs) = (f_app1.abs(), self.chain.sign_mu().abs());
         for r in 0..m {
-            let d = self.diag[r];
+            let j = self.open[r];
+            let (d, col0) = (self.diag(r), self.col0(r));
             let below = if r == 0 {
                 0.0
             } else {
-                let w = self.w[r];
+                let w = ev.wsum[j];
                 let dw = (w - wb_min).abs().max((w - wb_max).abs());
                 f_abs * (ce_max + smu_abs * db_max * dw)
             };
-            let scale = self.col0[r].abs().max(d.abs()).max(below);
+            let scale = col0.abs().max(d.abs()).max(below);
             if !(d.abs() > 1e-6 * scale) {
                 return false;
             }
             let inv = 1.0 / d;
             let ur = (b[r] + f_app1 * su.a) * inv;
-            let vr = (self.col0[r] + f_app1 * sv.a) * inv;
+            let vr = (col0 + f_app1 * sv.a) * inv;
             u[r] = ur;
             v[r] = vr;
             if r + 1 < m {
                 su = self.advance(su, r, ur);
                 sv = self.advance(sv, r, vr);
             }
-            ce_max = ce_max.max((self.dbeta[r] * self.ce[r]).abs());
-            db_max = db_max.max(self.dbeta[r].abs());
-            wb_min = wb_min.min(self.w_before[r]);
-            wb_max = wb_max.max(self.w_before[r]);
+            let w_before = if j == 0 { 0.0 } else { ev.wsum[j - 1] };
+            ce_max = ce_max.max((ev.dbeta[j] * (self.chain.tooth_lever(j) * ev.capstan[j])).abs());
+            db_max = db_max.max(ev.dbeta[j].abs());
+            wb_min = wb_min.min(w_before);
+            wb_max = wb_max.max(w_before);
         }
         finish_bordered(border, u, v, b)
     }
 
-    /// The same Jacobian as the first m rows of the dense bordered matrix `mat`
+    /// The wire's Jacobian as the first m rows of the dense bordered matrix `mat`
     /// (dimension m + 1; the last row is left to the bordering row).
-    fn fill_dense(&self, f_app1: f64, mat: &mut [f64]) {
-        let dim = self.m + 1;
-        for r in 0..self.m {
+    fn fill_dense(&self, mat: &mut [f64]) {
+        let m = self.open.len();
+        let dim = m + 1;
+        for r in 0..m {
             let row = &mut mat[r * dim..(r + 1) * dim];
-            row[0] = self.col0[r];
+            row[0] = self.col0(r);
             for c in 0..r {
-                row[1 + c] = -f_app1 * self.lever_rate(r, c);
+                row[1 + c] = -self.ev.f_app1 * self.lever_rate(r, c);
             }
-            row[1 + r] = self.diag[r];
+            row[1 + r] = self.diag(r);
             row[2 + r..].iter_mut().for_each(|x| *x = 0.0);
         }
     }
@@ -567,62 +508,79 @@ impl Structured {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::friction::Phase;
+    use crate::samples;
 
-    /// A seeded structured Jacobian of m rows: W increasing from a large offset (a long,
-    /// much bent chain), β' and c E of order one, rows diagonally dominant (a stable
-    /// branch; with F_app1 = 1.7).
-    fn random_structure(m: usize, offset: f64, seed: &mut u64) -> Structured {
-        let mut rnd = || {
-            *seed ^= *seed << 13;
-            *seed ^= *seed >> 7;
-            *seed ^= *seed << 17;
-            (*seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut s = Structured::new(m);
-        s.m = m;
-        s.sign_mu = 0.3;
-        let mut w = offset;
-        for r in 0..m {
-            s.w_before[r] = w;
-            w += 0.5 * rnd();
-            s.w[r] = w;
-            s.dbeta[r] = 0.2 + rnd();
-            s.ce[r] = 0.1 + rnd();
-            s.col0[r] = -1.0 - rnd();
+    /// Seeded uniform numbers in [0, 1).
+    fn uniform(seed: &mut u64) -> f64 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        (*seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// The samples' chains and a much bent one (a notch closes past 180°, so W grows
+    /// large), loading and unloading friction, at seeded angles up to their closure,
+    /// seeded tensions and seeded sets of open notches.
+    fn cases(mut each: impl FnMut(&Chain<'_>, &mut ChainEval, &[usize], &mut u64)) {
+        let mut seed = 0x2545F4914F6CDD1Du64;
+        let bent = crate::Instrument::from_toml_str(
+            include_str!("../../tests/regressions/tracer-stops-early.toml"),
+            "tracer-stops-early.toml",
+            std::path::Path::new("."),
+            "bent",
+        )
+        .expect("the regression config");
+        let models = samples::SAMPLES
+            .iter()
+            .map(|(name, _, _)| samples::instrument(name).expect("sample").model().clone())
+            .chain([bent.model().clone()]);
+        for model in models {
+            let n = model.len();
+            for phase in [Phase::Load, Phase::Unload] {
+                let chain = Chain::loading(&model, phase);
+                for _ in 0..40 {
+                    let theta: Vec<f64> = model
+                        .notches
+                        .iter()
+                        .map(|nm| nm.theta_max * uniform(&mut seed))
+                        .collect();
+                    let mut ev = ChainEval::new(n);
+                    chain.eval(model.force_scale_n * uniform(&mut seed), &theta, &mut ev);
+                    let open: Vec<usize> = (0..n).filter(|_| uniform(&mut seed) < 0.8).collect();
+                    if !open.is_empty() {
+                        each(&chain, &mut ev, &open, &mut seed);
+                    }
+                }
+            }
         }
-        for r in 0..m {
-            let off: f64 = (0..r).map(|c| s.lever_rate(r, c).abs()).sum();
-            s.diag[r] = 1.0 + rnd() + 1.7 * off;
-        }
-        s
     }
 
     #[test]
     fn the_structured_solve_agrees_with_the_dense_lu() {
-        let mut seed = 0x2545F4914F6CDD1Du64;
-        for &(m, offset) in &[
-            (1usize, 0.0),
-            (3, 0.0),
-            (6, 0.0),
-            (6, 1e4),
-            (10, 50.0),
-            (40, 0.0),
-        ] {
-            let s = random_structure(m, offset, &mut seed);
-            let dim = m + 1;
-            let f_app1 = 1.7;
-            let border: Vec<f64> = (0..dim).map(|k| 0.3 + 0.1 * k as f64).collect();
-            let b: Vec<f64> = (0..dim).map(|k| (k as f64 * 0.7).sin()).collect();
+        let mut solved = 0;
+        cases(|chain, ev, open, seed| {
+            let jac = Structured::new(chain, ev, open);
+            let dim = open.len() + 1;
+            let border: Vec<f64> = (0..dim).map(|_| uniform(seed) - 0.5).collect();
+            let b: Vec<f64> = (0..dim).map(|_| uniform(seed) - 0.5).collect();
             let mut x = b.clone();
             let mut work = vec![0.0; 2 * dim];
-            assert!(s.solve(f_app1, &border, &mut x, &mut work), "m = {m}");
+            if !jac.solve(&border, &mut x, &mut work) {
+                assert_eq!(x, b, "a refusal leaves the right-hand side as it was");
+                return;
+            }
+            solved += 1;
             let mut mat = vec![0.0; dim * dim];
-            s.fill_dense(f_app1, &mut mat);
-            mat[m * dim..].copy_from_slice(&border);
-            // The dense matrix's entries are those of the chain's formula.
-            for r in 1..m {
-                let want = -f_app1 * s.dbeta[0] * (s.ce[0] + 0.3 * (s.w[r] - s.w_before[0]));
-                assert!((mat[r * dim + 1] - want).abs() <= 1e-15 * want.abs());
+            jac.fill_dense(&mut mat);
+            mat[(dim - 1) * dim..].copy_from_slice(&border);
+            // The dense rows are the chain's derivatives.
+            for (r, &j) in open.iter().enumerate() {
+                for (c, &i) in open.iter().enumerate().take(r) {
+                    let want = -ev.f_app1 * chain.dlever(ev, j, i);
+                    let got = mat[r * dim + 1 + c];
+                    assert!((got - want).abs() <= 1e-14 * want.abs().max(1e-300));
+                }
             }
             // Backward stable: the residual of the dense system is at rounding level.
             let norm_a = mat.iter().fold(0.0f64, |a, v| a.max(v.abs())) * dim as f64;
@@ -630,8 +588,8 @@ mod tests {
             for r in 0..dim {
                 let ax: f64 = (0..dim).map(|c| mat[r * dim + c] * x[c]).sum();
                 assert!(
-                    (ax - b[r]).abs() <= 1e-14 * norm_a * norm_x,
-                    "m = {m}, offset {offset}: row {r} residual {:e}",
+                    (ax - b[r]).abs() <= 1e-13 * norm_a * norm_x,
+                    "row {r} residual {:e}",
                     ax - b[r]
                 );
             }
@@ -640,24 +598,35 @@ mod tests {
             assert!(solve_in_place(&mut mat, &mut y, dim));
             for k in 0..dim {
                 assert!(
-                    (x[k] - y[k]).abs() <= 1e-10 * norm_x,
-                    "m = {m}, offset {offset}: x[{k}] = {} vs {}",
+                    (x[k] - y[k]).abs() <= 1e-9 * norm_x,
+                    "x[{k}] = {} vs {}",
                     x[k],
                     y[k]
                 );
             }
-        }
+        });
+        assert!(solved > 380, "only {solved} systems solved");
     }
 
     #[test]
     fn a_vanishing_diagonal_leaves_the_system_to_the_dense_solve() {
-        let mut seed = 7u64;
-        let mut s = random_structure(4, 0.0, &mut seed);
-        s.diag[2] = 1e-9;
-        let b = vec![1.0; 5];
-        let mut x = b.clone();
-        let border = vec![1.0; 5];
-        assert!(!s.solve(1.0, &border, &mut x, &mut [0.0; 10]));
-        assert_eq!(x, b, "the right-hand side is left as it was");
+        let mut refused = 0;
+        cases(|chain, ev, open, _| {
+            // ∂R_j/∂θ_j = M'_beam,j − F_app1 ∂m_j/∂θ_j vanishes at one F_app1.
+            let j = open[0];
+            let rate = chain.dlever_parts(ev, j, ev.wsum[j]);
+            if !(rate > 0.0) {
+                return;
+            }
+            ev.f_app1 = ev.dbeam_moment[j] / rate;
+            let jac = Structured::new(chain, ev, open);
+            let dim = open.len() + 1;
+            let b = vec![1.0; dim];
+            let mut x = b.clone();
+            assert!(!jac.solve(&vec![1.0; dim], &mut x, &mut vec![0.0; 2 * dim]));
+            assert_eq!(x, b, "the right-hand side is left as it was");
+            refused += 1;
+        });
+        assert!(refused > 250, "only {refused} cases");
     }
 }
