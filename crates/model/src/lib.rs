@@ -94,7 +94,9 @@ pub use model::{
 };
 pub use outline::{LateralRange, Outline, Polygon, lateral_range};
 pub use params::ParamRef;
-pub use path::{Continuation, Crossing, Fold, Path, PathSettings, PathState, PointKind};
+pub use path::{
+    Continuation, Crossing, Fold, Path, PathSettings, PathState, PointKind, TraceCounts,
+};
 pub use section::{Cut, Section, SectionInertia, SegmentSeries};
 pub use solve::{
     LoadPoint, LoadingProbe, PARALLEL_STATES, Reach, SnapThrough, Solver, StrokeFold, StrokePoint,

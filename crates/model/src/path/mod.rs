@@ -22,6 +22,7 @@ use serde::Serialize;
 mod events;
 mod locate;
 mod rest;
+mod retrace;
 mod system;
 mod trace;
 
@@ -212,6 +213,47 @@ struct SegData {
     rates: [f64; 2],
 }
 
+/// Where a trace's continuation steps and chain evaluations went (one evaluation:
+/// residuals and Jacobian of the chain at one configuration). docs/performance.md counts
+/// the design search's paths with these.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct TraceCounts {
+    /// Steps accepted (whole, or up to an event inside them).
+    pub accepted_steps: usize,
+    /// Their evaluations: predictor, corrector, tangent.
+    pub accepted_evaluations: usize,
+    /// Steps tried and halved: the tangent turned too far, the correction left its reach
+    /// or failed, two folds inside, a contact moment that rises and falls (or a notch
+    /// found reopened) inside, an event that could not be located.
+    pub rejected_steps: usize,
+    /// Their evaluations, thrown away.
+    pub rejected_evaluations: usize,
+    /// Events stored: closures, reopenings, folds.
+    pub events: usize,
+    /// Evaluations of locating the events, their tangents and the switches there.
+    pub event_evaluations: usize,
+    /// The first trace turned back onto itself and the path was traced again with short
+    /// steps (the counts are those of the trace kept; [`Path::evaluations`] has both).
+    pub traced_twice: bool,
+}
+
+impl TraceCounts {
+    fn accept(&mut self, evaluations: usize) {
+        self.accepted_steps += 1;
+        self.accepted_evaluations += evaluations;
+    }
+
+    fn reject(&mut self, evaluations: usize) {
+        self.rejected_steps += 1;
+        self.rejected_evaluations += evaluations;
+    }
+
+    fn event(&mut self, evaluations: usize) {
+        self.events += 1;
+        self.event_evaluations += evaluations;
+    }
+}
+
 /// A traced equilibrium path of one chain (phase and material law).
 #[derive(Debug, Clone)]
 pub struct Path {
@@ -231,6 +273,7 @@ pub struct Path {
     pub(crate) ended: Option<String>,
     steps: usize,
     evaluations: usize,
+    counts: TraceCounts,
 }
 
 /// Where the tension first reaches a target along the path.
@@ -284,7 +327,26 @@ impl Path {
             ended: None,
             steps: 0,
             evaluations: 0,
+            counts: TraceCounts::default(),
         }
+    }
+
+    /// Drop every point after the first of largest tension (and the segments past it):
+    /// the part of a path that turned back (`path/retrace.rs`); the end reason goes with it.
+    fn cut_at_record(&mut self) {
+        let top = self.max_tension();
+        let Some(k) = self.points.iter().position(|p| p.f_t >= top) else {
+            return;
+        };
+        let n = self.n;
+        self.points.truncate(k + 1);
+        self.thetas.truncate((k + 1) * n);
+        self.segs.truncate(k);
+        self.tan_a.truncate(k * (n + 1));
+        self.tan_b.truncate(k * (n + 1));
+        self.ended = None;
+        self.complete = false;
+        self.finish();
     }
 
     /// Running maximum and suffix minimum of the tension over the points.
@@ -317,6 +379,14 @@ impl Path {
     /// Chain evaluations the trace needed.
     pub fn evaluations(&self) -> usize {
         self.evaluations
+    }
+
+    /// Where the trace's steps and chain evaluations went (the rest of
+    /// [`Path::evaluations`]: the start, reloads after rejected steps, switches at events
+    /// due at the current point, and a first trace that turned back; a trace stopped on a
+    /// failure counts up to its last whole step).
+    pub fn counts(&self) -> TraceCounts {
+        self.counts
     }
 
     /// Continuation steps taken.

@@ -210,6 +210,22 @@ impl<'c, 'm> Continuation<'c, 'm> {
     /// On success the chain is evaluated at the returned `y` and its Jacobian is ready
     /// for [`Continuation::tangent_here`].
     pub(super) fn correct(&mut self, y: &mut [f64], con: Constraint<'_>) -> Result<usize> {
+        match self.correct_within(y, con, None)? {
+            Some(it) => Ok(it),
+            None => Err(self.fail("corrector left its reach", y)),
+        }
+    }
+
+    /// [`Continuation::correct`] that gives up as soon as an iterate lies farther than
+    /// `reach.1` from `reach.0`, with `Ok(None)` (no error is built: a trial step whose
+    /// correction goes that far is shortened anyway, and the evaluations to converge
+    /// there would be thrown away). Otherwise the iterations, as `correct` returns them.
+    pub(super) fn correct_within(
+        &mut self,
+        y: &mut [f64],
+        con: Constraint<'_>,
+        reach: Option<(&[f64], f64)>,
+    ) -> Result<Option<usize>> {
         let n = self.n;
         let max_iter = self.settings.newton_max_iter;
         for it in 0..=max_iter {
@@ -250,7 +266,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
                 }
             }
             if done && it > 0 {
-                return Ok(it);
+                return Ok(Some(it));
             }
             if it == max_iter {
                 break;
@@ -266,6 +282,12 @@ impl<'c, 'm> Continuation<'c, 'm> {
             }
             if let Constraint::Theta { j, value } = con {
                 y[1 + j] = value;
+            }
+            if let Some((center, radius)) = reach {
+                let d2: f64 = y.iter().zip(center).map(|(a, b)| (a - b).powi(2)).sum();
+                if d2 > radius * radius {
+                    return Ok(None);
+                }
             }
             if !step.is_finite() || step > 1.0 {
                 return Err(self.fail("corrector diverged", y));
@@ -628,5 +650,40 @@ mod tests {
             refused += 1;
         });
         assert!(refused > 250, "only {refused} cases");
+    }
+
+    /// A correction that leaves its reach stops at the first iterate out, after one
+    /// evaluation, with no error built; a reach it never leaves changes nothing.
+    #[test]
+    fn a_correction_stops_where_it_leaves_its_reach() {
+        let model = samples::instrument("sample-1")
+            .expect("sample")
+            .model()
+            .clone();
+        let chain = Chain::loading(&model, Phase::Load);
+        let n = chain.len();
+        // From rest to the state at 0.3 N: the angles move by degrees.
+        let start = vec![0.0; n + 1];
+        let run = |reach: Option<f64>| {
+            let mut c = Continuation::new(&chain, PathSettings::default());
+            c.set_closed(0);
+            let mut y = start.clone();
+            let out = c
+                .correct_within(
+                    &mut y,
+                    Constraint::Tension { target: 0.3 },
+                    reach.map(|r| (&start[..], r)),
+                )
+                .expect("no failure");
+            (out, y, c.ev.evaluations)
+        };
+        let (full, y_full, evals_full) = run(None);
+        assert!(full.is_some_and(|it| it >= 2) && evals_full >= 3);
+        let moved = y_full.iter().map(|v| v * v).sum::<f64>().sqrt();
+        assert!(moved > 0.05, "moves {moved}");
+        let (out, _, evals) = run(Some(1e-3));
+        assert_eq!((out, evals), (None, 1));
+        // A reach that holds the whole correction: the same iterations and point.
+        assert_eq!(run(Some(10.0 * moved)), (full, y_full, evals_full));
     }
 }

@@ -3,6 +3,7 @@
 
 use crate::error::{ModelError, Result};
 
+use super::retrace::{RETRACE_STEP_MAX, after_retry, turned_back};
 use super::system::{Constraint, Continuation};
 use super::{Path, PointData, PointKind, SegData};
 use crate::unconverged::Stop;
@@ -13,6 +14,11 @@ pub(super) const CORNER_STEP: f64 = 1e-6;
 
 /// Largest distance of the corrected point from the predicted one, per unit step.
 const MAX_CORRECTION: f64 = 0.2;
+
+/// The corrector of a trial step gives up as soon as an iterate lies farther than this
+/// many times [`MAX_CORRECTION`] · h from the prediction (an iterate that far out rarely
+/// comes back within the reach; where it would have, the step is halved instead).
+const REACH_ABORT: f64 = 1.5;
 
 /// Contact moments below this are numerical noise at an event point, absolute floor
 /// \[N·mm\]; the noise is ten times the corrector's (scaled) moment tolerance where that
@@ -111,7 +117,28 @@ impl Continuation<'_, '_> {
     /// to there is kept with the reason ([`Path::stopped`]): every tension below the
     /// furthest one reached is still answered exactly, and a query beyond it reports the
     /// failure. A failure before the first step is an error.
+    ///
+    /// A loading path that turns back onto itself (back to `F_app1 < 0` without external
+    /// loads) is traced once more with steps of at most [`RETRACE_STEP_MAX`]; if that one turns back
+    /// too, the first is kept and marked [stopped](Path::stopped) (`path/retrace.rs`).
     pub fn trace(&mut self) -> Result<Path> {
+        let first = self.trace_once()?;
+        // Only the loading law is known to hold no bent state at zero moment (an
+        // unloading law read from a table may be negative near rest).
+        let loads =
+            !self.chain.model.spec.loads.is_empty() || self.chain.phase != crate::Phase::Load;
+        if !turned_back(&first, loads) {
+            return Ok(first);
+        }
+        let saved = self.settings;
+        self.settings.step_max = saved.step_max.min(RETRACE_STEP_MAX);
+        self.settings.step_initial = saved.step_initial.min(RETRACE_STEP_MAX);
+        let retry = self.trace_once();
+        self.settings = saved;
+        Ok(after_retry(first, retry, loads, self.ev.evaluations))
+    }
+
+    fn trace_once(&mut self) -> Result<Path> {
         let mut path = Path::with_capacity(self.n, 128);
         match self.trace_into(&mut path) {
             Ok(()) => Ok(path),
@@ -208,6 +235,7 @@ impl Continuation<'_, '_> {
                 continue;
             }
             path.steps += 1;
+            let evals_before = self.ev.evaluations;
             let trial = self.trial_step(
                 &y,
                 &t,
@@ -216,9 +244,11 @@ impl Continuation<'_, '_> {
                 (&mut y_new, &mut y_pred, &mut t_new),
             );
             let (corrected, ok, turn) = (trial.corrected, trial.ok, trial.turn);
+            let e_trial = self.ev.evaluations - evals_before;
             let corner = ok && h <= CORNER_STEP;
             fresh = false;
             if !ok || (turn > s.max_turn_rad && !corner) {
+                path.counts.reject(self.ev.evaluations - evals_before);
                 h *= 0.5;
                 if h < s.step_min {
                     return Err(match corrected {
@@ -239,6 +269,7 @@ impl Continuation<'_, '_> {
                 && h > 4.0 * s.step_min
             {
                 // Two folds inside one step: refine.
+                path.counts.reject(self.ev.evaluations - evals_before);
                 h *= 0.5;
                 continue;
             }
@@ -260,11 +291,13 @@ impl Continuation<'_, '_> {
             ) {
                 Events::Found(best) => best,
                 Events::Shorter => {
+                    path.counts.reject(self.ev.evaluations - evals_before);
                     h *= 0.5;
                     continue;
                 }
                 // An event the step brackets but cannot locate: a shorter step.
                 Events::Unlocated(e) => {
+                    path.counts.reject(self.ev.evaluations - evals_before);
                     h *= 0.5;
                     if h < s.step_min {
                         return Err(e);
@@ -276,6 +309,7 @@ impl Continuation<'_, '_> {
             zero_events = 0;
             match best {
                 None => {
+                    path.counts.accept(e_trial);
                     // The chain is still evaluated at y_new, the new current point.
                     fresh = true;
                     self.push_segment(path, h, (&t, here.rate), (&t_new, next.rate));
@@ -299,9 +333,11 @@ impl Continuation<'_, '_> {
                     if (0..self.n).any(|j| self.closed >> j & 1 == 1 && self.contact(j) < -noise)
                         && h > 4.0 * s.step_min
                     {
+                        path.counts.reject(self.ev.evaluations - evals_before);
                         h *= 0.5;
                         continue;
                     }
+                    path.counts.accept(e_trial);
                     h_prev = None;
                     let h_ev: f64 = (0..dim).map(|i| t[i] * (y_best[i] - y[i])).sum();
                     let f_t = self.ev.tension();
@@ -328,6 +364,9 @@ impl Continuation<'_, '_> {
                     // Evaluated at y by the tangent (fold) or by the switch (contact).
                     fresh = true;
                     self.here_into(&t, &mut here);
+                    // Locating the event, its tangent and the switch.
+                    path.counts
+                        .event(self.ev.evaluations - evals_before - e_trial);
                 }
             }
             if let Some(why) = self.end_reason(path, &mut record, &mut record_upto) {
@@ -359,9 +398,11 @@ impl Continuation<'_, '_> {
             y_new[i] = y[i] + h * t[i] + bend;
         }
         y_pred.copy_from_slice(y_new);
-        let corrected = self
-            .correct(y_new, Constraint::Arc { t, y0: y, sigma: h })
-            .map(|_| ());
+        // A correction that leaves the step's reach is thrown away: stop it there.
+        let reach = (h > CORNER_STEP).then_some((&y_pred[..], REACH_ABORT * MAX_CORRECTION * h));
+        let outcome = self.correct_within(y_new, Constraint::Arc { t, y0: y, sigma: h }, reach);
+        let left_reach = matches!(outcome, Ok(None));
+        let corrected = outcome.map(|_| ());
         // The corrector must stay close to the prediction: a long way means the path
         // bends within the step more than its end tangents show.
         let moved = (0..dim)
@@ -369,7 +410,8 @@ impl Continuation<'_, '_> {
             .sum::<f64>()
             .sqrt();
         let near = moved <= MAX_CORRECTION * h || h <= CORNER_STEP;
-        let ok = corrected.is_ok() && near && self.tangent_here(t, t_new, y_new).is_ok();
+        let ok =
+            corrected.is_ok() && !left_reach && near && self.tangent_here(t, t_new, y_new).is_ok();
         let turn = if ok {
             let dot: f64 = t.iter().zip(t_new.iter()).map(|(a, b)| a * b).sum();
             dot.clamp(-1.0, 1.0).acos()

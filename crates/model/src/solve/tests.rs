@@ -206,3 +206,35 @@ fn path_settings_are_checked_naming_the_field() {
         assert!(e.starts_with(needle), "{e}");
     }
 }
+
+/// The counts of a trace add up: every accepted step stores one point, every step tried
+/// is accepted or rejected, and the evaluations counted by part are the path's own
+/// (the start and the reloads after rejected steps are the rest).
+#[test]
+fn a_trace_counts_its_steps_and_evaluations_by_part() {
+    for (name, _, _) in crate::samples::SAMPLES {
+        let model = sample(name);
+        let mut s = Solver::new(&model);
+        let path = s.loading_path().unwrap();
+        let c = path.counts();
+        assert_eq!(c.accepted_steps, path.len() - 1, "{name}");
+        assert_eq!(c.accepted_steps + c.rejected_steps, path.steps(), "{name}");
+        let events = (1..path.len())
+            .filter(|&k| path.kind(k) != crate::PointKind::Step)
+            .count();
+        assert!(c.events >= 1 && c.events <= events, "{name}: {c:?}");
+        let counted = c.accepted_evaluations + c.rejected_evaluations + c.event_evaluations;
+        assert!(counted <= path.evaluations(), "{name}: {c:?}");
+        // Each accepted step evaluates its corrected point at least once more than its
+        // prediction; the rest is a few evaluations per reload.
+        assert!(
+            c.accepted_evaluations >= 2 * c.accepted_steps,
+            "{name}: {c:?}"
+        );
+        let rest = path.evaluations() - counted;
+        assert!(
+            rest <= 2 * c.rejected_steps + c.events + 4,
+            "{name}: {c:?}, rest {rest}"
+        );
+    }
+}

@@ -1,0 +1,228 @@
+//! Instruments that once broke the tracer (each config in `tests/regressions/` says how),
+//! and what their paths must do now.
+
+mod common;
+
+use common::grid;
+
+use sidenotch_model::{Instrument, PathSettings, PointKind, Solver};
+
+fn regression(name: &str) -> sidenotch_model::Model {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/regressions")
+        .join(name);
+    Instrument::load(&p).unwrap().model().clone()
+}
+
+/// A step of the path once jumped over a fold hidden between its ends (notch 1 of this
+/// sample closes after a fold at 4.54 N): the state at 4.0 N came out with notch 1 open
+/// beyond closure. The corrector's distance limit now refines such steps.
+#[test]
+fn regression_hidden_fold_inside_a_step() {
+    let model = regression("hidden-fold.toml");
+    let mut solver = Solver::new(&model);
+    let folds = solver.loading_path().unwrap().folds();
+    assert!(
+        folds
+            .iter()
+            .any(|f| f.maximum && (f.force_n - 4.54).abs() < 0.01),
+        "{folds:?}"
+    );
+    for f in [4.0, 4.19, 4.3] {
+        let s = solver.loading(f).unwrap();
+        assert!(s.residuals.ok());
+        for (j, n) in s.notches.iter().enumerate() {
+            assert!(
+                n.theta_rad <= model.notches[j].theta_max + 1e-15,
+                "{f} N notch {}",
+                j + 1
+            );
+        }
+        assert!(
+            !s.notches[0].closed,
+            "notch 1 closes only beyond the fold at 4.54 N"
+        );
+    }
+    let up = grid(4.0, 20);
+    let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
+    assert!(
+        solver
+            .history(&forces)
+            .unwrap()
+            .iter()
+            .all(|p| p.state.as_ref().unwrap().residuals.ok())
+    );
+}
+
+/// A notch that unloads from closure: the unloading law met the loading law exactly at
+/// the closure angle, and the corrector cycled across that kink.
+#[test]
+fn regression_unloading_from_closure_with_a_kink_at_theta_max() {
+    let model = regression("unload-kink-at-closure.toml");
+    let up = grid(5.231145039310067, 30);
+    let forces: Vec<f64> = up.iter().chain(up.iter().rev()).copied().collect();
+    let hist = Solver::new(&model).history(&forces).unwrap();
+    assert!(
+        hist.iter()
+            .all(|p| p.state.as_ref().unwrap().residuals.ok())
+    );
+}
+
+/// The fold locator once failed in its corrector inside an accepted step of this design;
+/// the trace now shortens the step instead of giving up, and completes.
+#[test]
+fn regression_fold_locator_failure_shortens_the_step() {
+    let model = regression("fold-locator-fails.toml");
+    let mut solver = Solver::new(&model);
+    assert!(solver.loading_path().unwrap().is_complete());
+    let states = solver.loading_curve(&grid(0.3, 30)).unwrap();
+    assert!(states.iter().all(|s| s.residuals.ok()));
+    assert!((states[30].theta_rad - model.theta_max_total()).abs() < 1e-9);
+}
+
+/// A closure on an unstable branch left a contact moment of ~1e-10 N·mm (the corrector's
+/// noise with a 1e-9 tolerance); the next step read it as a reopening and the path
+/// retraced itself to rest. Contact noise now scales with the tolerance and a reopening
+/// needs a falling contact moment: both tolerances trace the same curve.
+#[test]
+fn regression_no_spurious_reopening_at_the_noise_level() {
+    let model = regression("spurious-reopen.toml");
+    let target = std::f64::consts::PI;
+    let mut forces = Vec::new();
+    for tol in [1e-11, 1e-9] {
+        let settings = sidenotch_model::PathSettings {
+            tol_moment_nmm: tol,
+            ..Default::default()
+        };
+        let mut solver = Solver::with_settings(&model, settings).unwrap();
+        let path = solver.loading_path().unwrap();
+        assert!(path.is_complete(), "tol {tol}");
+        forces.push(solver.force_to_reach(target).unwrap().unwrap().force_n);
+    }
+    assert!((forces[0] - forces[1]).abs() < 1e-6, "{forces:?}");
+    assert!((forces[0] - 1.7913).abs() < 1e-3, "{forces:?}");
+}
+
+/// A notch closes and its contact moment rises and falls below zero within the next long
+/// step: the reopening was located at the closure point (its bracket started at zero) and
+/// the path retraced itself to rest. Such a step is now shortened.
+#[test]
+fn regression_reopening_inside_the_step_after_a_closure() {
+    let model = regression("reopen-inside-a-step.toml");
+    let mut solver = Solver::new(&model);
+    let path = solver.loading_path().unwrap();
+    assert!(path.is_complete());
+    // No point of the path goes back to negative tension.
+    assert!((0..path.len()).all(|k| path.f_app1(k) >= 0.0));
+    let states = solver.loading_curve(&grid(0.4, 80)).unwrap();
+    assert!(states.iter().all(|s| s.residuals.ok()));
+    let at = solver.loading(0.17).unwrap();
+    assert!(at.residuals.ok() && at.theta_deg() > 160.0);
+}
+
+/// Notch 2 reopens inside the step in which notch 3 closes (issue: a design that failed
+/// its own verification at 0.149 N): the reopening comes first on the path, and every
+/// state of the design's 400-tension verification grid meets the bounds.
+#[test]
+fn regression_a_reopening_before_a_closure_in_the_same_step() {
+    let model = regression("reopen-before-a-closure.toml");
+    let mut solver = Solver::new(&model);
+    let path = solver.loading_path().unwrap();
+    let kinds: Vec<PointKind> = (0..path.len()).map(|k| path.kind(k)).collect();
+    let reopen = kinds.iter().position(|k| *k == PointKind::Reopen(1));
+    let closure = kinds.iter().position(|k| *k == PointKind::Closure(2));
+    assert!(reopen.is_some() && reopen < closure, "{kinds:?}");
+    // 0 to 0.6 N: past the tension that closes every notch (0.369 N).
+    let states = solver.loading_curve(&grid(0.6, 400)).unwrap();
+    assert!(states.iter().all(|s| s.residuals.ok()));
+}
+
+#[test]
+fn regression_a_tracer_failure_far_above_the_asked_tensions_keeps_the_path_below() {
+    let m = regression("tracer-stops-early.toml");
+    let mut s = Solver::new(&m);
+    let path = s.loading_path().unwrap();
+    let why = path.stopped().expect("this path stops early").to_string();
+    let stop = path.max_tension();
+    assert!(why.contains("corrector"), "{why}");
+    assert!(stop > 1.0, "stops at {stop} N");
+    // The failure carries the chain's state as data, the same numbers as its message.
+    let failed = path
+        .stopped_state()
+        .expect("a corrector failure has a state")
+        .clone();
+    assert_eq!(failed.theta_rad.len(), m.len());
+    assert_eq!(failed.closed.len(), m.len());
+    assert!(failed.f_app1_n.is_finite() && failed.f_app1_n > 0.0);
+    assert!(
+        why.contains(&format!("F_app1 = {:.6e} N", failed.f_app1_n)),
+        "{why}"
+    );
+    assert!(
+        why.contains(&format!("closed = {:?}", failed.closed_notches())),
+        "{why}"
+    );
+    let states = s.loading_curve(&[1e-6, 2e-6, 0.5 * stop]).unwrap();
+    for st in &states {
+        assert!(st.residuals.ok());
+    }
+    let e = s.loading(2.0 * stop).unwrap_err();
+    // A valid config the path does not answer at this tension: an input error that names
+    // the config and what to ask for instead.
+    assert!(matches!(e, sidenotch_model::ModelError::Unsolvable { .. }));
+    assert_eq!(e.failed_state(), Some(&failed));
+    assert!(
+        e.is_input_error() && e.to_string().contains("ask for tensions up to"),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .contains("beyond the traced equilibrium path, which stops at"),
+        "{e}"
+    );
+}
+
+/// Two designs whose paths turned back onto themselves after a notch closed on a falling
+/// tension and reopened at once (each config says where): the path went back to rest
+/// (F_app1 < 0), and the part seemed never to reach 180°. A path that turns back is
+/// traced again with short steps; it must reach full closure and agree with a trace of
+/// short steps throughout (an independent run of the tracer) at every tension below its
+/// largest (at that fold maximum the state is ill-conditioned, so 0.99 of it).
+#[test]
+fn regression_a_path_that_turns_back_after_a_reopening_is_traced_again() {
+    let short = PathSettings {
+        step_max: 0.01,
+        step_initial: 0.01,
+        ..Default::default()
+    };
+    // The first turns back with this build's first trace, the second did with the build
+    // before (no longer: it checks the tracer's path there all the same).
+    for (name, reach_n, twice) in [
+        ("turns-back-after-a-reopening.toml", 0.225199398, true),
+        ("turns-back-after-a-reopening-2.toml", 0.400373403, false),
+    ] {
+        let model = regression(name);
+        let mut solver = Solver::new(&model);
+        let path = solver.loading_path().unwrap();
+        assert!(path.is_complete() && path.stopped().is_none(), "{name}");
+        assert_eq!(path.counts().traced_twice, twice, "{name}");
+        assert!((0..path.len()).all(|k| path.f_app1(k) >= 0.0), "{name}");
+        let top = path.max_tension();
+        let mut reference = Solver::with_settings(&model, short).unwrap();
+        assert!(reference.loading_path().unwrap().is_complete(), "{name}");
+        assert!((reference.loading_path().unwrap().max_tension() - top).abs() < 1e-9);
+        for f in grid(0.99 * top, 60) {
+            let (a, b) = (solver.loading(f).unwrap(), reference.loading(f).unwrap());
+            assert!(a.residuals.ok(), "{name} at {f} N");
+            assert!((a.theta_rad - b.theta_rad).abs() < 1e-9, "{name} at {f} N");
+            assert_eq!(
+                a.multiple_equilibria, b.multiple_equilibria,
+                "{name} at {f} N"
+            );
+        }
+        // The design question the part failed: the force that reaches 180°.
+        let r = solver.force_to_reach(std::f64::consts::PI).unwrap();
+        let f = r.expect("reaches 180°").force_n;
+        assert!((f - reach_n).abs() < 1e-8, "{name}: {f} N");
+    }
+}

@@ -1,0 +1,42 @@
+//! The cost of the exploration's evaluations, for an instruction count that does not
+//! depend on the machine's speed: 200 exploration candidates of 4, 7 and 10 notches of the
+//! default design problem, each through [`Evaluator::evaluate`] (trace, force to the
+//! target, envelope), with the exploration's settings or, with the argument `short`, with
+//! the full evaluation's turn limit and steps (at the exploration's tolerance).
+//! `cargo build --release -p sidenotch-optimizer --example explorecost`, then
+//! `valgrind --tool=cachegrind --cache-sim=no target/release/examples/explorecost [short]`
+//! (docs/performance.md).
+
+use sidenotch_model::PathSettings;
+use sidenotch_optimizer::explore::points;
+use sidenotch_optimizer::{
+    BaseMaterial, DepthRange, DesignProblem, Evaluator, Layout, base_instrument,
+};
+
+fn main() {
+    let short = std::env::args().nth(1).is_some_and(|a| a == "short");
+    let base = base_instrument(2.3, 2.0, &BaseMaterial::Preset("niti-annealed".into()), 0.2)
+        .expect("the default tube");
+    let p = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+    let mut ev = Evaluator::new(&p).for_exploration();
+    if short {
+        let d = PathSettings::default();
+        let s = ev.path_settings();
+        ev = ev.with_path_settings(PathSettings {
+            max_turn_rad: d.max_turn_rad,
+            step_max: d.step_max,
+            step_initial: d.step_initial,
+            ..s
+        });
+    }
+    let mut feasible = 0;
+    for n in [4usize, 7, 10] {
+        let layout = Layout::new(&p, n, DepthRange::of(&p).expect("depths"));
+        for (z, _) in points(&layout, n, 200, 1) {
+            if ev.evaluate(&layout, &layout.to_x(&z)).feasible() {
+                feasible += 1;
+            }
+        }
+    }
+    println!("{feasible} of 600 candidates feasible");
+}
