@@ -6,7 +6,13 @@ fn main() {
     let model = inst.model();
     let mut s = sidenotch_model::Solver::new(model);
     let p = s.loading_path().unwrap();
-    println!("complete {} points {}", p.is_complete(), p.len());
+    println!(
+        "complete {} points {} evaluations {} traced twice {}",
+        p.is_complete(),
+        p.len(),
+        p.evaluations(),
+        p.counts().traced_twice
+    );
     for k in from..p.len() {
         println!(
             "{k:3} F {:.6} Fapp {:.6} Θ {:8.3} {:?} closed {:b} θ {:?}",

@@ -1,18 +1,16 @@
 //! Time the evaluation of exploration candidates, per notch count, on one thread:
 //! `cargo run --release -p sidenotch-optimizer --example eval`.
 
+mod common;
+
 use std::time::Instant;
 
 use sidenotch_model::{PathSettings, Solver};
 use sidenotch_optimizer::explore::points;
-use sidenotch_optimizer::{
-    BaseMaterial, DepthRange, DesignProblem, Evaluator, Layout, base_instrument,
-};
+use sidenotch_optimizer::{DepthRange, Evaluator, Layout};
 
 fn main() {
-    let base =
-        base_instrument(2.3, 2.0, &BaseMaterial::Preset("niti-annealed".into()), 0.2).unwrap();
-    let problem = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+    let problem = common::default_problem();
     let depth = DepthRange::of(&problem).unwrap();
     let tol: f64 = std::env::args()
         .nth(1)

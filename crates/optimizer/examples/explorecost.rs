@@ -7,17 +7,15 @@
 //! `valgrind --tool=cachegrind --cache-sim=no target/release/examples/explorecost [short]`
 //! (docs/performance.md).
 
+mod common;
+
 use sidenotch_model::PathSettings;
 use sidenotch_optimizer::explore::points;
-use sidenotch_optimizer::{
-    BaseMaterial, DepthRange, DesignProblem, Evaluator, Layout, base_instrument,
-};
+use sidenotch_optimizer::{DepthRange, Evaluator, Layout};
 
 fn main() {
     let short = std::env::args().nth(1).is_some_and(|a| a == "short");
-    let base = base_instrument(2.3, 2.0, &BaseMaterial::Preset("niti-annealed".into()), 0.2)
-        .expect("the default tube");
-    let p = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+    let p = common::default_problem();
     let mut ev = Evaluator::new(&p).for_exploration();
     if short {
         let d = PathSettings::default();

@@ -7,16 +7,14 @@
 //! accepted steps, rejected steps, events.
 //! `cargo run --release -p sidenotch-optimizer --example pathcount` (docs/performance.md).
 
+mod common;
+
 use sidenotch_model::{Path, PathSettings, Solver, TraceCounts, samples};
 use sidenotch_optimizer::explore::points;
-use sidenotch_optimizer::{
-    BaseMaterial, DepthRange, DesignProblem, Evaluator, Layout, base_instrument,
-};
+use sidenotch_optimizer::{DepthRange, Evaluator, Layout};
 
 fn main() {
-    let base = base_instrument(2.3, 2.0, &BaseMaterial::Preset("niti-annealed".into()), 0.2)
-        .expect("the default tube");
-    let p = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+    let p = common::default_problem();
     let ev = Evaluator::new(&p).for_exploration();
     println!(
         "| paths | traced | evaluations per path | steps per path | accepted steps (evaluations) | rejected steps (evaluations) | events (evaluations) |"

@@ -6,17 +6,15 @@
 //! snap-through flag or their feasibility.
 //! `cargo run --release -p sidenotch-optimizer --example turnlimit` (docs/performance.md).
 
+mod common;
+
 use rayon::prelude::*;
 use sidenotch_model::{PathSettings, Solver};
 use sidenotch_optimizer::explore::points;
-use sidenotch_optimizer::{
-    BaseMaterial, DepthRange, DesignProblem, Evaluator, Layout, base_instrument,
-};
+use sidenotch_optimizer::{DepthRange, Evaluator, Layout};
 
 fn main() {
-    let base = base_instrument(2.3, 2.0, &BaseMaterial::Preset("niti-annealed".into()), 0.2)
-        .expect("the default tube");
-    let p = DesignProblem::new(std::f64::consts::PI, 12.0, base);
+    let p = common::default_problem();
     let full = Evaluator::new(&p);
     let d = PathSettings::default();
     let variants: Vec<(&str, PathSettings)> = vec![

@@ -4,6 +4,7 @@
 use crate::error::{ModelError, Result};
 use crate::roots::{Bracket, brent};
 
+use super::locate::hermite_slope;
 use super::system::{Constraint, Continuation};
 use super::trace::{CORNER_STEP, Step};
 
@@ -170,12 +171,9 @@ impl Continuation<'_, '_> {
 
 /// The extremum inside (0, 1) of the cubic Hermite polynomial with end values `a`, `b`
 /// and end slopes (per unit of the interval) `da`, `db` of opposite signs: the root of its
-/// derivative `A w² + B w + C` there, with `A = 6 (a − b) + 3 (da + db)`,
-/// `B = −6 (a − b) − 4 da − 2 db`, `C = da` (None where there is none inside).
+/// derivative `A w² + B w + C` ([`hermite_slope`]) there (None where there is none inside).
 fn hermite_extremum(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
-    let qa = 6.0 * (a - b) + 3.0 * (da + db);
-    let qb = -6.0 * (a - b) - 4.0 * da - 2.0 * db;
-    let qc = da;
+    let [qa, qb, qc] = hermite_slope(a, da, b, db);
     let inside = |w: f64| (w > 0.0 && w < 1.0).then_some(w);
     if qa.abs() <= 1e-12 * (qb.abs() + qc.abs()) {
         return inside(-qc / qb);
@@ -194,13 +192,7 @@ fn hermite_extremum(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::path::locate::{hermite_weights, tension_inverse};
-
-    /// The Hermite cubic's value at w.
-    fn cubic(a: f64, da: f64, b: f64, db: f64, w: f64) -> f64 {
-        let [h00, h10, h01, h11] = hermite_weights(w);
-        h00 * a + h10 * da + h01 * b + h11 * db
-    }
+    use crate::path::locate::{hermite_cubic as cubic, hermite_slope_at, tension_inverse};
 
     #[test]
     fn the_hermite_extremum_is_where_the_cubic_turns() {
@@ -227,6 +219,25 @@ mod tests {
         assert!((hermite_extremum(0.0, 1.0, 0.25, -0.5).unwrap() - 2.0 / 3.0).abs() < 1e-15);
         // Slopes of one sign: no extremum inside.
         assert_eq!(hermite_extremum(0.0, 1.0, 1.0, 1.0), None);
+    }
+
+    #[test]
+    fn the_cubic_s_slope_is_one_polynomial_in_both_forms_and_its_derivative() {
+        for &(a, da, b, db) in &[
+            (0.0, 1.0, 0.2, -0.5),
+            (2.0, -0.1, 1.0, -3.0),
+            (0.1, 0.05, 0.3, 0.6),
+        ] {
+            let [qa, qb, qc] = hermite_slope(a, da, b, db);
+            for k in 0..=8 {
+                let w = k as f64 / 8.0;
+                let at = hermite_slope_at(a, da, b, db, w);
+                assert!((at - ((qa * w + qb) * w + qc)).abs() <= 1e-14, "{w}");
+                let e = 1e-6;
+                let fd = (cubic(a, da, b, db, w + e) - cubic(a, da, b, db, w - e)) / (2.0 * e);
+                assert!((at - fd).abs() <= 1e-8, "{w}: {at} vs {fd}");
+            }
+        }
     }
 
     #[test]

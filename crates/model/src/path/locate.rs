@@ -299,15 +299,11 @@ pub(super) fn tension_inverse((fa, da): (f64, f64), (fb, db): (f64, f64), target
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
     let mut w = linear;
     for _ in 0..30 {
-        let [h00, h10, h01, h11] = hermite_weights(w);
-        let g = h00 * fa + h10 * da + h01 * fb + h11 * db - target;
+        let g = hermite_cubic(fa, da, fb, db, w) - target;
         if g.abs() <= 1e-15 * (fa.abs() + fb.abs()) {
             return w;
         }
-        // The cubic's slope: d/dw of the Hermite weights.
-        let slope = (6.0 * w * w - 6.0 * w) * (fa - fb)
-            + (3.0 * w * w - 4.0 * w + 1.0) * da
-            + (3.0 * w * w - 2.0 * w) * db;
+        let slope = hermite_slope_at(fa, da, fb, db, w);
         if (g < 0.0) == rising {
             lo = w;
         } else {
@@ -344,6 +340,31 @@ pub(super) fn hermite_weights(w: f64) -> [f64; 4] {
         -2.0 * w3 + 3.0 * w2,
         w3 - w2,
     ]
+}
+
+/// The cubic Hermite polynomial with end values `a`, `b` and end slopes (per unit of the
+/// interval) `da`, `db`, at `w`.
+pub(super) fn hermite_cubic(a: f64, da: f64, b: f64, db: f64, w: f64) -> f64 {
+    let [h00, h10, h01, h11] = hermite_weights(w);
+    h00 * a + h10 * da + h01 * b + h11 * db
+}
+
+/// The derivative d/dw of [`hermite_cubic`] as the coefficients `[A, B, C]` of
+/// `A w² + B w + C`: `A = 6 (a − b) + 3 (da + db)`, `B = −6 (a − b) − 4 da − 2 db`, `C = da`.
+pub(super) fn hermite_slope(a: f64, da: f64, b: f64, db: f64) -> [f64; 3] {
+    [
+        6.0 * (a - b) + 3.0 * (da + db),
+        -6.0 * (a - b) - 4.0 * da - 2.0 * db,
+        da,
+    ]
+}
+
+/// The derivative d/dw of [`hermite_cubic`] at `w` (the polynomial of
+/// [`hermite_slope`], summed by the basis' derivatives).
+pub(super) fn hermite_slope_at(a: f64, da: f64, b: f64, db: f64, w: f64) -> f64 {
+    (6.0 * w * w - 6.0 * w) * (a - b)
+        + (3.0 * w * w - 4.0 * w + 1.0) * da
+        + (3.0 * w * w - 2.0 * w) * db
 }
 
 /// Cubic Hermite interpolation of the segment at `w = σ/h ∈ [0, 1]`, with end slopes

@@ -12,11 +12,11 @@ use super::Path;
 /// Largest step (scaled arclength) of the second trace of a path that turned back.
 pub(super) const RETRACE_STEP_MAX: f64 = 0.02;
 
-/// The path came back to a negative tension at the tip after leaving rest, in a model
-/// without external loads (`loads`: the model has some, or the path is not the loading
-/// path, and a bent state may hold at zero tension).
-pub(super) fn turned_back(path: &Path, loads: bool) -> bool {
-    !loads
+/// The path came back to a negative tension at the tip after leaving rest, where only
+/// rest holds at zero tension (`bent_at_zero`: a bent state may hold there, under an
+/// external load or an unloading law, and then nothing is proven).
+pub(super) fn turned_back(path: &Path, bent_at_zero: bool) -> bool {
+    !bent_at_zero
         && path.stopped.is_none()
         && path.points.len() > 2
         && path.points.last().is_some_and(|p| p.f_app1 < 0.0)
@@ -30,11 +30,11 @@ pub(super) fn turned_back(path: &Path, loads: bool) -> bool {
 pub(super) fn after_retry(
     mut first: Path,
     retry: Result<Path>,
-    loads: bool,
+    bent_at_zero: bool,
     evaluations: usize,
 ) -> Path {
     match retry {
-        Ok(mut short) if !turned_back(&short, loads) => {
+        Ok(mut short) if !turned_back(&short, bent_at_zero) => {
             short.counts.traced_twice = true;
             short
         }

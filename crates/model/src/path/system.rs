@@ -121,12 +121,17 @@ impl<'c, 'm> Continuation<'c, 'm> {
     /// that F_app1. Every quantity of the evaluation but the wire's moment depends on the
     /// angles alone, so an evaluation at these angles is reused and only F_app1 set.
     pub(super) fn load_tail(&mut self, theta: &[f64], tension: f64) -> f64 {
-        if !(self.ev.evaluations > 0 && self.theta[..] == *theta) {
+        if !self.evaluated_at(theta) {
             self.theta.copy_from_slice(theta);
             self.chain.eval(self.ev.f_app1, theta, &mut self.ev);
         }
         self.ev.f_app1 = tension / self.ev.capstan[self.n - 1];
         self.ev.f_app1
+    }
+
+    /// The workspace holds an evaluation of the chain at exactly the angles `theta`.
+    fn evaluated_at(&self, theta: &[f64]) -> bool {
+        self.ev.evaluations > 0 && self.theta[..] == *theta
     }
 
     /// The chain this workspace evaluates.
@@ -138,10 +143,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
     /// evaluation when it is at exactly that point (a query's corrector usually ends
     /// there), else evaluating the chain into `ev`.
     pub fn state(&self, ps: &PathState, ev: &mut ChainEval) -> State {
-        let here = self.ev.evaluations > 0
-            && self.ev.f_app1 == ps.f_app1_n
-            && self.theta[..] == ps.theta[..];
-        if here {
+        if self.ev.f_app1 == ps.f_app1_n && self.evaluated_at(&ps.theta) {
             self.chain
                 .state_evaluated(ps.f_app1_n, &ps.theta, ps.closed, &self.ev)
         } else {

@@ -123,11 +123,11 @@ impl Continuation<'_, '_> {
     /// too, the first is kept and marked [stopped](Path::stopped) (`path/retrace.rs`).
     pub fn trace(&mut self) -> Result<Path> {
         let first = self.trace_once()?;
-        // Only the loading law is known to hold no bent state at zero moment (an
-        // unloading law read from a table may be negative near rest).
-        let loads =
+        // A bent state may hold at zero tension under an external load, or under an
+        // unloading law (one read from a table may be negative near rest).
+        let bent_at_zero =
             !self.chain.model.spec.loads.is_empty() || self.chain.phase != crate::Phase::Load;
-        if !turned_back(&first, loads) {
+        if !turned_back(&first, bent_at_zero) {
             return Ok(first);
         }
         let saved = self.settings;
@@ -135,7 +135,7 @@ impl Continuation<'_, '_> {
         self.settings.step_initial = saved.step_initial.min(RETRACE_STEP_MAX);
         let retry = self.trace_once();
         self.settings = saved;
-        Ok(after_retry(first, retry, loads, self.ev.evaluations))
+        Ok(after_retry(first, retry, bent_at_zero, self.ev.evaluations))
     }
 
     fn trace_once(&mut self) -> Result<Path> {
@@ -400,9 +400,10 @@ impl Continuation<'_, '_> {
         y_pred.copy_from_slice(y_new);
         // A correction that leaves the step's reach is thrown away: stop it there.
         let reach = (h > CORNER_STEP).then_some((&y_pred[..], REACH_ABORT * MAX_CORRECTION * h));
-        let outcome = self.correct_within(y_new, Constraint::Arc { t, y0: y, sigma: h }, reach);
-        let left_reach = matches!(outcome, Ok(None));
-        let corrected = outcome.map(|_| ());
+        // (A correction stopped there lies beyond 0.3 h: not `near` below.)
+        let corrected = self
+            .correct_within(y_new, Constraint::Arc { t, y0: y, sigma: h }, reach)
+            .map(|_| ());
         // The corrector must stay close to the prediction: a long way means the path
         // bends within the step more than its end tangents show.
         let moved = (0..dim)
@@ -410,8 +411,7 @@ impl Continuation<'_, '_> {
             .sum::<f64>()
             .sqrt();
         let near = moved <= MAX_CORRECTION * h || h <= CORNER_STEP;
-        let ok =
-            corrected.is_ok() && !left_reach && near && self.tangent_here(t, t_new, y_new).is_ok();
+        let ok = corrected.is_ok() && near && self.tangent_here(t, t_new, y_new).is_ok();
         let turn = if ok {
             let dot: f64 = t.iter().zip(t_new.iter()).map(|(a, b)| a * b).sum();
             dot.clamp(-1.0, 1.0).acos()
@@ -701,9 +701,6 @@ impl Continuation<'_, '_> {
 /// end slopes (per unit of the interval) `da`, `db`, sampled at 33 points.
 fn cubic_minimum(a: f64, da: f64, b: f64, db: f64) -> f64 {
     (0..=32)
-        .map(|k| {
-            let [h00, h10, h01, h11] = super::locate::hermite_weights(k as f64 / 32.0);
-            h00 * a + h10 * da + h01 * b + h11 * db
-        })
+        .map(|k| super::locate::hermite_cubic(a, da, b, db, k as f64 / 32.0))
         .fold(f64::INFINITY, f64::min)
 }
