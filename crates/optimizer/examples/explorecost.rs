@@ -1,10 +1,10 @@
 //! The cost of the exploration's evaluations, for an instruction count that does not
 //! depend on the machine's speed: 200 exploration candidates of 4, 7 and 10 notches of the
 //! default design problem, each through [`Evaluator::evaluate`] (trace, force to the
-//! target, envelope), with the exploration's settings or, with the argument `short`, with
-//! the full evaluation's turn limit and steps (at the exploration's tolerance).
+//! target, envelope), with the exploration's settings or, with the argument `long`, with
+//! twice their turn limit and steps (at the same tolerance).
 //! `cargo build --release -p sidenotch-optimizer --example explorecost`, then
-//! `valgrind --tool=cachegrind --cache-sim=no target/release/examples/explorecost [short]`
+//! `valgrind --tool=cachegrind --cache-sim=no target/release/examples/explorecost [long]`
 //! (docs/performance.md).
 
 mod common;
@@ -14,16 +14,15 @@ use sidenotch_optimizer::explore::points;
 use sidenotch_optimizer::{DepthRange, Evaluator, Layout};
 
 fn main() {
-    let short = std::env::args().nth(1).is_some_and(|a| a == "short");
+    let long = std::env::args().nth(1).is_some_and(|a| a == "long");
     let p = common::default_problem();
     let mut ev = Evaluator::new(&p).for_exploration();
-    if short {
-        let d = PathSettings::default();
+    if long {
         let s = ev.path_settings();
         ev = ev.with_path_settings(PathSettings {
-            max_turn_rad: d.max_turn_rad,
-            step_max: d.step_max,
-            step_initial: d.step_initial,
+            max_turn_rad: 2.0 * s.max_turn_rad,
+            step_max: 2.0 * s.step_max,
+            step_initial: 2.0 * s.step_initial,
             ..s
         });
     }

@@ -18,7 +18,10 @@ fn main() {
     let full = Evaluator::new(&p);
     let d = PathSettings::default();
     let variants: Vec<(&str, PathSettings)> = vec![
-        ("10⁻⁸, 0.4 rad, default steps", d),
+        (
+            "the exploration's: 10⁻⁸, 0.4 rad, default steps",
+            Evaluator::new(&p).for_exploration().path_settings(),
+        ),
         (
             "10⁻⁸, 0.6 rad, steps ×1.5",
             PathSettings {
@@ -29,8 +32,13 @@ fn main() {
             },
         ),
         (
-            "the exploration's: 10⁻⁸, 0.8 rad, steps ×2",
-            Evaluator::new(&p).for_exploration().path_settings(),
+            "10⁻⁸, 0.8 rad, steps ×2",
+            PathSettings {
+                max_turn_rad: 0.8,
+                step_max: 1.0,
+                step_initial: 0.04,
+                ..d
+            },
         ),
         (
             "10⁻⁸, 1.2 rad, steps ×4",

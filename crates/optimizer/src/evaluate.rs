@@ -130,10 +130,6 @@ pub struct Evaluator<'p> {
 /// queries' relative to the tension).
 pub const EXPLORE_TOL_REL: f64 = 1e-8;
 
-/// The exploration's turn limit per step and its first and largest steps, in units of
-/// the full evaluation's (by default 0.8 rad, 0.04 and 1.0).
-pub const EXPLORE_STRIDE: f64 = 2.0;
-
 /// Share of the lumen above which the exploration refines the envelope.
 pub const EXPLORE_REFINE_SHARE: f64 = 0.85;
 
@@ -163,20 +159,16 @@ impl<'p> Evaluator<'p> {
     /// candidate: well inside, or already outside; every candidate the refinement starts
     /// from is evaluated again in full).
     ///
-    /// Its corrector stops at [`EXPLORE_TOL_REL`] of the moments present (10⁻¹³ in full),
-    /// and its tangent may turn [`EXPLORE_STRIDE`] times as far per step, with steps as
-    /// many times longer: the exploration only ranks candidates, the last digits cost 12 %
-    /// of a path's evaluations and the short steps another 10–14 %, and neither changed
-    /// the default design (docs/performance.md). Apply it once, to an evaluator with the
-    /// full settings.
+    /// Its corrector stops at [`EXPLORE_TOL_REL`] of the moments present (10⁻¹³ in full):
+    /// the exploration only ranks candidates, and the last digits cost 12 % of a path's
+    /// evaluations. Its steps and turn limit are the full evaluation's: longer ones save
+    /// 10–14 % more but change the ranking of the search's candidates
+    /// (docs/performance.md). Apply it once, to an evaluator with the full settings.
     pub fn for_exploration(mut self) -> Self {
         let d = self.problem.lumen_mm;
         self.refine_window_mm = (EXPLORE_REFINE_SHARE * d, d);
         self.settings.tol_moment_rel = self.settings.tol_moment_rel.max(EXPLORE_TOL_REL);
         self.settings.tol_force_rel = self.settings.tol_force_rel.max(EXPLORE_TOL_REL);
-        self.settings.max_turn_rad *= EXPLORE_STRIDE;
-        self.settings.step_max *= EXPLORE_STRIDE;
-        self.settings.step_initial *= EXPLORE_STRIDE;
         self
     }
 
@@ -392,8 +384,7 @@ mod tests {
     fn the_exploration_ranks_with_the_full_evaluation_s_numbers() {
         let p = default_problem();
         let full = Evaluator::new(&p);
-        // The envelope refined everywhere, as in full: only the tolerances, the turn
-        // limit and the steps differ.
+        // The envelope refined everywhere, as in full: only the tolerances differ.
         let explore = Evaluator {
             refine_window_mm: (0.0, f64::INFINITY),
             ..full.clone().for_exploration()
@@ -401,8 +392,8 @@ mod tests {
         let (fs, es) = (full.path_settings(), explore.path_settings());
         assert_eq!(es.tol_moment_rel, EXPLORE_TOL_REL);
         assert!(fs.tol_moment_rel < EXPLORE_TOL_REL);
-        assert_eq!(es.max_turn_rad, EXPLORE_STRIDE * fs.max_turn_rad);
-        assert_eq!(es.step_max, EXPLORE_STRIDE * fs.step_max);
+        assert_eq!(es.max_turn_rad, fs.max_turn_rad);
+        assert_eq!(es.step_max, fs.step_max);
         assert_eq!(es.force_ceiling_n, fs.force_ceiling_n);
         for name in ["sample-1", "sample-2", "sample-3", "sample-4"] {
             let s = sidenotch_model::samples::instrument(name).expect("sample");
