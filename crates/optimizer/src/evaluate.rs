@@ -17,6 +17,15 @@ pub const FAILED: f64 = 10.0;
 /// 6e-6°).
 pub const REACH_TOL_RAD: f64 = 1e-7;
 
+/// Where the force query at the reach force falls short of the target, the check asks once
+/// more at this many force tolerances above it (`F (1 + 100 tol_force_rel)`: 10⁻⁶ of the
+/// force in the exploration, 10⁻¹¹ in full). The query meets the tension only to its
+/// tolerance, and where the tension is nearly flat in the angle that moves Θ by far more
+/// than [`REACH_TOL_RAD`]: the exploration reported 343 of the default search's 28 672
+/// candidates as not reaching the target that the full evaluation and a trace with short
+/// steps reach (docs/design.md).
+pub const REACH_RETRY_TOLERANCES: f64 = 100.0;
+
 /// The trace stops at this multiple of the force limit.
 pub const FORCE_CEILING: f64 = 1.5;
 
@@ -256,11 +265,19 @@ impl<'p> Evaluator<'p> {
                 } else {
                     r.force_n
                 };
-                let theta = probe.theta_at(f_check)?;
                 // Within the corrector's tolerance (the angle-constrained solve and this force
-                // query meet the same equations from two sides).
-                let reached = theta.iter().sum::<f64>() >= target - REACH_TOL_RAD;
-                if reached {
+                // query meet the same equations from two sides); where the tension is nearly
+                // flat, a little above the reach force.
+                // (A retry beyond the traced path, which ends at the target, confirms nothing.)
+                let at = |theta: &[f64]| theta.iter().sum::<f64>() >= target - REACH_TOL_RAD;
+                let reached = if at(&probe.theta_at(f_check)?) {
+                    Some(f_check)
+                } else {
+                    let retry =
+                        f_check * (1.0 + REACH_RETRY_TOLERANCES * self.settings.tol_force_rel);
+                    probe.theta_at(retry).ok().filter(|t| at(t)).map(|_| retry)
+                };
+                if let Some(f_check) = reached {
                     (Some(r.force_n), r.snap, f_check)
                 } else {
                     (None, false, p.max_force_n.min(path.max_tension()))
@@ -430,5 +447,40 @@ mod tests {
             assert!(f.failure.is_some());
             assert_eq!(f.g, vec![FAILED; constraint_count(&p, 6)]);
         }
+    }
+
+    /// Where the tension is nearly flat at the target, the exploration's force query at the
+    /// reach force (to 10⁻⁸ of the tension) falls short of the target by more than
+    /// [`REACH_TOL_RAD`]; asked again a little above it, it reaches the target. Over the
+    /// first 512 exploration candidates of 4 notches (one such candidate, 397, before the
+    /// retry; 99 reach the target),
+    /// the exploration finds the force to the target exactly where the full evaluation does,
+    /// and the same force.
+    #[test]
+    fn the_exploration_finds_the_force_to_the_target_where_the_full_evaluation_does() {
+        let p = default_problem();
+        let (full, explore) = (Evaluator::new(&p), Evaluator::new(&p).for_exploration());
+        let layout = Layout::new(&p, 4, DepthRange::of(&p).expect("depths"));
+        let force = |e: &Evaluation| e.responses.as_ref().and_then(|r| r.force_n);
+        let mut found = 0;
+        for (i, (z, _)) in crate::explore::points(&layout, 4, 512, 1)
+            .iter()
+            .enumerate()
+        {
+            let x = layout.to_x(z);
+            let (a, b) = (full.evaluate(&layout, &x), explore.evaluate(&layout, &x));
+            match (force(&a), force(&b)) {
+                (Some(fa), Some(fb)) => {
+                    assert!(
+                        (fa - fb).abs() <= 1e-6 * fa,
+                        "candidate {i}: {fa} N vs {fb} N"
+                    );
+                    found += 1;
+                }
+                (None, None) => {}
+                (fa, fb) => panic!("candidate {i}: full {fa:?} N, exploration {fb:?} N"),
+            }
+        }
+        assert!(found > 50, "{found} of 512 candidates reach the target");
     }
 }
