@@ -184,10 +184,13 @@ fn regression_a_tracer_failure_far_above_the_asked_tensions_keeps_the_path_below
 
 /// Two designs whose paths turned back onto themselves after a notch closed on a falling
 /// tension and reopened at once (each config says where): the path went back to rest
-/// (F_app1 < 0), and the part seemed never to reach 180°. A path that turns back is
-/// traced again with short steps; it must reach full closure and agree with a trace of
-/// short steps throughout (an independent run of the tracer) at every tension below its
-/// largest (at that fold maximum the state is ill-conditioned, so 0.99 of it).
+/// (F_app1 < 0), and the part seemed never to reach 180°. The step after a fold had
+/// converged onto a neighbouring branch; the corrector's contraction test
+/// (`PathSettings::max_contraction`) halves such a step, and a path that turns back all the
+/// same is traced again with short steps. Either way it must reach full closure and agree
+/// with a trace of short steps throughout (an independent run of the tracer) at every
+/// tension below its largest (at that fold maximum the state is ill-conditioned, so 0.99
+/// of it).
 #[test]
 fn regression_a_path_that_turns_back_after_a_reopening_is_traced_again() {
     let short = PathSettings {
@@ -195,34 +198,41 @@ fn regression_a_path_that_turns_back_after_a_reopening_is_traced_again() {
         step_initial: 0.01,
         ..Default::default()
     };
-    // The first turns back with this build's first trace, the second did with the build
-    // before (no longer: it checks the tracer's path there all the same).
-    for (name, reach_n, twice) in [
+    let untested = PathSettings {
+        max_contraction: f64::INFINITY,
+        ..Default::default()
+    };
+    // With the contraction test each is traced once; without it the first turns back on
+    // its first trace and is traced again, the second did with an earlier build (no
+    // longer: it checks the tracer's path there all the same).
+    for (name, reach_n, twice_untested) in [
         ("turns-back-after-a-reopening.toml", 0.225199398, true),
         ("turns-back-after-a-reopening-2.toml", 0.400373403, false),
     ] {
-        let model = regression(name);
-        let mut solver = Solver::new(&model);
-        let path = solver.loading_path().unwrap();
-        assert!(path.is_complete() && path.stopped().is_none(), "{name}");
-        assert_eq!(path.counts().traced_twice, twice, "{name}");
-        assert!((0..path.len()).all(|k| path.f_app1(k) >= 0.0), "{name}");
-        let top = path.max_tension();
-        let mut reference = Solver::with_settings(&model, short).unwrap();
-        assert!(reference.loading_path().unwrap().is_complete(), "{name}");
-        assert!((reference.loading_path().unwrap().max_tension() - top).abs() < 1e-9);
-        for f in grid(0.99 * top, 60) {
-            let (a, b) = (solver.loading(f).unwrap(), reference.loading(f).unwrap());
-            assert!(a.residuals.ok(), "{name} at {f} N");
-            assert!((a.theta_rad - b.theta_rad).abs() < 1e-9, "{name} at {f} N");
-            assert_eq!(
-                a.multiple_equilibria, b.multiple_equilibria,
-                "{name} at {f} N"
-            );
+        for (settings, twice) in [(PathSettings::default(), false), (untested, twice_untested)] {
+            let model = regression(name);
+            let mut solver = Solver::with_settings(&model, settings).unwrap();
+            let path = solver.loading_path().unwrap();
+            assert!(path.is_complete() && path.stopped().is_none(), "{name}");
+            assert_eq!(path.counts().traced_twice, twice, "{name}");
+            assert!((0..path.len()).all(|k| path.f_app1(k) >= 0.0), "{name}");
+            let top = path.max_tension();
+            let mut reference = Solver::with_settings(&model, short).unwrap();
+            assert!(reference.loading_path().unwrap().is_complete(), "{name}");
+            assert!((reference.loading_path().unwrap().max_tension() - top).abs() < 1e-9);
+            for f in grid(0.99 * top, 60) {
+                let (a, b) = (solver.loading(f).unwrap(), reference.loading(f).unwrap());
+                assert!(a.residuals.ok(), "{name} at {f} N");
+                assert!((a.theta_rad - b.theta_rad).abs() < 1e-9, "{name} at {f} N");
+                assert_eq!(
+                    a.multiple_equilibria, b.multiple_equilibria,
+                    "{name} at {f} N"
+                );
+            }
+            // The design question the part failed: the force that reaches 180°.
+            let r = solver.force_to_reach(std::f64::consts::PI).unwrap();
+            let f = r.expect("reaches 180°").force_n;
+            assert!((f - reach_n).abs() < 1e-8, "{name}: {f} N");
         }
-        // The design question the part failed: the force that reaches 180°.
-        let r = solver.force_to_reach(std::f64::consts::PI).unwrap();
-        let f = r.expect("reaches 180°").force_n;
-        assert!((f - reach_n).abs() < 1e-8, "{name}: {f} N");
     }
 }

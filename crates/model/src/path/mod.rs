@@ -46,6 +46,11 @@ pub struct PathSettings {
     pub step_min: f64,
     /// Largest turn of the tangent per step \[rad\]. Default 0.4.
     pub max_turn_rad: f64,
+    /// Largest ratio of a trial step's second Newton update to its first; a step whose
+    /// corrector contracts more slowly is halved (it started outside the quadratic basin
+    /// of the point it converged to, which may lie on a neighbouring branch closer than
+    /// the step's reach: docs/model.md §5). Default 0.2; ∞ turns the test off.
+    pub max_contraction: f64,
     /// Newton iterations per corrector. Default 10.
     pub newton_max_iter: usize,
     /// Moment residual the corrector reaches, absolute floor \[N·mm\]. Default 1e-11.
@@ -85,6 +90,7 @@ impl Default for PathSettings {
             step_max: 0.5,
             step_min: 1e-9,
             max_turn_rad: 0.4,
+            max_contraction: 0.2,
             newton_max_iter: 10,
             tol_moment_nmm: 1e-11,
             tol_moment_rel: 1e-13,
@@ -163,6 +169,7 @@ impl PathSettings {
             );
         }
         for (field, v) in [
+            ("max_contraction", self.max_contraction),
             ("force_ceiling_n", self.force_ceiling_n),
             ("angle_ceiling_rad", self.angle_ceiling_rad),
         ] {

@@ -57,6 +57,9 @@ pub struct Continuation<'c, 'm> {
     pub(super) closed: u64,
     /// Scratch vectors of the force queries (ends of the segment, natural iterate).
     pub(super) query: [Vec<f64>; 4],
+    /// Sizes (largest component) of the last correction's first two Newton updates, 0
+    /// where it took fewer.
+    pub(super) newton_steps: [f64; 2],
 }
 
 impl<'c, 'm> Continuation<'c, 'm> {
@@ -84,6 +87,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
                 vec![0.0; dim],
                 vec![0.0; dim],
             ],
+            newton_steps: [0.0; 2],
         };
         c.set_closed(0);
         c
@@ -284,6 +288,9 @@ impl<'c, 'm> Continuation<'c, 'm> {
             }
             if let Constraint::Theta { j, value } = con {
                 y[1 + j] = value;
+            }
+            if let Some(s) = self.newton_steps.get_mut(it) {
+                *s = step;
             }
             if let Some((center, radius)) = reach {
                 let d2: f64 = y.iter().zip(center).map(|(a, b)| (a - b).powi(2)).sum();

@@ -401,6 +401,7 @@ impl Continuation<'_, '_> {
         // A correction that leaves the step's reach is thrown away: stop it there.
         let reach = (h > CORNER_STEP).then_some((&y_pred[..], REACH_ABORT * MAX_CORRECTION * h));
         // (A correction stopped there lies beyond 0.3 h: not `near` below.)
+        self.newton_steps = [0.0; 2];
         let corrected = self
             .correct_within(y_new, Constraint::Arc { t, y0: y, sigma: h }, reach)
             .map(|_| ());
@@ -410,7 +411,9 @@ impl Continuation<'_, '_> {
             .map(|i| (y_new[i] - y_pred[i]).powi(2))
             .sum::<f64>()
             .sqrt();
-        let near = moved <= MAX_CORRECTION * h || h <= CORNER_STEP;
+        let [first, second] = self.newton_steps;
+        let near = h <= CORNER_STEP
+            || (moved <= MAX_CORRECTION * h && second <= self.settings.max_contraction * first);
         let ok = corrected.is_ok() && near && self.tangent_here(t, t_new, y_new).is_ok();
         let turn = if ok {
             let dot: f64 = t.iter().zip(t_new.iter()).map(|(a, b)| a * b).sum();

@@ -198,6 +198,13 @@ fn path_settings_are_checked_naming_the_field() {
             },
             "PathSettings.force_ceiling_n: 0 must be positive",
         ),
+        (
+            PathSettings {
+                max_contraction: -1.0,
+                ..PathSettings::default()
+            },
+            "PathSettings.max_contraction: -1 must be positive (∞ for none)",
+        ),
     ] {
         let e = Solver::with_settings(&model, settings)
             .err()
