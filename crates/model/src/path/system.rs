@@ -32,6 +32,14 @@ pub(super) enum Constraint<'a> {
     Tension { target: f64 },
 }
 
+/// A converged correction: its Newton iterations and the sizes (largest component) of its
+/// first two updates (0 where it took fewer), whose ratio tells how fast it contracted.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Corrected {
+    pub(super) iterations: usize,
+    pub(super) updates: [f64; 2],
+}
+
 /// Workspace of the continuation for one chain; allocation happens once, here.
 ///
 /// Vectors `y` and tangents are full length `n + 1`: `y[0] = F_app1 / F_ref`,
@@ -57,9 +65,6 @@ pub struct Continuation<'c, 'm> {
     pub(super) closed: u64,
     /// Scratch vectors of the force queries (ends of the segment, natural iterate).
     pub(super) query: [Vec<f64>; 4],
-    /// Sizes (largest component) of the last correction's first two Newton updates, 0
-    /// where it took fewer.
-    pub(super) newton_steps: [f64; 2],
 }
 
 impl<'c, 'm> Continuation<'c, 'm> {
@@ -87,7 +92,6 @@ impl<'c, 'm> Continuation<'c, 'm> {
                 vec![0.0; dim],
                 vec![0.0; dim],
             ],
-            newton_steps: [0.0; 2],
         };
         c.set_closed(0);
         c
@@ -217,7 +221,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
     /// for [`Continuation::tangent_here`].
     pub(super) fn correct(&mut self, y: &mut [f64], con: Constraint<'_>) -> Result<usize> {
         match self.correct_within(y, con, None)? {
-            Some(it) => Ok(it),
+            Some(c) => Ok(c.iterations),
             None => Err(self.fail("corrector left its reach", y)),
         }
     }
@@ -225,15 +229,17 @@ impl<'c, 'm> Continuation<'c, 'm> {
     /// [`Continuation::correct`] that gives up as soon as an iterate lies farther than
     /// `reach.1` from `reach.0`, with `Ok(None)` (no error is built: a trial step whose
     /// correction goes that far is shortened anyway, and the evaluations to converge
-    /// there would be thrown away). Otherwise the iterations, as `correct` returns them.
+    /// there would be thrown away). Otherwise the iterations, as `correct` returns them,
+    /// and the sizes of the first two updates.
     pub(super) fn correct_within(
         &mut self,
         y: &mut [f64],
         con: Constraint<'_>,
         reach: Option<(&[f64], f64)>,
-    ) -> Result<Option<usize>> {
+    ) -> Result<Option<Corrected>> {
         let n = self.n;
         let max_iter = self.settings.newton_max_iter;
+        let mut updates = [0.0; 2];
         for it in 0..=max_iter {
             self.load(y);
             let m = self.open.len();
@@ -272,7 +278,10 @@ impl<'c, 'm> Continuation<'c, 'm> {
                 }
             }
             if done && it > 0 {
-                return Ok(Some(it));
+                return Ok(Some(Corrected {
+                    iterations: it,
+                    updates,
+                }));
             }
             if it == max_iter {
                 break;
@@ -289,7 +298,7 @@ impl<'c, 'm> Continuation<'c, 'm> {
             if let Constraint::Theta { j, value } = con {
                 y[1 + j] = value;
             }
-            if let Some(s) = self.newton_steps.get_mut(it) {
+            if let Some(s) = updates.get_mut(it) {
                 *s = step;
             }
             if let Some((center, radius)) = reach {
@@ -687,7 +696,7 @@ mod tests {
             (out, y, c.ev.evaluations)
         };
         let (full, y_full, evals_full) = run(None);
-        assert!(full.is_some_and(|it| it >= 2) && evals_full >= 3);
+        assert!(full.is_some_and(|c| c.iterations >= 2) && evals_full >= 3);
         let moved = y_full.iter().map(|v| v * v).sum::<f64>().sqrt();
         assert!(moved > 0.05, "moves {moved}");
         let (out, _, evals) = run(Some(1e-3));

@@ -401,19 +401,20 @@ impl Continuation<'_, '_> {
         // A correction that leaves the step's reach is thrown away: stop it there.
         let reach = (h > CORNER_STEP).then_some((&y_pred[..], REACH_ABORT * MAX_CORRECTION * h));
         // (A correction stopped there lies beyond 0.3 h: not `near` below.)
-        self.newton_steps = [0.0; 2];
-        let corrected = self
-            .correct_within(y_new, Constraint::Arc { t, y0: y, sigma: h }, reach)
-            .map(|_| ());
+        let corrected = self.correct_within(y_new, Constraint::Arc { t, y0: y, sigma: h }, reach);
+        // It must contract fast (a correction stopped or failed is not `ok` anyway).
+        let contracted = match corrected {
+            Ok(Some(c)) => c.updates[1] <= self.settings.max_contraction * c.updates[0],
+            _ => true,
+        };
+        let corrected = corrected.map(|_| ());
         // The corrector must stay close to the prediction: a long way means the path
         // bends within the step more than its end tangents show.
         let moved = (0..dim)
             .map(|i| (y_new[i] - y_pred[i]).powi(2))
             .sum::<f64>()
             .sqrt();
-        let [first, second] = self.newton_steps;
-        let near = h <= CORNER_STEP
-            || (moved <= MAX_CORRECTION * h && second <= self.settings.max_contraction * first);
+        let near = h <= CORNER_STEP || (moved <= MAX_CORRECTION * h && contracted);
         let ok = corrected.is_ok() && near && self.tangent_here(t, t_new, y_new).is_ok();
         let turn = if ok {
             let dot: f64 = t.iter().zip(t_new.iter()).map(|(a, b)| a * b).sum();
