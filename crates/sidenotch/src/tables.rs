@@ -213,32 +213,49 @@ type NotchNumber = fn(&NotchState) -> f64;
 /// A point of a notch's state \[mm\].
 type NotchPoint = fn(&NotchState) -> [f64; 2];
 
+/// A key of a notch's JSON record with the bytes written before its value
+/// (`,"key":`), so that a record of 10⁴ states is not assembled from 10⁶ key pieces.
+macro_rules! field {
+    ($key:literal, $value:expr) => {
+        ($key, concat!(",\"", $key, "\":"), $value)
+    };
+    // A point: the array's opening bracket is written with the key.
+    ($key:literal [], $value:expr) => {
+        ($key, concat!(",\"", $key, "\":["), $value)
+    };
+}
+
 /// The numbers of a notch's JSON record after `notch`, in order (then `closed` and the
-/// points `o0_mm`–`o3_mm`).
-const NOTCH_NUMBERS: [(&str, NotchNumber); 14] = [
-    ("theta_deg", |n| n.theta_rad.to_degrees()),
-    ("kappa_per_mm", |n| n.kappa_per_mm),
-    ("moment_nmm", |n| n.moment_nmm),
-    ("beam_moment_nmm", |n| n.beam_moment_nmm),
-    ("contact_moment_nmm", |n| n.contact_moment_nmm),
-    ("strain", |n| n.strain),
-    ("neutral_axis_mm", |n| n.neutral_axis_mm),
-    ("peak_tension_strain", |n| n.peak_tension_strain),
-    ("peak_compression_strain", |n| n.peak_compression_strain),
-    ("e_eq_mpa", |n| n.e_eq_mpa),
-    ("beta_rad", |n| n.beta_rad),
-    ("normal_force_n", |n| n.normal_force_n),
-    ("friction_force_n", |n| n.friction_force_n),
-    ("tension_n", |n| n.tension_n),
+/// points `o0_mm`–`o3_mm`): key, the key as written, value.
+const NOTCH_NUMBERS: [(&str, &str, NotchNumber); 14] = [
+    field!("theta_deg", |n| n.theta_rad.to_degrees()),
+    field!("kappa_per_mm", |n| n.kappa_per_mm),
+    field!("moment_nmm", |n| n.moment_nmm),
+    field!("beam_moment_nmm", |n| n.beam_moment_nmm),
+    field!("contact_moment_nmm", |n| n.contact_moment_nmm),
+    field!("strain", |n| n.strain),
+    field!("neutral_axis_mm", |n| n.neutral_axis_mm),
+    field!("peak_tension_strain", |n| n.peak_tension_strain),
+    field!("peak_compression_strain", |n| n.peak_compression_strain),
+    field!("e_eq_mpa", |n| n.e_eq_mpa),
+    field!("beta_rad", |n| n.beta_rad),
+    field!("normal_force_n", |n| n.normal_force_n),
+    field!("friction_force_n", |n| n.friction_force_n),
+    field!("tension_n", |n| n.tension_n),
 ];
 
-/// The points of a notch's JSON record.
-const NOTCH_POINTS: [(&str, NotchPoint); 4] = [
-    ("o0_mm", |n| n.o0),
-    ("o1_mm", |n| n.o1),
-    ("o2_mm", |n| n.o2),
-    ("o3_mm", |n| n.o3),
+/// The points of a notch's JSON record: key, the key as written with the array's
+/// opening bracket, value.
+const NOTCH_POINTS: [(&str, &str, NotchPoint); 4] = [
+    field!("o0_mm" [], |n| n.o0),
+    field!("o1_mm" [], |n| n.o1),
+    field!("o2_mm" [], |n| n.o2),
+    field!("o3_mm" [], |n| n.o3),
 ];
+
+/// Bytes reserved for a notch's compact JSON record before it is written (the records
+/// of sample 1's table over 10⁴ tensions take 440–733).
+const NOTCH_JSON_RESERVE: usize = 1024;
 
 /// Notch `j` (from 1) of a state, serialized as [`NOTCH_NUMBERS`] say.
 struct NotchJson<'a>(usize, &'a NotchState);
@@ -249,11 +266,11 @@ impl Serialize for NotchJson<'_> {
         let n = self.1;
         let mut m = ser.serialize_map(Some(2 + NOTCH_NUMBERS.len() + NOTCH_POINTS.len()))?;
         m.serialize_entry("notch", &self.0)?;
-        for (key, value) in NOTCH_NUMBERS {
+        for (key, _, value) in NOTCH_NUMBERS {
             m.serialize_entry(key, &value(n))?;
         }
         m.serialize_entry("closed", &n.closed)?;
-        for (key, value) in NOTCH_POINTS {
+        for (key, _, value) in NOTCH_POINTS {
             m.serialize_entry(key, &value(n))?;
         }
         m.end()
@@ -272,12 +289,11 @@ fn push_json_number(out: &mut String, x: f64) {
 /// Append the compact JSON of notch `j` (from 1): the bytes serde_json writes for
 /// [`NotchJson`], without its machinery (a table of 10⁴ states has 10⁶ numbers).
 fn push_notch_json(out: &mut String, j: usize, n: &NotchState) {
+    out.reserve(NOTCH_JSON_RESERVE);
     out.push_str("{\"notch\":");
-    out.push_str(&j.to_string());
-    for (key, value) in NOTCH_NUMBERS {
-        out.push_str(",\"");
-        out.push_str(key);
-        out.push_str("\":");
+    out.push_str(itoa::Buffer::new().format(j));
+    for (_, written, value) in NOTCH_NUMBERS {
+        out.push_str(written);
         push_json_number(out, value(n));
     }
     out.push_str(if n.closed {
@@ -285,11 +301,9 @@ fn push_notch_json(out: &mut String, j: usize, n: &NotchState) {
     } else {
         ",\"closed\":false"
     });
-    for (key, value) in NOTCH_POINTS {
+    for (_, written, value) in NOTCH_POINTS {
         let [x, y] = value(n);
-        out.push_str(",\"");
-        out.push_str(key);
-        out.push_str("\":[");
+        out.push_str(written);
         push_json_number(out, x);
         out.push(',');
         push_json_number(out, y);
