@@ -68,6 +68,46 @@ fn regression_unloading_from_closure_with_a_kink_at_theta_max() {
     );
 }
 
+/// A fold before a closure inside one step: past the closure the step's end lies on the
+/// branch with the notch still open, where the tension rises again, so the step's ends
+/// showed no fold. The maximum of 1.262407 N before notch 8 closes went unlocated (the
+/// highest stored point was 1.262327 N), and a force query between the two found the
+/// state after the closure. The tension's rate at the closure now shows the fold (the
+/// step is shortened until it is located).
+#[test]
+fn regression_a_fold_before_a_closure_that_the_step_ends_do_not_show() {
+    let model = regression("unload-kink-at-closure.toml");
+    let mut solver = Solver::new(&model);
+    let path = solver.loading_path().unwrap();
+    let folds = path.folds();
+    let fold = *folds
+        .iter()
+        .find(|f| f.maximum && (f.force_n - 1.2624).abs() < 1e-3)
+        .unwrap_or_else(|| panic!("no fold at 1.2624 N: {folds:?}"));
+    assert!((fold.force_n - 1.262407).abs() < 1e-6, "{fold:?}");
+    assert_eq!(path.kind(fold.point), PointKind::FoldMax);
+    assert_eq!(path.kind(fold.point + 1), PointKind::Closure(7));
+    // Between the highest point of a trace that misses the fold and the fold: the branch
+    // before notch 8 closes, below the fold's angle.
+    let s = solver.loading(1.26237).unwrap();
+    assert!(s.residuals.ok());
+    assert!(!s.notches[7].closed);
+    assert!(
+        s.theta_rad < fold.theta_rad,
+        "{} ≥ {}",
+        s.theta_rad,
+        fold.theta_rad
+    );
+    assert!(s.multiple_equilibria);
+    let snaps = solver.snap_throughs().unwrap();
+    assert!(
+        snaps
+            .iter()
+            .any(|t| (t.force_n - fold.force_n).abs() < 1e-9),
+        "{snaps:?}"
+    );
+}
+
 /// The fold locator once failed in its corrector inside an accepted step of this design;
 /// the trace now shortens the step instead of giving up, and completes.
 #[test]

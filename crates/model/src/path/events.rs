@@ -95,7 +95,7 @@ impl Continuation<'_, '_> {
         let mut side = 0i8;
         let mut trial: Option<(f64, f64)> = None;
         let ftol = 1e-12 * ra.abs().max(rb.abs());
-        let mut sigma = h * hermite_extremum(f_a, h * ra, f_b, h * rb).unwrap_or(ra / (ra - rb));
+        let mut sigma = fold_first_trial((f_a, ra), (f_b, rb), h);
         for _ in 0..60 {
             match &last {
                 None => super::locate::hermite(st.ya, st.ta, st.yb, st.tb, h, sigma / h, out),
@@ -172,6 +172,13 @@ impl Continuation<'_, '_> {
 /// The extremum inside (0, 1) of the cubic Hermite polynomial with end values `a`, `b`
 /// and end slopes (per unit of the interval) `da`, `db` of opposite signs: the root of its
 /// derivative `A w² + B w + C` ([`hermite_slope`]) there (None where there is none inside).
+/// The fold locator's first trial on a step of length `h` whose ends have tensions and
+/// rates `(f, dF_t/ds)` of opposite rates: the extremum of their cubic Hermite, else
+/// where the rate's line crosses zero.
+pub(super) fn fold_first_trial((f_a, ra): (f64, f64), (f_b, rb): (f64, f64), h: f64) -> f64 {
+    h * hermite_extremum(f_a, h * ra, f_b, h * rb).unwrap_or(ra / (ra - rb))
+}
+
 fn hermite_extremum(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
     let [qa, qb, qc] = hermite_slope(a, da, b, db);
     let inside = |w: f64| (w > 0.0 && w < 1.0).then_some(w);

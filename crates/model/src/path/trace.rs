@@ -3,6 +3,7 @@
 
 use crate::error::{ModelError, Result};
 
+use super::events::fold_first_trial;
 use super::retrace::{RETRACE_STEP_MAX, after_retry, turned_back};
 use super::system::{Constraint, Continuation};
 use super::{Path, PointData, PointKind, SegData};
@@ -47,8 +48,10 @@ struct Trial {
 
 /// What the events inside one trial step call for.
 enum Events {
-    /// The first event along the step and its arclength, or none.
-    Found(Option<(f64, PointKind)>),
+    /// The first event along the step and its arclength, or none; `true` when the event is
+    /// a contact whose incoming tangent is already in the step's tangent buffer, with the
+    /// chain evaluated there.
+    Found(Option<(f64, PointKind)>, bool),
     /// A contact moment rises and falls inside the step: a shorter step.
     Shorter,
     /// An event the step brackets but cannot locate: a shorter step, or the error when
@@ -280,16 +283,16 @@ impl Continuation<'_, '_> {
                 tb: &t_new,
                 h,
             };
-            let best = match self.step_events(
+            let (best, tangent_ready) = match self.step_events(
                 step,
                 &here,
                 &next,
                 rate_a,
                 &theta_max,
                 &mut y_ev,
-                &mut y_best,
+                (&mut y_best, &mut t_ev),
             ) {
-                Events::Found(best) => best,
+                Events::Found(best, ready) => (best, ready),
                 Events::Shorter => {
                     path.counts.reject(self.ev.evaluations - evals_before);
                     h *= 0.5;
@@ -324,8 +327,11 @@ impl Continuation<'_, '_> {
                     }
                 }
                 Some((_, kind)) => {
-                    // Incoming tangent at the event, in the current system.
-                    self.tangent(&y_best, &t, &mut t_ev)?;
+                    // Incoming tangent at the event, in the current system (a contact's
+                    // was found with it).
+                    if !tangent_ready {
+                        self.tangent(&y_best, &t, &mut t_ev)?;
+                    }
                     // A closed notch whose contact moment is negative at the event has
                     // reopened before it, inside the step, though the step's end (past
                     // the event) shows no reopening: a shorter step finds it first.
@@ -442,7 +448,7 @@ impl Continuation<'_, '_> {
         rate_a: f64,
         theta_max: &[f64],
         y_ev: &mut [f64],
-        y_best: &mut Vec<f64>,
+        (y_best, t_best): (&mut Vec<f64>, &mut [f64]),
     ) -> Events {
         let n = self.n;
         let h = step.h;
@@ -453,36 +459,41 @@ impl Continuation<'_, '_> {
             .filter(|j| self.closed >> j & 1 == 1)
             .map(|j| (j, self.contact(j), self.contact_rate(j, t_new)))
             .collect();
-        // Candidate events on this step.
+        // Candidate events on this step: the first along it (a contact before a fold within
+        // `COINCIDENT` of the step).
         let mut best: Option<(f64, PointKind)> = None;
         let mut best_is_contact = false;
-        let mut offer =
-            |sigma: f64, kind: PointKind, contact: bool, y_cand: &[f64], y_best: &mut Vec<f64>| {
-                let better = match best {
-                    None => true,
-                    Some((b, _)) => {
-                        if contact && !best_is_contact {
-                            sigma < b + COINCIDENT * h
-                        } else if !contact && best_is_contact {
-                            sigma < b - COINCIDENT * h
-                        } else {
-                            sigma < b
-                        }
+        let mut offer = |best: &mut Option<(f64, PointKind)>,
+                         sigma: f64,
+                         kind: PointKind,
+                         contact: bool,
+                         y_cand: &[f64],
+                         y_best: &mut Vec<f64>| {
+            let better = match *best {
+                None => true,
+                Some((b, _)) => {
+                    if contact && !best_is_contact {
+                        sigma < b + COINCIDENT * h
+                    } else if !contact && best_is_contact {
+                        sigma < b - COINCIDENT * h
+                    } else {
+                        sigma < b
                     }
-                };
-                if better {
-                    best = Some((sigma, kind));
-                    best_is_contact = contact;
-                    y_best.copy_from_slice(y_cand);
                 }
             };
+            if better {
+                *best = Some((sigma, kind));
+                best_is_contact = contact;
+                y_best.copy_from_slice(y_cand);
+            }
+        };
         let mut event_error: Option<crate::error::ModelError> = None;
         for &j in &self.open.clone() {
             let ea = y[1 + j] - theta_max[j];
             let eb = y_new[1 + j] - theta_max[j];
             if ea < 0.0 && eb > 0.0 {
                 match self.locate_contact(step, j, ea, eb, y_ev) {
-                    Ok(sig) => offer(sig, PointKind::Closure(j), true, y_ev, y_best),
+                    Ok(sig) => offer(&mut best, sig, PointKind::Closure(j), true, y_ev, y_best),
                     Err(e) => {
                         event_error = Some(e);
                         break;
@@ -529,7 +540,7 @@ impl Continuation<'_, '_> {
                     && (lb < -next.noise || (la > here.noise && rate_b < 0.0))
                 {
                     match self.locate_contact(step, j, la, lb, y_ev) {
-                        Ok(sig) => offer(sig, PointKind::Reopen(j), true, y_ev, y_best),
+                        Ok(sig) => offer(&mut best, sig, PointKind::Reopen(j), true, y_ev, y_best),
                         Err(e) => {
                             event_error = Some(e);
                             break;
@@ -538,7 +549,38 @@ impl Continuation<'_, '_> {
                 }
             }
         }
-        if rate_a * next.rate < 0.0 {
+        let mut fold_in_step = rate_a * next.rate < 0.0;
+        let mut tangent_ready = false;
+        // Where the fold of a step that brackets one is first looked for.
+        let fold_guess = || fold_first_trial((here.f_t, rate_a), (next.f_t, next.rate), h);
+        if let (None, Some((sigma_c, _))) = (&event_error, best)
+            && (!fold_in_step || fold_guess() > sigma_c)
+        {
+            // The first contact's incoming tangent (the event's, if it stays first): where
+            // the tension's rate has the sign of the step's start there, a fold the step
+            // brackets lies beyond the contact, on a branch the path leaves at it, and
+            // is not located. (Where the fold is expected before the contact, it is
+            // located first, as the event to take.)
+            if let Err(e) = self.tangent(y_best, step.ta, t_best) {
+                return Events::Unlocated(e);
+            }
+            tangent_ready = true;
+            let (f_c, rate_c) = (self.ev.tension(), self.tension_rate(t_best));
+            if rate_a * rate_c < 0.0 {
+                // A fold before the contact that the step's ends do not show: a shorter
+                // step separates them.
+                if !fold_in_step && h > 4.0 * step_min && sigma_c > 0.0 {
+                    return Events::Shorter;
+                }
+            } else {
+                // Two folds before the contact: a shorter step.
+                if (f_c - here.f_t) * rate_a < 0.0 && h > 4.0 * step_min && sigma_c > 0.0 {
+                    return Events::Shorter;
+                }
+                fold_in_step = false;
+            }
+        }
+        if fold_in_step {
             let kind = if rate_a > 0.0 {
                 PointKind::FoldMax
             } else {
@@ -546,14 +588,17 @@ impl Continuation<'_, '_> {
             };
             if event_error.is_none() {
                 match self.locate_fold(step, (here.f_t, rate_a), (next.f_t, next.rate), y_ev) {
-                    Ok(sig) => offer(sig, kind, false, y_ev, y_best),
+                    Ok(sig) => {
+                        tangent_ready = false;
+                        offer(&mut best, sig, kind, false, y_ev, y_best);
+                    }
                     Err(e) => event_error = Some(e),
                 }
             }
         }
         match event_error {
             Some(e) => Events::Unlocated(e),
-            None => Events::Found(best),
+            None => Events::Found(best, tangent_ready),
         }
     }
 
