@@ -276,3 +276,82 @@ fn regression_a_path_that_turns_back_after_a_reopening_is_traced_again() {
         }
     }
 }
+
+/// A step aimed at the closure its tangent predicts (`PathSettings::aim_at_closures`)
+/// ends on the closure that stepping past it and locating it finds: on the samples and
+/// on every regression config, the same contact events and folds in the same order at
+/// the same tensions, and the same states at tensions between them, in fewer
+/// evaluations wherever the path reaches full closure.
+#[test]
+fn aimed_closure_steps_trace_the_same_path_in_fewer_evaluations() {
+    let past = PathSettings {
+        aim_at_closures: false,
+        ..Default::default()
+    };
+    let mut models: Vec<(String, sidenotch_model::Model)> = sidenotch_model::samples::SAMPLES
+        .iter()
+        .map(|(name, _, _)| {
+            let inst = sidenotch_model::samples::instrument(name).unwrap();
+            (name.to_string(), inst.model().clone())
+        })
+        .collect();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/regressions");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .filter(|f| f.ends_with(".toml"))
+        .collect();
+    files.sort();
+    models.extend(files.iter().map(|f| (f.clone(), regression(f))));
+    for (name, model) in &models {
+        let mut aimed = Solver::new(model);
+        let mut stepped = Solver::with_settings(model, past).unwrap();
+        let (a, b) = (
+            aimed.loading_path().unwrap(),
+            stepped.loading_path().unwrap(),
+        );
+        let events = |p: &sidenotch_model::Path| -> Vec<(PointKind, f64)> {
+            (1..p.len())
+                .filter(|&k| p.kind(k) != PointKind::Step)
+                .map(|k| (p.kind(k), p.tension(k)))
+                .collect()
+        };
+        let (ea, eb) = (events(a), events(b));
+        let kinds = |e: &[(PointKind, f64)]| e.iter().map(|x| x.0).collect::<Vec<_>>();
+        assert_eq!(kinds(&ea), kinds(&eb), "{name}");
+        for ((kind, fa), (_, fb)) in ea.iter().zip(&eb) {
+            assert!(
+                (fa - fb).abs() <= 1e-9 * fa.abs().max(1.0),
+                "{name} {kind:?}: {fa} vs {fb}"
+            );
+        }
+        // (A path that stalls before full closure takes its steps until it fails: its
+        // count says nothing.)
+        assert_eq!(a.is_complete(), b.is_complete(), "{name}");
+        assert!(
+            !a.is_complete() || a.evaluations() < b.evaluations(),
+            "{name}: {} aimed, {} stepped past",
+            a.evaluations(),
+            b.evaluations()
+        );
+        // Midway between consecutive stored tensions of the aimed path, below its highest.
+        let top = a.max_tension().min(b.max_tension());
+        let forces: Vec<f64> = (1..a.len())
+            .map(|k| 0.5 * (a.tension(k - 1) + a.tension(k)))
+            .filter(|&f| f > 0.0 && f < 0.99 * top)
+            .collect();
+        let (sa, sb) = (
+            aimed.loading_curve(&forces).unwrap(),
+            stepped.loading_curve(&forces).unwrap(),
+        );
+        for (f, (x, y)) in forces.iter().zip(sa.iter().zip(&sb)) {
+            assert!(x.residuals.ok() && y.residuals.ok(), "{name} at {f} N");
+            assert!(
+                (x.theta_rad - y.theta_rad).abs() <= 1e-8,
+                "{name} at {f} N: Θ {} vs {}",
+                x.theta_rad,
+                y.theta_rad
+            );
+        }
+    }
+}

@@ -267,15 +267,20 @@ impl<'p> Evaluator<'p> {
                 };
                 // Within the corrector's tolerance (the angle-constrained solve and this force
                 // query meet the same equations from two sides); where the tension is nearly
-                // flat, a little above the reach force.
-                // (A retry beyond the traced path, which ends at the target, confirms nothing.)
+                // flat, a little above the reach force, at most at the traced path's highest
+                // tension (the path ends at the target: beyond it a query confirms nothing,
+                // and where the tension peaks just past the target, its peak does).
                 let at = |theta: &[f64]| theta.iter().sum::<f64>() >= target - REACH_TOL_RAD;
+                let highest = probe.path().max_tension();
                 let reached = if at(&probe.theta_at(f_check)?) {
                     Some(f_check)
                 } else {
-                    let retry =
-                        f_check * (1.0 + REACH_RETRY_TOLERANCES * self.settings.tol_force_rel);
-                    probe.theta_at(retry).ok().filter(|t| at(t)).map(|_| retry)
+                    let retry = (f_check
+                        * (1.0 + REACH_RETRY_TOLERANCES * self.settings.tol_force_rel))
+                        .min(highest);
+                    (retry > f_check)
+                        .then(|| probe.theta_at(retry).ok().filter(|t| at(t)).map(|_| retry))
+                        .flatten()
                 };
                 if let Some(f_check) = reached {
                     (Some(r.force_n), r.snap, f_check)
@@ -482,5 +487,44 @@ mod tests {
             }
         }
         assert!(found > 50, "{found} of 512 candidates reach the target");
+    }
+
+    /// A candidate of the default search whose tension peaks 4.3·10⁻⁷ N above the force
+    /// that bends it to 180°, where its traced path ends (the angle ceiling): the force
+    /// query at the reach force falls short by 4.9·10⁻⁷ rad, and the second query, above
+    /// the peak, lay beyond the path. It is asked at the peak instead, and finds the force
+    /// the full evaluation finds.
+    #[test]
+    fn a_reach_just_below_the_path_s_last_peak_is_confirmed_at_the_peak() {
+        let p = default_problem();
+        let layout = Layout::new(&p, 6, DepthRange::of(&p).expect("depths"));
+        let x = [
+            2.082681511,
+            2.14302526,
+            2.112153019,
+            2.099844259,
+            2.13476206,
+            2.137073324,
+            0.691404705,
+            1.69523788,
+            2.24104882,
+            2.144376231,
+            0.663947682,
+            0.929430904,
+            1.598030806,
+            0.744989395,
+            1.438187242,
+            1.211311698,
+            0.743602395,
+            1.854414523,
+        ];
+        let force = |e: Evaluator<'_>| e.evaluate(&layout, &x).responses.and_then(|r| r.force_n);
+        let full = force(Evaluator::new(&p)).expect("the full evaluation reaches 180°");
+        let explore = force(Evaluator::new(&p).for_exploration()).expect("so does the exploration");
+        assert!((full - 0.99571838).abs() < 1e-7, "{full} N");
+        assert!(
+            (explore - full).abs() <= 1e-8 * full,
+            "{explore} N vs {full} N"
+        );
     }
 }

@@ -1,12 +1,29 @@
-//! Events located inside a traced step: a notch reaching θ_max (or its contact moment
-//! reaching zero) and a fold of the tension.
+//! Events inside a traced step, which of them comes first, and locating them: a notch
+//! reaching θ_max (or its contact moment reaching zero) and a fold of the tension.
 
 use crate::error::{ModelError, Result};
 use crate::roots::{Bracket, brent};
 
+use super::PointKind;
 use super::locate::hermite_slope;
 use super::system::{Constraint, Continuation};
-use super::trace::{CORNER_STEP, Step};
+use super::trace::{CORNER_STEP, Here, Step};
+
+/// Two events closer than this fraction of the step are the same point.
+const COINCIDENT: f64 = 1e-7;
+
+/// What the events inside one trial step call for.
+pub(super) enum Events {
+    /// The first event along the step and its arclength, or none; `true` when the event is
+    /// a contact whose incoming tangent is already in the step's tangent buffer, with the
+    /// chain evaluated there.
+    Found(Option<(f64, PointKind)>, bool),
+    /// A contact moment rises and falls inside the step: a shorter step.
+    Shorter,
+    /// An event the step brackets but cannot locate: a shorter step, or the error when
+    /// the step cannot shrink.
+    Unlocated(ModelError),
+}
 
 impl Continuation<'_, '_> {
     /// Locate a contact event of notch j on the step: directly by Newton on
@@ -167,18 +184,185 @@ impl Continuation<'_, '_> {
         }
         Err(self.fail("fold not located along the step", st.ya))
     }
+
+    /// The events inside one accepted step, from its start `here` to its end `next`
+    /// (where the chain is evaluated): notches that close, notches that reopen, a fold of
+    /// the tension; the first of them along the step (a contact event before a fold at the
+    /// same point), its point in `y_best`.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn step_events(
+        &mut self,
+        step: Step<'_>,
+        here: &Here,
+        next: &Here,
+        rate_a: f64,
+        theta_max: &[f64],
+        y_ev: &mut [f64],
+        (y_best, t_best): (&mut Vec<f64>, &mut [f64]),
+    ) -> Events {
+        let n = self.n;
+        let h = step.h;
+        let (y, y_new, t_new) = (step.ya, step.yb, step.tb);
+        let step_min = self.settings.step_min;
+        // Contact moments at the step's end and their rates along the path there.
+        let lam_new: Vec<(usize, f64, f64)> = (0..n)
+            .filter(|j| self.closed >> j & 1 == 1)
+            .map(|j| (j, self.contact(j), self.contact_rate(j, t_new)))
+            .collect();
+        // Candidate events on this step: the first along it (a contact before a fold within
+        // `COINCIDENT` of the step).
+        let mut best: Option<(f64, PointKind)> = None;
+        let mut best_is_contact = false;
+        let mut offer = |best: &mut Option<(f64, PointKind)>,
+                         sigma: f64,
+                         kind: PointKind,
+                         contact: bool,
+                         y_cand: &[f64],
+                         y_best: &mut Vec<f64>| {
+            let better = match *best {
+                None => true,
+                Some((b, _)) => {
+                    if contact && !best_is_contact {
+                        sigma < b + COINCIDENT * h
+                    } else if !contact && best_is_contact {
+                        sigma < b - COINCIDENT * h
+                    } else {
+                        sigma < b
+                    }
+                }
+            };
+            if better {
+                *best = Some((sigma, kind));
+                best_is_contact = contact;
+                y_best.copy_from_slice(y_cand);
+            }
+        };
+        let mut event_error: Option<crate::error::ModelError> = None;
+        for &j in &self.open.clone() {
+            let ea = y[1 + j] - theta_max[j];
+            let eb = y_new[1 + j] - theta_max[j];
+            if ea < 0.0 && eb > 0.0 {
+                match self.locate_contact(step, j, ea, eb, y_ev) {
+                    Ok(sig) => offer(&mut best, sig, PointKind::Closure(j), true, y_ev, y_best),
+                    Err(e) => {
+                        event_error = Some(e);
+                        break;
+                    }
+                }
+            }
+        }
+        // A contact moment that starts at zero rising (a notch that has just closed)
+        // and ends the step negative has risen and fallen inside it: the reopening is
+        // interior, and its bracket [0, h] would return the start. A shorter step.
+        if lam_new
+            .iter()
+            .any(|&(j, lb, _)| here.lam[j] <= here.noise && here.lam_rate[j] > 0.0 && lb < 0.0)
+            && h > 4.0 * step_min
+        {
+            return Events::Shorter;
+        }
+        // A contact moment above zero at both ends of the step that falls at its start
+        // and rises at its end has a minimum inside: where the cubic through the ends'
+        // values and rates dips below the noise, the notch reopened and closed again
+        // inside the step, which neither end shows. A shorter step.
+        let floor = -here.noise.max(next.noise);
+        if h > 4.0 * step_min
+            && lam_new.iter().any(|&(j, lb, rate_b)| {
+                let (la, rate_a) = (here.lam[j], here.lam_rate[j]);
+                la >= 0.0 && lb >= 0.0 && rate_a < 0.0 && rate_b > 0.0 && {
+                    let scale_b = super::locate::end_slope_scale(step.ta, step.tb);
+                    cubic_minimum(la, rate_a * h, lb, rate_b * h * scale_b) < floor
+                }
+            })
+        {
+            return Events::Shorter;
+        }
+        if !lam_new.is_empty() {
+            for &(j, lb, rate_b) in &lam_new {
+                let la = here.lam[j];
+                // A notch reopens when its contact moment falls through zero; a value
+                // within the corrector's noise of zero that is still rising is not one.
+                // A clearly negative end is a reopening even from a start within the
+                // noise; a start above the noise needs the moment to be falling.
+                if event_error.is_none()
+                    && la >= 0.0
+                    && lb < 0.0
+                    && (lb < -next.noise || (la > here.noise && rate_b < 0.0))
+                {
+                    match self.locate_contact(step, j, la, lb, y_ev) {
+                        Ok(sig) => offer(&mut best, sig, PointKind::Reopen(j), true, y_ev, y_best),
+                        Err(e) => {
+                            event_error = Some(e);
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        let mut fold_in_step = rate_a * next.rate < 0.0;
+        let mut tangent_ready = false;
+        // Where the fold of a step that brackets one is first looked for.
+        let fold_guess = || fold_first_trial((here.f_t, rate_a), (next.f_t, next.rate), h);
+        if let (None, Some((sigma_c, _))) = (&event_error, best)
+            && (!fold_in_step || fold_guess() > sigma_c)
+        {
+            // The first contact's incoming tangent (the event's, if it stays first): where
+            // the tension's rate has the sign of the step's start there, a fold the step
+            // brackets lies beyond the contact, on a branch the path leaves at it, and
+            // is not located. (Where the fold is expected before the contact, it is
+            // located first, as the event to take.)
+            if let Err(e) = self.tangent(y_best, step.ta, t_best) {
+                return Events::Unlocated(e);
+            }
+            tangent_ready = true;
+            let (f_c, rate_c) = (self.ev.tension(), self.tension_rate(t_best));
+            if rate_a * rate_c < 0.0 {
+                // A fold before the contact that the step's ends do not show: a shorter
+                // step separates them.
+                if !fold_in_step && h > 4.0 * step_min && sigma_c > 0.0 {
+                    return Events::Shorter;
+                }
+            } else {
+                // Two folds before the contact: a shorter step.
+                if (f_c - here.f_t) * rate_a < 0.0 && h > 4.0 * step_min && sigma_c > 0.0 {
+                    return Events::Shorter;
+                }
+                fold_in_step = false;
+            }
+        }
+        if fold_in_step {
+            let kind = if rate_a > 0.0 {
+                PointKind::FoldMax
+            } else {
+                PointKind::FoldMin
+            };
+            if event_error.is_none() {
+                match self.locate_fold(step, (here.f_t, rate_a), (next.f_t, next.rate), y_ev) {
+                    Ok(sig) => {
+                        tangent_ready = false;
+                        offer(&mut best, sig, kind, false, y_ev, y_best);
+                    }
+                    Err(e) => event_error = Some(e),
+                }
+            }
+        }
+        match event_error {
+            Some(e) => Events::Unlocated(e),
+            None => Events::Found(best, tangent_ready),
+        }
+    }
+}
+
+/// The fold locator's first trial on a step of length `h` whose ends have tensions and
+/// rates `(f, dF_t/ds)` of opposite rates: the extremum of their cubic Hermite, else
+/// where the rate's line crosses zero.
+fn fold_first_trial((f_a, ra): (f64, f64), (f_b, rb): (f64, f64), h: f64) -> f64 {
+    h * hermite_extremum(f_a, h * ra, f_b, h * rb).unwrap_or(ra / (ra - rb))
 }
 
 /// The extremum inside (0, 1) of the cubic Hermite polynomial with end values `a`, `b`
 /// and end slopes (per unit of the interval) `da`, `db` of opposite signs: the root of its
 /// derivative `A w² + B w + C` ([`hermite_slope`]) there (None where there is none inside).
-/// The fold locator's first trial on a step of length `h` whose ends have tensions and
-/// rates `(f, dF_t/ds)` of opposite rates: the extremum of their cubic Hermite, else
-/// where the rate's line crosses zero.
-pub(super) fn fold_first_trial((f_a, ra): (f64, f64), (f_b, rb): (f64, f64), h: f64) -> f64 {
-    h * hermite_extremum(f_a, h * ra, f_b, h * rb).unwrap_or(ra / (ra - rb))
-}
-
 fn hermite_extremum(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
     let [qa, qb, qc] = hermite_slope(a, da, b, db);
     let inside = |w: f64| (w > 0.0 && w < 1.0).then_some(w);
@@ -194,6 +378,14 @@ fn hermite_extremum(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
     let roots = [q / qa, if q != 0.0 { qc / q } else { f64::NAN }];
     // The derivative changes sign between the ends: exactly one root lies inside.
     roots.into_iter().find_map(inside)
+}
+
+/// Smallest value on [0, 1] of the cubic Hermite polynomial with end values `a`, `b` and
+/// end slopes (per unit of the interval) `da`, `db`, sampled at 33 points.
+fn cubic_minimum(a: f64, da: f64, b: f64, db: f64) -> f64 {
+    (0..=32)
+        .map(|k| super::locate::hermite_cubic(a, da, b, db, k as f64 / 32.0))
+        .fold(f64::INFINITY, f64::min)
 }
 
 #[cfg(test)]

@@ -155,7 +155,7 @@ fn end_state(path: &Path, k: usize) -> PathState {
 type Ends<'a> = (&'a [f64], &'a [f64], &'a [f64], &'a [f64]);
 
 /// Euclidean distance of two states.
-fn distance(a: &[f64], b: &[f64]) -> f64 {
+pub(super) fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter()
         .zip(b)
         .map(|(x, y)| (x - y).powi(2))

@@ -23,6 +23,7 @@ mod events;
 mod locate;
 mod rest;
 mod retrace;
+mod step;
 mod system;
 mod trace;
 
@@ -51,6 +52,11 @@ pub struct PathSettings {
     /// of the point it converged to, which may lie on a neighbouring branch closer than
     /// the step's reach: docs/model.md §5). Default 0.2; ∞ turns the test off.
     pub max_contraction: f64,
+    /// A step whose tangent brings an open notch to its closure angle inside it ends on
+    /// the closure (corrected with θ_j = θ_max) instead of stepping past it and locating
+    /// the closure inside (docs/model.md §5). Default true; false steps past, as the
+    /// tracer did before.
+    pub aim_at_closures: bool,
     /// Newton iterations per corrector. Default 10.
     pub newton_max_iter: usize,
     /// Moment residual the corrector reaches, absolute floor \[N·mm\]. Default 1e-11.
@@ -91,6 +97,7 @@ impl Default for PathSettings {
             step_min: 1e-9,
             max_turn_rad: 0.4,
             max_contraction: 0.2,
+            aim_at_closures: true,
             newton_max_iter: 10,
             tol_moment_nmm: 1e-11,
             tol_moment_rel: 1e-13,

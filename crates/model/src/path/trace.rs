@@ -3,7 +3,7 @@
 
 use crate::error::{ModelError, Result};
 
-use super::events::fold_first_trial;
+use super::events::Events;
 use super::retrace::{RETRACE_STEP_MAX, after_retry, turned_back};
 use super::system::{Constraint, Continuation};
 use super::{Path, PointData, PointKind, SegData};
@@ -12,14 +12,6 @@ use crate::unconverged::Stop;
 /// Steps at or below this (scaled arclength) cross a corner of the path whatever its
 /// turn: a kink of a beam law (a strain crossing ε_bu, a wrap angle leaving zero).
 pub(super) const CORNER_STEP: f64 = 1e-6;
-
-/// Largest distance of the corrected point from the predicted one, per unit step.
-const MAX_CORRECTION: f64 = 0.2;
-
-/// The corrector of a trial step gives up as soon as an iterate lies farther than this
-/// many times [`MAX_CORRECTION`] · h from the prediction (an iterate that far out rarely
-/// comes back within the reach; where it would have, the step is halved instead).
-const REACH_ABORT: f64 = 1.5;
 
 /// Contact moments below this are numerical noise at an event point, absolute floor
 /// \[N·mm\]; the noise is ten times the corrector's (scaled) moment tolerance where that
@@ -33,32 +25,6 @@ const CONTACT_NOISE_PER_TOL: f64 = 10.0;
 /// one by this fraction.
 const RECORD_MARGIN: f64 = 1e-6;
 
-/// Two events closer than this fraction of the step are the same point.
-const COINCIDENT: f64 = 1e-7;
-
-/// The outcome of one trial step.
-struct Trial {
-    /// The corrector's outcome.
-    corrected: Result<()>,
-    /// Corrected, near the prediction, and with a tangent there.
-    ok: bool,
-    /// Angle between the start and end tangents \[rad\] (∞ when not `ok`).
-    turn: f64,
-}
-
-/// What the events inside one trial step call for.
-enum Events {
-    /// The first event along the step and its arclength, or none; `true` when the event is
-    /// a contact whose incoming tangent is already in the step's tangent buffer, with the
-    /// chain evaluated there.
-    Found(Option<(f64, PointKind)>, bool),
-    /// A contact moment rises and falls inside the step: a shorter step.
-    Shorter,
-    /// An event the step brackets but cannot locate: a shorter step, or the error when
-    /// the step cannot shrink.
-    Unlocated(ModelError),
-}
-
 /// One trial step: from `ya` (tangent `ta`) to `yb` (tangent `tb`) at arclength `h`.
 #[derive(Clone, Copy)]
 pub(super) struct Step<'a> {
@@ -70,17 +36,17 @@ pub(super) struct Step<'a> {
 }
 
 /// What the tracer knows at a point (from the evaluation there).
-struct Here {
+pub(super) struct Here {
     /// Tension \[N\].
-    f_t: f64,
+    pub f_t: f64,
     /// dF_t/ds along the outgoing tangent.
-    rate: f64,
+    pub rate: f64,
     /// Contact moment λ_j of every notch (0 for open ones) \[N·mm\].
-    lam: Vec<f64>,
+    pub lam: Vec<f64>,
     /// dλ_j/ds along the outgoing tangent (0 for open notches).
-    lam_rate: Vec<f64>,
+    pub lam_rate: Vec<f64>,
     /// Contact moments within this of zero are zero here \[N·mm\].
-    noise: f64,
+    pub noise: f64,
 }
 
 impl Continuation<'_, '_> {
@@ -239,16 +205,51 @@ impl Continuation<'_, '_> {
             }
             path.steps += 1;
             let evals_before = self.ev.evaluations;
-            let trial = self.trial_step(
-                &y,
-                &t,
-                h_prev.map(|hp| (&t_prev[..], hp)),
-                h,
-                (&mut y_new, &mut y_pred, &mut t_new),
-            );
+            let prev = h_prev.map(|hp| (&t_prev[..], hp));
+            // A closure the tangent predicts inside the step: the step ends on it.
+            let mut aimed = None;
+            let mut trial = None;
+            let ahead = if s.aim_at_closures {
+                self.closure_ahead(&y, &t, &theta_max, h)
+            } else {
+                None
+            };
+            if let Some((j, sigma)) = ahead {
+                let tr = self.closure_step(
+                    &y,
+                    &t,
+                    prev,
+                    (j, sigma),
+                    (&mut y_new, &mut y_pred, &mut t_new),
+                );
+                if tr.ok && tr.turn <= s.max_turn_rad {
+                    aimed = Some(j);
+                    trial = Some(tr);
+                } else {
+                    // Thrown away for an ordinary step from the same point.
+                    path.counts.reject(self.ev.evaluations - evals_before);
+                    path.steps += 1;
+                }
+            }
+            let evals_normal = self.ev.evaluations;
+            let trial = match trial {
+                Some(tr) => tr,
+                None => self.trial_step(&y, &t, prev, h, (&mut y_new, &mut y_pred, &mut t_new)),
+            };
+            let h_step = trial.h;
             let (corrected, ok, turn) = (trial.corrected, trial.ok, trial.turn);
-            let e_trial = self.ev.evaluations - evals_before;
-            let corner = ok && h <= CORNER_STEP;
+            let e_trial = self.ev.evaluations
+                - if aimed.is_some() {
+                    evals_before
+                } else {
+                    evals_normal
+                };
+            let evals_before = if aimed.is_some() {
+                evals_before
+            } else {
+                evals_normal
+            };
+            let corner = ok && h_step <= CORNER_STEP;
             fresh = false;
             if !ok || (turn > s.max_turn_rad && !corner) {
                 path.counts.reject(self.ev.evaluations - evals_before);
@@ -281,7 +282,7 @@ impl Continuation<'_, '_> {
                 ta: &t,
                 yb: &y_new,
                 tb: &t_new,
-                h,
+                h: h_step,
             };
             let (best, tangent_ready) = match self.step_events(
                 step,
@@ -311,11 +312,29 @@ impl Continuation<'_, '_> {
             after_fold = None;
             zero_events = 0;
             match best {
+                None if aimed.is_some() => {
+                    let j = aimed.unwrap_or_default();
+                    // The step ended on the closure it aimed at: the event's point.
+                    path.counts.accept(e_trial);
+                    let evals_switch = self.ev.evaluations;
+                    self.push_segment(path, h_step, (&t, here.rate), (&t_new, next.rate));
+                    self.push_point(path, &y_new, next.f_t, PointKind::Closure(j));
+                    std::mem::swap(&mut y, &mut y_new);
+                    self.switch(PointKind::Closure(j), &y, &mut t_new)?;
+                    let last = path.points.len() - 1;
+                    path.points[last].closed = self.closed;
+                    std::mem::swap(&mut t, &mut t_new);
+                    h_prev = None;
+                    // Evaluated at y by the switch.
+                    fresh = true;
+                    self.here_into(&t, &mut here);
+                    path.counts.event(self.ev.evaluations - evals_switch);
+                }
                 None => {
                     path.counts.accept(e_trial);
                     // The chain is still evaluated at y_new, the new current point.
                     fresh = true;
-                    self.push_segment(path, h, (&t, here.rate), (&t_new, next.rate));
+                    self.push_segment(path, h_step, (&t, here.rate), (&t_new, next.rate));
                     self.push_point(path, &y_new, next.f_t, PointKind::Step);
                     std::mem::swap(&mut y, &mut y_new);
                     t_prev.copy_from_slice(&t);
@@ -383,223 +402,6 @@ impl Continuation<'_, '_> {
         path.evaluations = self.ev.evaluations;
         path.finish();
         Ok(())
-    }
-
-    /// One trial step of arclength `h` from `y` (tangent `t`): a second-order predictor
-    /// from the turn of the tangent over the last step (`prev`: its start tangent and
-    /// length), the corrector on the arc, the tangent at the corrected point. Into `out`:
-    /// the corrected point, the predicted point, the new tangent.
-    fn trial_step(
-        &mut self,
-        y: &[f64],
-        t: &[f64],
-        prev: Option<(&[f64], f64)>,
-        h: f64,
-        out: (&mut [f64], &mut [f64], &mut [f64]),
-    ) -> Trial {
-        let (y_new, y_pred, t_new) = out;
-        let dim = y.len();
-        for i in 0..dim {
-            let bend = prev.map_or(0.0, |(t_prev, hp)| 0.5 * h * h * (t[i] - t_prev[i]) / hp);
-            y_new[i] = y[i] + h * t[i] + bend;
-        }
-        y_pred.copy_from_slice(y_new);
-        // A correction that leaves the step's reach is thrown away: stop it there.
-        let reach = (h > CORNER_STEP).then_some((&y_pred[..], REACH_ABORT * MAX_CORRECTION * h));
-        // (A correction stopped there lies beyond 0.3 h: not `near` below.)
-        let corrected = self.correct_within(y_new, Constraint::Arc { t, y0: y, sigma: h }, reach);
-        // It must contract fast (a correction stopped or failed is not `ok` anyway).
-        let contracted = match corrected {
-            Ok(Some(c)) => c.updates[1] <= self.settings.max_contraction * c.updates[0],
-            _ => true,
-        };
-        let corrected = corrected.map(|_| ());
-        // The corrector must stay close to the prediction: a long way means the path
-        // bends within the step more than its end tangents show.
-        let moved = (0..dim)
-            .map(|i| (y_new[i] - y_pred[i]).powi(2))
-            .sum::<f64>()
-            .sqrt();
-        let near = h <= CORNER_STEP || (moved <= MAX_CORRECTION * h && contracted);
-        let ok = corrected.is_ok() && near && self.tangent_here(t, t_new, y_new).is_ok();
-        let turn = if ok {
-            let dot: f64 = t.iter().zip(t_new.iter()).map(|(a, b)| a * b).sum();
-            dot.clamp(-1.0, 1.0).acos()
-        } else {
-            f64::INFINITY
-        };
-        Trial {
-            corrected,
-            ok,
-            turn,
-        }
-    }
-
-    /// The events inside one accepted step, from its start `here` to its end `next`
-    /// (where the chain is evaluated): notches that close, notches that reopen, a fold of
-    /// the tension; the first of them along the step (a contact event before a fold at the
-    /// same point), its point in `y_best`.
-    #[allow(clippy::too_many_arguments)]
-    fn step_events(
-        &mut self,
-        step: Step<'_>,
-        here: &Here,
-        next: &Here,
-        rate_a: f64,
-        theta_max: &[f64],
-        y_ev: &mut [f64],
-        (y_best, t_best): (&mut Vec<f64>, &mut [f64]),
-    ) -> Events {
-        let n = self.n;
-        let h = step.h;
-        let (y, y_new, t_new) = (step.ya, step.yb, step.tb);
-        let step_min = self.settings.step_min;
-        // Contact moments at the step's end and their rates along the path there.
-        let lam_new: Vec<(usize, f64, f64)> = (0..n)
-            .filter(|j| self.closed >> j & 1 == 1)
-            .map(|j| (j, self.contact(j), self.contact_rate(j, t_new)))
-            .collect();
-        // Candidate events on this step: the first along it (a contact before a fold within
-        // `COINCIDENT` of the step).
-        let mut best: Option<(f64, PointKind)> = None;
-        let mut best_is_contact = false;
-        let mut offer = |best: &mut Option<(f64, PointKind)>,
-                         sigma: f64,
-                         kind: PointKind,
-                         contact: bool,
-                         y_cand: &[f64],
-                         y_best: &mut Vec<f64>| {
-            let better = match *best {
-                None => true,
-                Some((b, _)) => {
-                    if contact && !best_is_contact {
-                        sigma < b + COINCIDENT * h
-                    } else if !contact && best_is_contact {
-                        sigma < b - COINCIDENT * h
-                    } else {
-                        sigma < b
-                    }
-                }
-            };
-            if better {
-                *best = Some((sigma, kind));
-                best_is_contact = contact;
-                y_best.copy_from_slice(y_cand);
-            }
-        };
-        let mut event_error: Option<crate::error::ModelError> = None;
-        for &j in &self.open.clone() {
-            let ea = y[1 + j] - theta_max[j];
-            let eb = y_new[1 + j] - theta_max[j];
-            if ea < 0.0 && eb > 0.0 {
-                match self.locate_contact(step, j, ea, eb, y_ev) {
-                    Ok(sig) => offer(&mut best, sig, PointKind::Closure(j), true, y_ev, y_best),
-                    Err(e) => {
-                        event_error = Some(e);
-                        break;
-                    }
-                }
-            }
-        }
-        // A contact moment that starts at zero rising (a notch that has just closed)
-        // and ends the step negative has risen and fallen inside it: the reopening is
-        // interior, and its bracket [0, h] would return the start. A shorter step.
-        if lam_new
-            .iter()
-            .any(|&(j, lb, _)| here.lam[j] <= here.noise && here.lam_rate[j] > 0.0 && lb < 0.0)
-            && h > 4.0 * step_min
-        {
-            return Events::Shorter;
-        }
-        // A contact moment above zero at both ends of the step that falls at its start
-        // and rises at its end has a minimum inside: where the cubic through the ends'
-        // values and rates dips below the noise, the notch reopened and closed again
-        // inside the step, which neither end shows. A shorter step.
-        let floor = -here.noise.max(next.noise);
-        if h > 4.0 * step_min
-            && lam_new.iter().any(|&(j, lb, rate_b)| {
-                let (la, rate_a) = (here.lam[j], here.lam_rate[j]);
-                la >= 0.0 && lb >= 0.0 && rate_a < 0.0 && rate_b > 0.0 && {
-                    let scale_b = super::locate::end_slope_scale(step.ta, step.tb);
-                    cubic_minimum(la, rate_a * h, lb, rate_b * h * scale_b) < floor
-                }
-            })
-        {
-            return Events::Shorter;
-        }
-        if !lam_new.is_empty() {
-            for &(j, lb, rate_b) in &lam_new {
-                let la = here.lam[j];
-                // A notch reopens when its contact moment falls through zero; a value
-                // within the corrector's noise of zero that is still rising is not one.
-                // A clearly negative end is a reopening even from a start within the
-                // noise; a start above the noise needs the moment to be falling.
-                if event_error.is_none()
-                    && la >= 0.0
-                    && lb < 0.0
-                    && (lb < -next.noise || (la > here.noise && rate_b < 0.0))
-                {
-                    match self.locate_contact(step, j, la, lb, y_ev) {
-                        Ok(sig) => offer(&mut best, sig, PointKind::Reopen(j), true, y_ev, y_best),
-                        Err(e) => {
-                            event_error = Some(e);
-                            break;
-                        }
-                    }
-                }
-            }
-        }
-        let mut fold_in_step = rate_a * next.rate < 0.0;
-        let mut tangent_ready = false;
-        // Where the fold of a step that brackets one is first looked for.
-        let fold_guess = || fold_first_trial((here.f_t, rate_a), (next.f_t, next.rate), h);
-        if let (None, Some((sigma_c, _))) = (&event_error, best)
-            && (!fold_in_step || fold_guess() > sigma_c)
-        {
-            // The first contact's incoming tangent (the event's, if it stays first): where
-            // the tension's rate has the sign of the step's start there, a fold the step
-            // brackets lies beyond the contact, on a branch the path leaves at it, and
-            // is not located. (Where the fold is expected before the contact, it is
-            // located first, as the event to take.)
-            if let Err(e) = self.tangent(y_best, step.ta, t_best) {
-                return Events::Unlocated(e);
-            }
-            tangent_ready = true;
-            let (f_c, rate_c) = (self.ev.tension(), self.tension_rate(t_best));
-            if rate_a * rate_c < 0.0 {
-                // A fold before the contact that the step's ends do not show: a shorter
-                // step separates them.
-                if !fold_in_step && h > 4.0 * step_min && sigma_c > 0.0 {
-                    return Events::Shorter;
-                }
-            } else {
-                // Two folds before the contact: a shorter step.
-                if (f_c - here.f_t) * rate_a < 0.0 && h > 4.0 * step_min && sigma_c > 0.0 {
-                    return Events::Shorter;
-                }
-                fold_in_step = false;
-            }
-        }
-        if fold_in_step {
-            let kind = if rate_a > 0.0 {
-                PointKind::FoldMax
-            } else {
-                PointKind::FoldMin
-            };
-            if event_error.is_none() {
-                match self.locate_fold(step, (here.f_t, rate_a), (next.f_t, next.rate), y_ev) {
-                    Ok(sig) => {
-                        tangent_ready = false;
-                        offer(&mut best, sig, kind, false, y_ev, y_best);
-                    }
-                    Err(e) => event_error = Some(e),
-                }
-            }
-        }
-        match event_error {
-            Some(e) => Events::Unlocated(e),
-            None => Events::Found(best, tangent_ready),
-        }
     }
 
     /// Why the trace ends at its last point without a failure, if it does: the tension at
@@ -744,12 +546,4 @@ impl Continuation<'_, '_> {
         path.tan_a.extend_from_slice(ta);
         path.tan_b.extend_from_slice(tb);
     }
-}
-
-/// Smallest value on [0, 1] of the cubic Hermite polynomial with end values `a`, `b` and
-/// end slopes (per unit of the interval) `da`, `db`, sampled at 33 points.
-fn cubic_minimum(a: f64, da: f64, b: f64, db: f64) -> f64 {
-    (0..=32)
-        .map(|k| super::locate::hermite_cubic(a, da, b, db, k as f64 / 32.0))
-        .fold(f64::INFINITY, f64::min)
 }
