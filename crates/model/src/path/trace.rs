@@ -311,9 +311,8 @@ impl Continuation<'_, '_> {
             };
             after_fold = None;
             zero_events = 0;
-            match best {
-                None if aimed.is_some() => {
-                    let j = aimed.unwrap_or_default();
+            match (best, aimed) {
+                (None, Some(j)) => {
                     // The step ended on the closure it aimed at: the event's point.
                     path.counts.accept(e_trial);
                     let evals_switch = self.ev.evaluations;
@@ -330,7 +329,7 @@ impl Continuation<'_, '_> {
                     self.here_into(&t, &mut here);
                     path.counts.event(self.ev.evaluations - evals_switch);
                 }
-                None => {
+                (None, None) => {
                     path.counts.accept(e_trial);
                     // The chain is still evaluated at y_new, the new current point.
                     fresh = true;
@@ -345,7 +344,7 @@ impl Continuation<'_, '_> {
                         h = (1.5 * h).min(s.step_max);
                     }
                 }
-                Some((_, kind)) => {
+                (Some((_, kind)), _) => {
                     // Incoming tangent at the event, in the current system (a contact's
                     // was found with it).
                     if !tangent_ready {
