@@ -19,7 +19,8 @@ pub const REACH_TOL_RAD: f64 = 1e-7;
 
 /// Where the force query at the reach force falls short of the target, the check asks once
 /// more at this many force tolerances above it (`F (1 + 100 tol_force_rel)`: 10⁻⁶ of the
-/// force in the exploration, 10⁻¹¹ in full). The query meets the tension only to its
+/// force in the exploration, 10⁻¹¹ in full), or at the traced path's highest tension where
+/// that is lower. The query meets the tension only to its
 /// tolerance, and where the tension is nearly flat in the angle that moves Θ by far more
 /// than [`REACH_TOL_RAD`]: the exploration reported 343 of the default search's 28 672
 /// candidates as not reaching the target that the full evaluation and a trace with short
@@ -256,6 +257,7 @@ impl<'p> Evaluator<'p> {
         let reach = solver.force_to_reach(target)?;
         let mut probe = solver.loading_probe()?;
         let path = probe.path();
+        let highest = path.max_tension();
         // The loading states from rest up to the force that reaches the target.
         let (force_n, snap, end_force) = match &reach {
             Some(r) => {
@@ -271,7 +273,6 @@ impl<'p> Evaluator<'p> {
                 // tension (the path ends at the target: beyond it a query confirms nothing,
                 // and where the tension peaks just past the target, its peak does).
                 let at = |theta: &[f64]| theta.iter().sum::<f64>() >= target - REACH_TOL_RAD;
-                let highest = probe.path().max_tension();
                 let reached = if at(&probe.theta_at(f_check)?) {
                     Some(f_check)
                 } else {
@@ -285,10 +286,10 @@ impl<'p> Evaluator<'p> {
                 if let Some(f_check) = reached {
                     (Some(r.force_n), r.snap, f_check)
                 } else {
-                    (None, false, p.max_force_n.min(path.max_tension()))
+                    (None, false, p.max_force_n.min(highest))
                 }
             }
-            None => (None, false, p.max_force_n.min(path.max_tension())),
+            None => (None, false, p.max_force_n.min(highest)),
         };
         let end_theta = probe.theta_at(end_force)?;
         let env = envelope(

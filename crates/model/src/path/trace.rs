@@ -204,7 +204,7 @@ impl Continuation<'_, '_> {
                 continue;
             }
             path.steps += 1;
-            let evals_before = self.ev.evaluations;
+            let mut evals_before = self.ev.evaluations;
             let prev = h_prev.map(|hp| (&t_prev[..], hp));
             // A closure the tangent predicts inside the step: the step ends on it.
             let mut aimed = None;
@@ -229,26 +229,16 @@ impl Continuation<'_, '_> {
                     // Thrown away for an ordinary step from the same point.
                     path.counts.reject(self.ev.evaluations - evals_before);
                     path.steps += 1;
+                    evals_before = self.ev.evaluations;
                 }
             }
-            let evals_normal = self.ev.evaluations;
             let trial = match trial {
                 Some(tr) => tr,
                 None => self.trial_step(&y, &t, prev, h, (&mut y_new, &mut y_pred, &mut t_new)),
             };
             let h_step = trial.h;
             let (corrected, ok, turn) = (trial.corrected, trial.ok, trial.turn);
-            let e_trial = self.ev.evaluations
-                - if aimed.is_some() {
-                    evals_before
-                } else {
-                    evals_normal
-                };
-            let evals_before = if aimed.is_some() {
-                evals_before
-            } else {
-                evals_normal
-            };
+            let e_trial = self.ev.evaluations - evals_before;
             let corner = ok && h_step <= CORNER_STEP;
             fresh = false;
             if !ok || (turn > s.max_turn_rad && !corner) {
@@ -284,7 +274,7 @@ impl Continuation<'_, '_> {
                 tb: &t_new,
                 h: h_step,
             };
-            let (best, tangent_ready) = match self.step_events(
+            let (mut best, mut tangent_ready) = match self.step_events(
                 step,
                 &here,
                 &next,
@@ -309,27 +299,18 @@ impl Continuation<'_, '_> {
                     continue;
                 }
             };
+            // A step that ended on the closure it aimed at: that closure is its event, with
+            // the step's end tangent as the incoming one (the chain is evaluated there).
+            if let (None, Some(j)) = (best, aimed) {
+                best = Some((h_step, PointKind::Closure(j)));
+                y_best.copy_from_slice(&y_new);
+                t_ev.copy_from_slice(&t_new);
+                tangent_ready = true;
+            }
             after_fold = None;
             zero_events = 0;
-            match (best, aimed) {
-                (None, Some(j)) => {
-                    // The step ended on the closure it aimed at: the event's point.
-                    path.counts.accept(e_trial);
-                    let evals_switch = self.ev.evaluations;
-                    self.push_segment(path, h_step, (&t, here.rate), (&t_new, next.rate));
-                    self.push_point(path, &y_new, next.f_t, PointKind::Closure(j));
-                    std::mem::swap(&mut y, &mut y_new);
-                    self.switch(PointKind::Closure(j), &y, &mut t_new)?;
-                    let last = path.points.len() - 1;
-                    path.points[last].closed = self.closed;
-                    std::mem::swap(&mut t, &mut t_new);
-                    h_prev = None;
-                    // Evaluated at y by the switch.
-                    fresh = true;
-                    self.here_into(&t, &mut here);
-                    path.counts.event(self.ev.evaluations - evals_switch);
-                }
-                (None, None) => {
+            match best {
+                None => {
                     path.counts.accept(e_trial);
                     // The chain is still evaluated at y_new, the new current point.
                     fresh = true;
@@ -344,9 +325,9 @@ impl Continuation<'_, '_> {
                         h = (1.5 * h).min(s.step_max);
                     }
                 }
-                (Some((_, kind)), _) => {
+                Some((_, kind)) => {
                     // Incoming tangent at the event, in the current system (a contact's
-                    // was found with it).
+                    // and an aimed closure's came with it).
                     if !tangent_ready {
                         self.tangent(&y_best, &t, &mut t_ev)?;
                     }
