@@ -136,6 +136,10 @@ const POLISH_REACH: f64 = 1e-6;
 /// Largest move of the tension polish relative to `|y|∞`.
 const POLISH_REACH_REL: f64 = 1e-7;
 
+/// Width in the segment's arclength parameter at which the search for the largest angle
+/// on a segment stops (Θ is flat there: the top is then known to ~10⁻¹² of the hump).
+const HUMP_SEARCH: f64 = 1e-6;
+
 /// How far the natural system's polish may move an arclength solution `y`.
 fn polish_reach(y: &[f64]) -> f64 {
     let size = y.iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -237,6 +241,101 @@ impl Continuation<'_, '_> {
         Ok(self.path_state(y, seg.closed))
     }
 
+    /// The equilibrium inside segment `k` of `path` where the total angle `Θ = Σ θ_j`
+    /// first rises to `target_rad` though both ends of the segment lie below it: a hump
+    /// of Θ between two stored points (Θ falls again along the loading path where a
+    /// notch closes while the tension rises, and can peak inside one step). None when the
+    /// segment stays below the target.
+    ///
+    /// The cubic Hermite of Θ(σ) through the ends' angles and rates shows where the
+    /// segment may peak; only where that peak comes within its own height above the
+    /// higher end of the target is the segment searched: golden section on the exact
+    /// equilibria for its largest Θ (stopped at the first one past the target), then
+    /// Brent's method on the arclength for the crossing below it, polished with
+    /// `Σ θ_j = target`.
+    pub fn angle_crossing_inside(
+        &mut self,
+        path: &Path,
+        k: usize,
+        target_rad: f64,
+    ) -> Result<Option<PathState>> {
+        let dim = self.n + 1;
+        let h = path.segs[k].h;
+        let (pa, pb) = (path.total_angle(k), path.total_angle(k + 1));
+        if !(h > 0.0) || pa >= target_rad || pb >= target_rad {
+            return Ok(None);
+        }
+        let (ta, tb) = (
+            &path.tan_a[k * dim..(k + 1) * dim],
+            &path.tan_b[k * dim..(k + 1) * dim],
+        );
+        let da = h * ta[1..].iter().sum::<f64>();
+        let db = h * tb[1..].iter().sum::<f64>() * end_slope_scale(ta, tb);
+        let Some(cubic_top) = cubic_peak(pa, da, pb, db) else {
+            return Ok(None);
+        };
+        let high_end = pa.max(pb);
+        if !(cubic_top > high_end) || cubic_top + (cubic_top - high_end) < target_rad {
+            return Ok(None);
+        }
+        // Golden section for the largest Θ on the segment, until a point reaches the target.
+        let angle_at = |c: &mut Self, w: f64| -> Result<f64> {
+            Ok(c.point_on_segment(path, k, w)?.theta.iter().sum::<f64>())
+        };
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut a, mut b) = (0.0, 1.0);
+        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+        let (mut fc, mut fd) = (angle_at(self, c)?, angle_at(self, d)?);
+        let mut hit = None;
+        for _ in 0..60 {
+            if fc >= target_rad || fd >= target_rad {
+                hit = Some(if fc >= target_rad { (c, fc) } else { (d, fd) });
+                break;
+            }
+            if b - a <= HUMP_SEARCH {
+                break;
+            }
+            if fc > fd {
+                (b, d, fd) = (d, c, fc);
+                c = b - g * (b - a);
+                fc = angle_at(self, c)?;
+            } else {
+                (a, c, fc) = (c, d, fd);
+                d = a + g * (b - a);
+                fd = angle_at(self, d)?;
+            }
+        }
+        let Some((w_hit, angle_hit)) = hit else {
+            return Ok(None);
+        };
+        let w = brent(
+            |w| Ok::<f64, ModelError>(angle_at(self, w)? - target_rad),
+            Bracket::new(0.0, pa - target_rad, w_hit, angle_hit - target_rad),
+            crate::tolerance::SEGMENT_ROOT,
+            200,
+        )?;
+        let state = self.point_on_segment(path, k, w)?;
+        // Polish the angle with Σ θ_j = target (the arclength constraint with
+        // t = (0, 1, …, 1), y0 = 0) where that stays at this point.
+        let mut y = vec![0.0; dim];
+        y[0] = state.f_app1_n / self.f_scale;
+        y[1..].copy_from_slice(&state.theta);
+        let mut polished = y.clone();
+        let mut sum = vec![1.0; dim];
+        sum[0] = 0.0;
+        let zeros = vec![0.0; dim];
+        let angle = Constraint::Arc {
+            t: &sum,
+            y0: &zeros,
+            sigma: target_rad,
+        };
+        if self.correct(&mut polished, angle).is_ok() && distance(&polished, &y) < polish_reach(&y)
+        {
+            y = polished;
+        }
+        Ok(Some(self.path_state(&y, path.segs[k].closed)))
+    }
+
     /// The exact equilibrium of segment `k` of `path` at `w ∈ [0, 1]` of its arclength
     /// parameter: the Hermite guess corrected onto the curve with the segment's
     /// arclength constraint (for searches along the path, e.g. the largest lateral reach).
@@ -323,6 +422,30 @@ pub(super) fn tension_inverse((fa, da): (f64, f64), (fb, db): (f64, f64), target
     w
 }
 
+/// The largest value of the cubic Hermite of end values and slopes (per unit of the
+/// interval) `(a, da)`, `(b, db)` at a local maximum inside (0, 1); None without one.
+fn cubic_peak(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
+    let [p, q, r] = hermite_slope(a, da, b, db);
+    // Roots of p w² + q w + r with a falling slope there (2 p w + q < 0).
+    let roots = if p.abs() <= 1e-12 * (q.abs() + r.abs()) {
+        [(q != 0.0).then(|| -r / q), None]
+    } else {
+        let disc = q * q - 4.0 * p * r;
+        if disc < 0.0 {
+            return None;
+        }
+        // The numerically stable pair of roots.
+        let s = -0.5 * (q + q.signum() * disc.sqrt());
+        [Some(s / p), (s != 0.0).then(|| r / s)]
+    };
+    roots
+        .into_iter()
+        .flatten()
+        .filter(|&w| w > 0.0 && w < 1.0 && 2.0 * p * w + q < 0.0)
+        .map(|w| hermite_cubic(a, da, b, db, w))
+        .reduce(f64::max)
+}
+
 /// The factor on the end tangent `t_b` that makes it a slope `dy/dσ` along the segment
 /// started with `t_a`: `1 / (t_a · t_b)` (0 where the tangents are nearly orthogonal).
 pub(super) fn end_slope_scale(ta: &[f64], tb: &[f64]) -> f64 {
@@ -382,5 +505,34 @@ pub(super) fn hermite(
     let [h00, h10, h01, h11] = hermite_weights(w);
     for i in 0..ya.len() {
         out[i] = h00 * ya[i] + h10 * h * ta[i] + h01 * yb[i] + h11 * h * tb[i] * scale_b;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The cubic's interior maximum: symmetric slopes ±1 from 0 to 0 peak at w = ½ with
+    /// ¼; a cubic rising through both ends has none; one falling from its start has none
+    /// inside; a peak found on a sampled cubic matches the formula.
+    #[test]
+    fn the_cubic_peak_is_its_largest_interior_value() {
+        assert!((cubic_peak(0.0, 1.0, 0.0, -1.0).unwrap() - 0.25).abs() < 1e-15);
+        assert!(cubic_peak(0.0, 1.0, 1.0, 1.0).is_none());
+        assert!(cubic_peak(1.0, -1.0, 0.0, -1.0).is_none());
+        for (a, da, b, db) in [
+            (0.3, 2.0, 0.1, -0.5),
+            (1.0, 0.2, 0.0, -3.0),
+            (0.0, 0.5, 0.4, -0.1),
+        ] {
+            let sampled = (1..10_000)
+                .map(|i| hermite_cubic(a, da, b, db, i as f64 / 10_000.0))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let peak = cubic_peak(a, da, b, db).unwrap();
+            assert!(
+                peak >= sampled - 1e-12 && peak - sampled < 1e-7,
+                "{peak} vs {sampled}"
+            );
+        }
     }
 }

@@ -81,6 +81,19 @@ impl Solver<'_> {
                     }));
                 }
             }
+            // Both ends below the target, and Θ peaks past it inside the segment.
+            if let Some(s) = cont.angle_crossing_inside(path, k, target_rad)? {
+                let f = cont.tension_of(&s);
+                // Visible under force control only above every tension before it.
+                if f > record {
+                    return Ok(Some(Reach {
+                        force_n: f,
+                        snap: false,
+                        theta: s.theta,
+                        point: k,
+                    }));
+                }
+            }
             if path.total_angle(k + 1) >= target_rad {
                 let (theta, f) = if path.total_angle(k + 1) == target_rad {
                     (path.theta(k + 1).to_vec(), b)
@@ -155,6 +168,66 @@ mod tests {
             }
             assert!(solver.force_to_reach(max * 1.01).unwrap().is_none());
         }
+    }
+
+    /// A tube whose total angle peaks just past the target inside one step and falls back
+    /// (a notch closes while the tension rises): with long steps neither end of that step
+    /// reaches 180°, and the reach must still be found inside it, at the tension the
+    /// default steps give. Regression test of a design-search candidate traced with a turn
+    /// limit of 0.8 rad and steps twice the default (the reach was 0.5127 N instead of
+    /// 0.49999 N).
+    #[test]
+    fn an_angle_that_peaks_past_the_target_inside_a_step_reaches_it() {
+        let text = include_str!("../../tests/regressions/angle-peaks-inside-a-step.toml");
+        let inst = crate::Instrument::from_toml_str(
+            text,
+            "angle-peaks-inside-a-step.toml",
+            std::path::Path::new("."),
+            "angle-peaks-inside-a-step",
+        )
+        .unwrap();
+        let model = inst.model();
+        let target = std::f64::consts::PI;
+        let d = crate::PathSettings::default();
+        let base = crate::PathSettings {
+            tol_moment_rel: 1e-8,
+            tol_force_rel: 1e-8,
+            force_ceiling_n: 7.5,
+            angle_ceiling_rad: target,
+            ..d
+        };
+        let long = crate::PathSettings {
+            max_turn_rad: 0.8,
+            step_max: 2.0 * d.step_max,
+            step_initial: 2.0 * d.step_initial,
+            ..base
+        };
+        let mut reference = Solver::with_settings(model, base).unwrap();
+        let expected = reference.force_to_reach(target).unwrap().unwrap();
+        let mut solver = Solver::with_settings(model, long).unwrap();
+        let r = solver.force_to_reach(target).unwrap().unwrap();
+        // The long steps' path does not show the crossing at a stored point: both ends of
+        // the reach's segment lie below the target.
+        let path = solver.loading_path().unwrap();
+        assert!(path.total_angle(r.point) < target && path.total_angle(r.point + 1) < target);
+        assert!(!r.snap && !expected.snap);
+        assert!(
+            (r.force_n - expected.force_n).abs() < 1e-7 * expected.force_n,
+            "{} vs {}",
+            r.force_n,
+            expected.force_n
+        );
+        assert!(
+            (expected.force_n - 0.49999).abs() < 1e-5,
+            "{}",
+            expected.force_n
+        );
+        assert!((r.theta.iter().sum::<f64>() - target).abs() < 1e-10);
+        // The force query there confirms it, and just below the angle is short of it.
+        let at = solver.loading(r.force_n * (1.0 + 1e-7)).unwrap();
+        assert!(at.theta_rad >= target - 1e-7, "{}", at.theta_deg());
+        let below = solver.loading(r.force_n * (1.0 - 1e-6)).unwrap();
+        assert!(below.theta_rad < target, "{}", below.theta_deg());
     }
 
     /// A tube whose angle falls back along the path after a first snap-through: the first
