@@ -355,3 +355,73 @@ fn aimed_closure_steps_trace_the_same_path_in_fewer_evaluations() {
         }
     }
 }
+
+/// A path that goes round a loop (it meets a contact event again at the state where it
+/// met it before) is traced again with short steps, as one that turns back is: the first
+/// config looped at the default steps, the second with a turn limit of 0.45 rad (both
+/// with the design search's ceilings). After the retrace each agrees with a trace of short
+/// steps at every tension below the smaller of their largest, in far fewer evaluations than the loop's
+/// 50 000 steps, and the force that reaches 180° is the short steps' (the fine trace of
+/// the first, the default tracer's for the second).
+#[test]
+fn regression_a_path_that_goes_round_a_loop_is_traced_again() {
+    let design = PathSettings {
+        force_ceiling_n: 7.5,
+        angle_ceiling_rad: std::f64::consts::PI,
+        ..Default::default()
+    };
+    let short = PathSettings {
+        step_max: 0.01,
+        step_initial: 0.01,
+        ..design
+    };
+    let wide = PathSettings {
+        max_turn_rad: 0.45,
+        ..design
+    };
+    for (name, settings) in [
+        ("loops-at-default-steps.toml", design),
+        ("loops-after-a-reopening.toml", wide),
+    ] {
+        let model = regression(name);
+        let mut solver = Solver::with_settings(&model, settings).unwrap();
+        let path = solver.loading_path().unwrap();
+        assert!(
+            path.counts().traced_twice && path.stopped().is_none(),
+            "{name}"
+        );
+        assert!(path.evaluations() < 2000, "{name}: {}", path.evaluations());
+        let mut reference = Solver::with_settings(&model, short).unwrap();
+        // Both end at the first point past 180° at a record tension, which the steps set.
+        let top = path
+            .max_tension()
+            .min(reference.loading_path().unwrap().max_tension());
+        for f in grid(0.99 * top, 60) {
+            let (a, b) = (solver.loading(f).unwrap(), reference.loading(f).unwrap());
+            assert!((a.theta_rad - b.theta_rad).abs() < 1e-6, "{name} at {f} N");
+        }
+        let r = solver
+            .force_to_reach(std::f64::consts::PI)
+            .unwrap()
+            .expect("reaches 180°");
+        let expected = reference
+            .force_to_reach(std::f64::consts::PI)
+            .unwrap()
+            .unwrap();
+        assert!(r.snap && expected.snap, "{name}");
+        assert!(
+            (r.force_n - expected.force_n).abs() < 1e-7 * expected.force_n,
+            "{name}"
+        );
+    }
+    // The first at the default steps without the ceilings: it closes fully.
+    let model = regression("loops-at-default-steps.toml");
+    let mut solver = Solver::new(&model);
+    let path = solver.loading_path().unwrap();
+    assert!(path.is_complete() && path.counts().traced_twice);
+    let r = solver
+        .force_to_reach(std::f64::consts::PI)
+        .unwrap()
+        .unwrap();
+    assert!((r.force_n - 0.985108642).abs() < 1e-8, "{}", r.force_n);
+}

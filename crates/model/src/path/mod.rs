@@ -285,6 +285,9 @@ pub struct Path {
     /// Why the trace ended before closure without a failure (the tension ceiling, the
     /// tip tension turning negative, the angle ceiling).
     pub(crate) ended: Option<String>,
+    /// The earlier point whose contact event the trace met again at the same state (the
+    /// tracer went round a loop: `path/retrace.rs`); the trace ended there.
+    pub(crate) looped: Option<usize>,
     steps: usize,
     evaluations: usize,
     counts: TraceCounts,
@@ -339,6 +342,7 @@ impl Path {
             complete: false,
             stopped: None,
             ended: None,
+            looped: None,
             steps: 0,
             evaluations: 0,
             counts: TraceCounts::default(),
@@ -349,9 +353,13 @@ impl Path {
     /// the part of a path that turned back (`path/retrace.rs`); the end reason goes with it.
     fn cut_at_record(&mut self) {
         let top = self.max_tension();
-        let Some(k) = self.points.iter().position(|p| p.f_t >= top) else {
-            return;
-        };
+        if let Some(k) = self.points.iter().position(|p| p.f_t >= top) {
+            self.cut_after(k);
+        }
+    }
+
+    /// Keep the points up to `k` (not complete, not ended: the caller says why).
+    fn cut_after(&mut self, k: usize) {
         let n = self.n;
         self.points.truncate(k + 1);
         self.thetas.truncate((k + 1) * n);

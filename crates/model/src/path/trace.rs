@@ -4,7 +4,7 @@
 use crate::error::{ModelError, Result};
 
 use super::events::Events;
-use super::retrace::{RETRACE_STEP_MAX, after_retry, turned_back};
+use super::retrace::{RETRACE_STEP_MAX, after_retry, met_before, turned_back};
 use super::system::{Constraint, Continuation};
 use super::{Path, PointData, PointKind, SegData};
 use crate::unconverged::Stop;
@@ -88,15 +88,17 @@ impl Continuation<'_, '_> {
     /// failure. A failure before the first step is an error.
     ///
     /// A loading path that turns back onto itself (back to `F_app1 < 0` without external
-    /// loads) is traced once more with steps of at most [`RETRACE_STEP_MAX`]; if that one turns back
-    /// too, the first is kept and marked [stopped](Path::stopped) (`path/retrace.rs`).
+    /// loads), or that goes round a loop (it meets a contact event again at the state where
+    /// it met it before), is traced once more with steps of at most [`RETRACE_STEP_MAX`]; if
+    /// that one turns back or loops too, the first is kept, cut, and marked
+    /// [stopped](Path::stopped) (`path/retrace.rs`).
     pub fn trace(&mut self) -> Result<Path> {
         let first = self.trace_once()?;
         // A bent state may hold at zero tension under an external load, or under an
         // unloading law (one read from a table may be negative near rest).
         let bent_at_zero =
             !self.chain.model.spec.loads.is_empty() || self.chain.phase != crate::Phase::Load;
-        if !turned_back(&first, bent_at_zero) {
+        if !turned_back(&first, bent_at_zero) && first.looped.is_none() {
             return Ok(first);
         }
         let saved = self.settings;
@@ -167,6 +169,8 @@ impl Continuation<'_, '_> {
         let mut t_prev = vec![0.0; dim];
         let mut h_prev: Option<f64> = None;
         let mut zero_events = 0usize;
+        // The contact events met so far (points), to see the trace come back to one.
+        let mut contacts: Vec<usize> = Vec::new();
         // Largest tension of the points before `record_upto` (for the angle ceiling).
         let (mut record, mut record_upto) = (f64::NEG_INFINITY, 0usize);
         // Invariant at the top of the loop: when `fresh`, the chain is evaluated at y.
@@ -356,6 +360,11 @@ impl Continuation<'_, '_> {
                             self.switch(kind, &y, &mut t_ev)?;
                             let last = path.points.len() - 1;
                             path.points[last].closed = self.closed;
+                            if let Some(k) = met_before(path, &contacts, last) {
+                                path.looped = Some(k);
+                                break;
+                            }
+                            contacts.push(last);
                         }
                         _ => {
                             after_fold = Some(if kind == PointKind::FoldMax {
