@@ -19,7 +19,15 @@ fn main() {
     let d = PathSettings::default();
     let variants: Vec<(&str, PathSettings)> = vec![
         (
-            "the exploration's: 10⁻⁸, 0.4 rad, default steps",
+            "10⁻⁸, 0.4 rad, default steps",
+            PathSettings {
+                tol_moment_rel: 1e-8,
+                tol_force_rel: 1e-8,
+                ..d
+            },
+        ),
+        (
+            "the exploration's: 10⁻⁸, 0.45 rad, default steps",
             Evaluator::new(&p).for_exploration().path_settings(),
         ),
         (

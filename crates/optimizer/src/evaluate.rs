@@ -140,6 +140,12 @@ pub struct Evaluator<'p> {
 /// queries' relative to the tension).
 pub const EXPLORE_TOL_REL: f64 = 1e-8;
 
+/// Largest turn of the tangent per step of the exploration's tracer \[rad\] (0.4 in
+/// full): with a contact event met again seen as a loop and an angle that peaks inside a
+/// step found there, 0.45 rad changes no force to the target on the default search's
+/// candidates; 0.5 rad and more let a step jump to another branch (docs/performance.md).
+pub const EXPLORE_TURN_RAD: f64 = 0.45;
+
 /// Share of the lumen above which the exploration refines the envelope.
 pub const EXPLORE_REFINE_SHARE: f64 = 0.85;
 
@@ -171,14 +177,16 @@ impl<'p> Evaluator<'p> {
     ///
     /// Its corrector stops at [`EXPLORE_TOL_REL`] of the moments present (10⁻¹³ in full):
     /// the exploration only ranks candidates, and the last digits cost 12 % of a path's
-    /// evaluations. Its steps and turn limit are the full evaluation's: longer ones save
-    /// 10–14 % more but change the ranking of the search's candidates
-    /// (docs/performance.md). Apply it once, to an evaluator with the full settings.
+    /// evaluations. Its steps are the full evaluation's and its turn limit
+    /// [`EXPLORE_TURN_RAD`]: longer steps save 12–16 % more but let steps jump between
+    /// branches (docs/performance.md). Apply it once, to an evaluator with the full
+    /// settings.
     pub fn for_exploration(mut self) -> Self {
         let d = self.problem.lumen_mm;
         self.refine_window_mm = (EXPLORE_REFINE_SHARE * d, d);
         self.settings.tol_moment_rel = self.settings.tol_moment_rel.max(EXPLORE_TOL_REL);
         self.settings.tol_force_rel = self.settings.tol_force_rel.max(EXPLORE_TOL_REL);
+        self.settings.max_turn_rad = self.settings.max_turn_rad.max(EXPLORE_TURN_RAD);
         self
     }
 
@@ -407,7 +415,8 @@ mod tests {
     fn the_exploration_ranks_with_the_full_evaluation_s_numbers() {
         let p = default_problem();
         let full = Evaluator::new(&p);
-        // The envelope refined everywhere, as in full: only the tolerances differ.
+        // The envelope refined everywhere, as in full: only the tolerances and the turn
+        // limit differ.
         let explore = Evaluator {
             refine_window_mm: (0.0, f64::INFINITY),
             ..full.clone().for_exploration()
@@ -415,7 +424,8 @@ mod tests {
         let (fs, es) = (full.path_settings(), explore.path_settings());
         assert_eq!(es.tol_moment_rel, EXPLORE_TOL_REL);
         assert!(fs.tol_moment_rel < EXPLORE_TOL_REL);
-        assert_eq!(es.max_turn_rad, fs.max_turn_rad);
+        assert_eq!(es.max_turn_rad, EXPLORE_TURN_RAD);
+        assert!(fs.max_turn_rad < EXPLORE_TURN_RAD);
         assert_eq!(es.step_max, fs.step_max);
         assert_eq!(es.force_ceiling_n, fs.force_ceiling_n);
         for name in ["sample-1", "sample-2", "sample-3", "sample-4"] {
