@@ -240,11 +240,14 @@ fn regression_a_path_that_turns_back_after_a_reopening_is_traced_again() {
     };
     let untested = PathSettings {
         max_contraction: f64::INFINITY,
+        max_chord_excess_rad: f64::INFINITY,
+        fold_pairs_from_cubic: false,
         ..Default::default()
     };
-    // With the contraction test each is traced once; without it the first turns back on
-    // its first trace and is traced again, the second did with an earlier build (no
-    // longer: it checks the tracer's path there all the same).
+    // With the contraction test each is traced once; without it (and the chord and fold
+    // pair tests, which catch it too) the first turns back on its first trace and is
+    // traced again, the second did with an earlier build (no longer: it checks the
+    // tracer's path there all the same).
     for (name, reach_n, twice_untested) in [
         ("turns-back-after-a-reopening.toml", 0.225199398, true),
         ("turns-back-after-a-reopening-2.toml", 0.400373403, false),
@@ -346,8 +349,13 @@ fn aimed_closure_steps_trace_the_same_path_in_fewer_evaluations() {
         );
         for (f, (x, y)) in forces.iter().zip(sa.iter().zip(&sb)) {
             assert!(x.residuals.ok() && y.residuals.ok(), "{name} at {f} N");
+            // Where the tension is nearly flat in the angle, the queries' tolerance on it
+            // (10⁻¹³ of F) moves Θ by dΘ/dF · F · 10⁻¹³ each (near a fold of
+            // `jumps-to-another-branch.toml`, dΘ/dF · F ≈ 2 · 10⁵ rad).
+            let above = aimed.loading(f * (1.0 + 1e-7)).unwrap().theta_rad;
+            let flat = ((above - x.theta_rad) / 1e-7).abs() * 2e-13;
             assert!(
-                (x.theta_rad - y.theta_rad).abs() <= 1e-8,
+                (x.theta_rad - y.theta_rad).abs() <= 1e-8 + flat,
                 "{name} at {f} N: Θ {} vs {}",
                 x.theta_rad,
                 y.theta_rad
@@ -359,10 +367,12 @@ fn aimed_closure_steps_trace_the_same_path_in_fewer_evaluations() {
 /// A path that goes round a loop (it meets a contact event again at the state where it
 /// met it before) is traced again with short steps, as one that turns back is: the first
 /// config looped at the default steps, the second with a turn limit of 0.45 rad (both
-/// with the design search's ceilings). After the retrace each agrees with a trace of short
-/// steps at every tension below the smaller of their largest, in far fewer evaluations than the loop's
-/// 50 000 steps, and the force that reaches 180° is the short steps' (the fine trace of
-/// the first, the default tracer's for the second).
+/// with the design search's ceilings), before the chord and fold pair tests of a trial
+/// step (`PathSettings::max_chord_excess_rad`, `fold_pairs_from_cubic`), which now halve
+/// the step that jumped. Without those tests each loops and is traced again; with them
+/// each is traced once. Either way it agrees with a trace of short steps at every tension
+/// below the smaller of their largest, in far fewer evaluations than the loop's 50 000
+/// steps, and the force that reaches 180° is the short steps'.
 #[test]
 fn regression_a_path_that_goes_round_a_loop_is_traced_again() {
     let design = PathSettings {
@@ -379,17 +389,22 @@ fn regression_a_path_that_goes_round_a_loop_is_traced_again() {
         max_turn_rad: 0.45,
         ..design
     };
-    for (name, settings) in [
-        ("loops-at-default-steps.toml", design),
-        ("loops-after-a-reopening.toml", wide),
+    let untested = |s: PathSettings| PathSettings {
+        max_chord_excess_rad: f64::INFINITY,
+        fold_pairs_from_cubic: false,
+        ..s
+    };
+    for (name, settings, twice) in [
+        ("loops-at-default-steps.toml", design, false),
+        ("loops-at-default-steps.toml", untested(design), true),
+        ("loops-after-a-reopening.toml", wide, false),
+        ("loops-after-a-reopening.toml", untested(wide), true),
     ] {
         let model = regression(name);
         let mut solver = Solver::with_settings(&model, settings).unwrap();
         let path = solver.loading_path().unwrap();
-        assert!(
-            path.counts().traced_twice && path.stopped().is_none(),
-            "{name}"
-        );
+        assert_eq!(path.counts().traced_twice, twice, "{name}");
+        assert!(path.stopped().is_none(), "{name}");
         assert!(path.evaluations() < 2000, "{name}: {}", path.evaluations());
         let mut reference = Solver::with_settings(&model, short).unwrap();
         // Both end at the first point past 180° at a record tension, which the steps set.
@@ -414,14 +429,83 @@ fn regression_a_path_that_goes_round_a_loop_is_traced_again() {
             "{name}"
         );
     }
-    // The first at the default steps without the ceilings: it closes fully.
+    // The first at the default steps without the ceilings: it closes fully, in both ways.
     let model = regression("loops-at-default-steps.toml");
-    let mut solver = Solver::new(&model);
-    let path = solver.loading_path().unwrap();
-    assert!(path.is_complete() && path.counts().traced_twice);
-    let r = solver
-        .force_to_reach(std::f64::consts::PI)
-        .unwrap()
-        .unwrap();
-    assert!((r.force_n - 0.985108642).abs() < 1e-8, "{}", r.force_n);
+    for settings in [PathSettings::default(), untested(PathSettings::default())] {
+        let mut solver = Solver::with_settings(&model, settings).unwrap();
+        assert!(solver.loading_path().unwrap().is_complete());
+        let r = solver
+            .force_to_reach(std::f64::consts::PI)
+            .unwrap()
+            .unwrap();
+        assert!((r.force_n - 0.985108642).abs() < 1e-8, "{}", r.force_n);
+    }
+}
+
+/// Two long steps that passed the turn, reach and contraction tests but left the path
+/// (design-search candidates traced with longer steps than the defaults; each config says
+/// where): one spanned the fold pair of a snap-through with the tension rising at both
+/// ends, one converged onto another branch at nearly the same tension. The fold pair
+/// test (`PathSettings::fold_pairs_from_cubic`) halves both (the jump's step shows a
+/// fold pair in its cubic too), the chord test (`PathSettings::max_chord_excess_rad`) the
+/// jump: the force that reaches 180° is then the default steps', and without the tests
+/// (the fold pair test, or both for the jump) it is not.
+#[test]
+fn regression_a_long_step_that_hides_a_fold_pair_or_jumps_to_another_branch_is_halved() {
+    let design = PathSettings {
+        tol_moment_rel: 1e-8,
+        tol_force_rel: 1e-8,
+        force_ceiling_n: 7.5,
+        angle_ceiling_rad: std::f64::consts::PI,
+        ..Default::default()
+    };
+    let pair = PathSettings {
+        max_turn_rad: 0.6,
+        step_max: 1.5 * design.step_max,
+        step_initial: 1.5 * design.step_initial,
+        ..design
+    };
+    let jump = PathSettings {
+        max_turn_rad: 0.5,
+        ..design
+    };
+    for (name, long, without) in [
+        (
+            "fold-pair-inside-a-long-step.toml",
+            pair,
+            PathSettings {
+                fold_pairs_from_cubic: false,
+                ..pair
+            },
+        ),
+        (
+            "jumps-to-another-branch.toml",
+            jump,
+            PathSettings {
+                max_chord_excess_rad: f64::INFINITY,
+                fold_pairs_from_cubic: false,
+                ..jump
+            },
+        ),
+    ] {
+        let model = regression(name);
+        let reach = |settings| {
+            let mut solver = Solver::with_settings(&model, settings).unwrap();
+            solver
+                .force_to_reach(std::f64::consts::PI)
+                .unwrap()
+                .map(|r| (r.force_n, r.snap))
+        };
+        let (f, snap) = reach(design).expect("reaches 180°");
+        let (g, long_snap) = reach(long).expect("reaches 180° with long steps");
+        assert!(
+            (f - g).abs() < 1e-7 * f && snap == long_snap,
+            "{name}: {g} vs {f}"
+        );
+        let off = reach(without);
+        assert!(
+            off.is_none_or(|(h, s)| (h - f).abs() > 1e-4 * f || s != snap),
+            "{name}: {off:?} without the test"
+        );
+    }
 }

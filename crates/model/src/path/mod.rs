@@ -57,6 +57,16 @@ pub struct PathSettings {
     /// the closure inside (docs/model.md §5). Default true; false steps past, as the
     /// tracer did before.
     pub aim_at_closures: bool,
+    /// Largest excess of a trial step's chord angles to its end tangents over the angle
+    /// between them \[rad\]: on an arc the chord lies between its end tangents, and a step
+    /// whose chord does not (the corrector met another branch at nearly the same tension)
+    /// is halved (docs/model.md §5). Default 0.04; ∞ turns the test off.
+    pub max_chord_excess_rad: f64,
+    /// A step whose cubic of the tension, from its ends' tensions and rates, has a
+    /// maximum and a minimum inside (a snap-through the ends' rates do not show) is
+    /// halved (docs/model.md §5). Default true; false halves only a step whose tension
+    /// moved against its rates at both ends, as the tracer did before.
+    pub fold_pairs_from_cubic: bool,
     /// Newton iterations per corrector. Default 10.
     pub newton_max_iter: usize,
     /// Moment residual the corrector reaches, absolute floor \[N·mm\]. Default 1e-11.
@@ -98,6 +108,8 @@ impl Default for PathSettings {
             max_turn_rad: 0.4,
             max_contraction: 0.2,
             aim_at_closures: true,
+            max_chord_excess_rad: 0.04,
+            fold_pairs_from_cubic: true,
             newton_max_iter: 10,
             tol_moment_nmm: 1e-11,
             tol_moment_rel: 1e-13,
@@ -177,6 +189,7 @@ impl PathSettings {
         }
         for (field, v) in [
             ("max_contraction", self.max_contraction),
+            ("max_chord_excess_rad", self.max_chord_excess_rad),
             ("force_ceiling_n", self.force_ceiling_n),
             ("angle_ceiling_rad", self.angle_ceiling_rad),
         ] {

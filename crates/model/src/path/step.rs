@@ -137,8 +137,86 @@ fn predict(y: &[f64], t: &[f64], prev: Option<(&[f64], f64)>, sigma: f64, out: &
     }
 }
 
+/// How far the chord from `y` to `y_new` lies off the arc between the step's end tangents
+/// `t`, `t_new`: the chord's angles to each, summed, minus the angle between them \[rad\]
+/// (≥ 0; 0 for a plane arc whose chord lies between its end tangents). On the design
+/// candidates' steps it stays below 0.017 for 99.9 % of them and below 0.07 for all; two
+/// steps that converged onto another branch showed 0.09 and 0.21
+/// (`PathSettings::max_chord_excess_rad`).
+pub(super) fn chord_excess(y: &[f64], y_new: &[f64], t: &[f64], t_new: &[f64]) -> f64 {
+    let chord: Vec<f64> = y_new.iter().zip(y).map(|(b, a)| b - a).collect();
+    let length = chord.iter().map(|c| c * c).sum::<f64>().sqrt();
+    if !(length > 0.0) {
+        return 0.0;
+    }
+    let unit: Vec<f64> = chord.iter().map(|c| c / length).collect();
+    turn(&unit, t) + turn(&unit, t_new) - turn(t, t_new)
+}
+
+/// The cubic Hermite of the tension along a step of arclength `h`, from its ends'
+/// tensions and rates `(F_t, dF_t/ds)`, has a maximum and a minimum inside the step: a
+/// fold pair (a snap-through) that the ends' rates, of one sign, do not show.
+pub(super) fn fold_pair_inside((fa, ra): (f64, f64), (fb, rb): (f64, f64), h: f64) -> bool {
+    let [a, b, c] = super::locate::hermite_slope(fa, ra * h, fb, rb * h);
+    let disc = b * b - 4.0 * a * c;
+    if !(a != 0.0 && disc > 0.0) {
+        return false;
+    }
+    let root = disc.sqrt();
+    [(-b - root) / (2.0 * a), (-b + root) / (2.0 * a)]
+        .iter()
+        .all(|w| *w > 0.0 && *w < 1.0)
+}
+
 /// Angle between two unit tangents \[rad\].
 fn turn(a: &[f64], b: &[f64]) -> f64 {
     let dot: f64 = a.iter().zip(b).map(|(p, q)| p * q).sum();
     dot.clamp(-1.0, 1.0).acos()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A chord between the end tangents of a plane arc has no excess; one off that arc
+    /// (the end tangent of another branch) has, by the angle it lies off.
+    #[test]
+    fn the_chord_of_a_plane_arc_lies_between_its_end_tangents() {
+        let (a, b) = (0.3f64, -0.2f64);
+        let (t, t_new) = ([a.cos(), a.sin(), 0.0], [b.cos(), b.sin(), 0.0]);
+        let y = [0.0, 0.0, 0.0];
+        // The chord of the circular arc from direction a to b bisects them.
+        let m = 0.5 * (a + b);
+        let y_new = [2.0 * m.cos(), 2.0 * m.sin(), 0.0];
+        assert!(chord_excess(&y, &y_new, &t, &t_new).abs() < 1e-12);
+        // A chord along the start tangent with an end tangent turned out of its plane.
+        let c = 0.25f64;
+        let out = [c.cos(), 0.0, c.sin()];
+        let along = [1.0, 0.0, 0.0];
+        let e = chord_excess(&y, &along, &along, &out);
+        assert!(e.abs() < 1e-12, "the chord is the start tangent: {e}");
+        let tilted = [a.cos(), a.sin(), 0.0];
+        let e = chord_excess(&y, &along, &tilted, &out);
+        assert!((e - (a + c - turn(&tilted, &out))).abs() < 1e-12 && e > 0.1, "{e}");
+    }
+
+    /// The tension's cubic shows a fold pair where it rises, falls and rises again inside
+    /// the step, not where it only rises or has one fold.
+    #[test]
+    fn a_fold_pair_is_a_maximum_and_a_minimum_of_the_cubic_inside_the_step() {
+        // F(w) = w³ − 1.5 w² + 0.56 w: F' = 3 w² − 3 w + 0.56 vanishes at w ≈ 0.25 and 0.75,
+        // and F rises at both ends.
+        let f = |w: f64| w * w * w - 1.5 * w * w + 0.56 * w;
+        let df = |w: f64| 3.0 * w * w - 3.0 * w + 0.56;
+        let h = 0.5;
+        assert!(fold_pair_inside((f(0.0), df(0.0) / h), (f(1.0), df(1.0) / h), h));
+        // Monotone: F = w.
+        assert!(!fold_pair_inside((0.0, 1.0 / h), (1.0, 1.0 / h), h));
+        // One fold (a maximum): rates of opposite signs.
+        assert!(!fold_pair_inside((0.0, 1.0 / h), (0.2, -1.0 / h), h));
+        // Extrema outside the step: F' roots at w = −0.5 and 1.5.
+        let g = |w: f64| w * w * w - 1.5 * w * w - 2.25 * w;
+        let dg = |w: f64| 3.0 * w * w - 3.0 * w - 2.25;
+        assert!(!fold_pair_inside((g(0.0), dg(0.0) / h), (g(1.0), dg(1.0) / h), h));
+    }
 }

@@ -5,6 +5,7 @@ use crate::error::{ModelError, Result};
 
 use super::events::Events;
 use super::retrace::{RETRACE_STEP_MAX, after_retry, met_before, turned_back};
+use super::step::{chord_excess, fold_pair_inside};
 use super::system::{Constraint, Continuation};
 use super::{Path, PointData, PointKind, SegData};
 use crate::unconverged::Stop;
@@ -262,11 +263,16 @@ impl Continuation<'_, '_> {
                 Some(sign) => sign * f64::MIN_POSITIVE,
                 None => here.rate,
             };
-            if rate_a * next.rate > 0.0
-                && (next.f_t - here.f_t) * rate_a < 0.0
+            // Two folds inside one step (the tension moved against its rates at both ends,
+            // or its cubic from the ends has a maximum and a minimum inside), or a chord
+            // off the arc of the end tangents (the corrector met another branch): refine.
+            let two_folds = rate_a * next.rate > 0.0
+                && ((next.f_t - here.f_t) * rate_a < 0.0
+                    || (s.fold_pairs_from_cubic
+                        && fold_pair_inside((here.f_t, rate_a), (next.f_t, next.rate), h_step)));
+            if (two_folds || chord_excess(&y, &y_new, &t, &t_new) > s.max_chord_excess_rad)
                 && h > 4.0 * s.step_min
             {
-                // Two folds inside one step: refine.
                 path.counts.reject(self.ev.evaluations - evals_before);
                 h *= 0.5;
                 continue;
