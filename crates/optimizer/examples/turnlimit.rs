@@ -27,7 +27,16 @@ fn main() {
             },
         ),
         (
-            "the exploration's: 10⁻⁸, 0.45 rad, default steps",
+            "10⁻⁸, 0.45 rad, default steps",
+            PathSettings {
+                max_turn_rad: 0.45,
+                tol_moment_rel: 1e-8,
+                tol_force_rel: 1e-8,
+                ..d
+            },
+        ),
+        (
+            "the exploration's: 10⁻⁸, 0.8 rad, steps ×2",
             Evaluator::new(&p).for_exploration().path_settings(),
         ),
         (
@@ -36,15 +45,6 @@ fn main() {
                 max_turn_rad: 0.6,
                 step_max: 0.75,
                 step_initial: 0.03,
-                ..d
-            },
-        ),
-        (
-            "10⁻⁸, 0.8 rad, steps ×2",
-            PathSettings {
-                max_turn_rad: 0.8,
-                step_max: 1.0,
-                step_initial: 0.04,
                 ..d
             },
         ),

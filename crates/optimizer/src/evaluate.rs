@@ -141,10 +141,14 @@ pub struct Evaluator<'p> {
 pub const EXPLORE_TOL_REL: f64 = 1e-8;
 
 /// Largest turn of the tangent per step of the exploration's tracer \[rad\] (0.4 in
-/// full): with a contact event met again seen as a loop and an angle that peaks inside a
-/// step found there, 0.45 rad changes no force to the target on the default search's
-/// candidates; 0.5 rad and more let a step jump to another branch (docs/performance.md).
-pub const EXPLORE_TURN_RAD: f64 = 0.45;
+/// full). With a contact event met again seen as a loop, an angle that peaks inside a
+/// step found there, and steps that hide a fold pair or leave the arc of their end
+/// tangents halved, turns of 0.8 rad and steps twice as long change no force to the
+/// target on the default search's candidates (docs/performance.md).
+pub const EXPLORE_TURN_RAD: f64 = 0.8;
+
+/// Factor on the full evaluation's first and largest steps in the exploration.
+pub const EXPLORE_STEP_SCALE: f64 = 2.0;
 
 /// Share of the lumen above which the exploration refines the envelope.
 pub const EXPLORE_REFINE_SHARE: f64 = 0.85;
@@ -177,16 +181,17 @@ impl<'p> Evaluator<'p> {
     ///
     /// Its corrector stops at [`EXPLORE_TOL_REL`] of the moments present (10⁻¹³ in full):
     /// the exploration only ranks candidates, and the last digits cost 12 % of a path's
-    /// evaluations. Its steps are the full evaluation's and its turn limit
-    /// [`EXPLORE_TURN_RAD`]: longer steps save 12–16 % more but let steps jump between
-    /// branches (docs/performance.md). Apply it once, to an evaluator with the full
-    /// settings.
+    /// evaluations. Its steps are [`EXPLORE_STEP_SCALE`] times the full evaluation's and
+    /// may turn by [`EXPLORE_TURN_RAD`]: 13–15 % fewer evaluations again
+    /// (docs/performance.md). Apply it once, to an evaluator with the full settings.
     pub fn for_exploration(mut self) -> Self {
         let d = self.problem.lumen_mm;
         self.refine_window_mm = (EXPLORE_REFINE_SHARE * d, d);
         self.settings.tol_moment_rel = self.settings.tol_moment_rel.max(EXPLORE_TOL_REL);
         self.settings.tol_force_rel = self.settings.tol_force_rel.max(EXPLORE_TOL_REL);
         self.settings.max_turn_rad = self.settings.max_turn_rad.max(EXPLORE_TURN_RAD);
+        self.settings.step_max *= EXPLORE_STEP_SCALE;
+        self.settings.step_initial *= EXPLORE_STEP_SCALE;
         self
     }
 
@@ -426,7 +431,7 @@ mod tests {
         assert!(fs.tol_moment_rel < EXPLORE_TOL_REL);
         assert_eq!(es.max_turn_rad, EXPLORE_TURN_RAD);
         assert!(fs.max_turn_rad < EXPLORE_TURN_RAD);
-        assert_eq!(es.step_max, fs.step_max);
+        assert_eq!(es.step_max, EXPLORE_STEP_SCALE * fs.step_max);
         assert_eq!(es.force_ceiling_n, fs.force_ceiling_n);
         for name in ["sample-1", "sample-2", "sample-3", "sample-4"] {
             let s = sidenotch_model::samples::instrument(name).expect("sample");

@@ -197,7 +197,10 @@ mod tests {
         assert!(e.abs() < 1e-12, "the chord is the start tangent: {e}");
         let tilted = [a.cos(), a.sin(), 0.0];
         let e = chord_excess(&y, &along, &tilted, &out);
-        assert!((e - (a + c - turn(&tilted, &out))).abs() < 1e-12 && e > 0.1, "{e}");
+        assert!(
+            (e - (a + c - turn(&tilted, &out))).abs() < 1e-12 && e > 0.1,
+            "{e}"
+        );
     }
 
     /// The tension's cubic shows a fold pair where it rises, falls and rises again inside
@@ -209,7 +212,11 @@ mod tests {
         let f = |w: f64| w * w * w - 1.5 * w * w + 0.56 * w;
         let df = |w: f64| 3.0 * w * w - 3.0 * w + 0.56;
         let h = 0.5;
-        assert!(fold_pair_inside((f(0.0), df(0.0) / h), (f(1.0), df(1.0) / h), h));
+        assert!(fold_pair_inside(
+            (f(0.0), df(0.0) / h),
+            (f(1.0), df(1.0) / h),
+            h
+        ));
         // Monotone: F = w.
         assert!(!fold_pair_inside((0.0, 1.0 / h), (1.0, 1.0 / h), h));
         // One fold (a maximum): rates of opposite signs.
@@ -217,6 +224,10 @@ mod tests {
         // Extrema outside the step: F' roots at w = −0.5 and 1.5.
         let g = |w: f64| w * w * w - 1.5 * w * w - 2.25 * w;
         let dg = |w: f64| 3.0 * w * w - 3.0 * w - 2.25;
-        assert!(!fold_pair_inside((g(0.0), dg(0.0) / h), (g(1.0), dg(1.0) / h), h));
+        assert!(!fold_pair_inside(
+            (g(0.0), dg(0.0) / h),
+            (g(1.0), dg(1.0) / h),
+            h
+        ));
     }
 }
