@@ -137,6 +137,17 @@ impl Solver<'_> {
 mod tests {
     use crate::Solver;
 
+    /// The regression config `name`.toml of `tests/regressions/`, read from its text.
+    fn regression(text: &str, name: &str) -> crate::Instrument {
+        crate::Instrument::from_toml_str(
+            text,
+            &format!("{name}.toml"),
+            std::path::Path::new("."),
+            name,
+        )
+        .unwrap()
+    }
+
     /// The force found reproduces the target angle through an ordinary force query, on
     /// the four samples at several angles.
     #[test]
@@ -178,14 +189,10 @@ mod tests {
     /// 0.49999 N).
     #[test]
     fn an_angle_that_peaks_past_the_target_inside_a_step_reaches_it() {
-        let text = include_str!("../../tests/regressions/angle-peaks-inside-a-step.toml");
-        let inst = crate::Instrument::from_toml_str(
-            text,
-            "angle-peaks-inside-a-step.toml",
-            std::path::Path::new("."),
+        let inst = regression(
+            include_str!("../../tests/regressions/angle-peaks-inside-a-step.toml"),
             "angle-peaks-inside-a-step",
-        )
-        .unwrap();
+        );
         let model = inst.model();
         let target = std::f64::consts::PI;
         let d = crate::PathSettings::default();
@@ -235,14 +242,10 @@ mod tests {
     /// design-search candidate (the force of the first fold was reported).
     #[test]
     fn a_snap_that_lands_short_of_the_target_does_not_reach_it() {
-        let text = include_str!("../../tests/regressions/snap-lands-short.toml");
-        let inst = crate::Instrument::from_toml_str(
-            text,
-            "snap-lands-short.toml",
-            std::path::Path::new("."),
+        let inst = regression(
+            include_str!("../../tests/regressions/snap-lands-short.toml"),
             "snap-lands-short",
-        )
-        .unwrap();
+        );
         let model = inst.model();
         let mut solver = Solver::new(model);
         let target = std::f64::consts::PI;
