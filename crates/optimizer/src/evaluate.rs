@@ -182,7 +182,7 @@ impl<'p> Evaluator<'p> {
     /// Its corrector stops at [`EXPLORE_TOL_REL`] of the moments present (10⁻¹³ in full):
     /// the exploration only ranks candidates, and the last digits cost 12 % of a path's
     /// evaluations. Its steps are [`EXPLORE_STEP_SCALE`] times the full evaluation's and
-    /// may turn by [`EXPLORE_TURN_RAD`]: 13–15 % fewer evaluations again
+    /// may turn by [`EXPLORE_TURN_RAD`]: 13–16 % fewer evaluations again
     /// (docs/performance.md). Apply it once, to an evaluator with the full settings.
     pub fn for_exploration(mut self) -> Self {
         let d = self.problem.lumen_mm;
