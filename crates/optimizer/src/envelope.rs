@@ -50,7 +50,7 @@ fn measure(r: &LateralRange, criterion: EnvelopeCriterion) -> f64 {
 }
 
 /// A one-dimensional search along the path: inside segment k by arclength, or by force.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, PartialEq)]
 enum Along {
     Segment(usize),
     Force,
@@ -120,6 +120,13 @@ fn refine(
     line_ref.at(s).ok()
 }
 
+/// Share of the refinement window's lower end above which the segments' middles are
+/// estimated too (a hump between stored points can lift a candidate into the window).
+const HUMP_REACH: f64 = 0.95;
+
+/// Most segments searched for a hump between stored points, besides the best point's.
+const MAX_HUMPS: usize = 4;
+
 /// The envelope of `model` from rest to tension `end_force_n` on the probe's loading
 /// path, `end_theta` being the state at that force. The largest sample is refined when
 /// its measure lies in `refine_window` \[mm\] (`(0, ∞)`: always); outside, the value is
@@ -156,9 +163,27 @@ pub fn envelope(
             best = (m, Some(k), path.tension(k));
         }
     }
+    // Between two stored points the measure can peak above every stored one (the
+    // exploration's long steps store few): the cubic Hermite estimate of the state at each
+    // segment's middle names the segments that may, and they are searched as well. The
+    // estimates only choose where to search; every value kept is an exact state's.
+    let mut humps: Vec<(f64, usize)> = Vec::new();
+    if best.0 <= refine_window.1 && best.0 >= HUMP_REACH * refine_window.0 {
+        let mut theta = vec![0.0; model.len()];
+        for k in 0..last {
+            path.interpolated_theta(k, 0.5, &mut theta);
+            let m = measure(&lateral_range(model, &theta), criterion);
+            if m > best.0 {
+                humps.push((m, k));
+            }
+        }
+        humps.sort_by(|a, b| b.0.total_cmp(&a.0));
+        humps.truncate(MAX_HUMPS);
+    }
+    let estimate = humps.first().map_or(best.0, |h| h.0.max(best.0));
     // Refine on either side of the best sample.
-    let mut searches: Vec<(Along, f64, f64)> = Vec::with_capacity(2);
-    if best.0 < refine_window.0 || best.0 > refine_window.1 {
+    let mut searches: Vec<(Along, f64, f64)> = Vec::with_capacity(2 + humps.len());
+    if estimate < refine_window.0 || best.0 > refine_window.1 {
         let (extent, o23) = match criterion {
             EnvelopeCriterion::Outline => (best.0, worst_other),
             EnvelopeCriterion::Paper => (worst_other, best.0),
@@ -194,6 +219,11 @@ pub fn envelope(
             }
         }
     }
+    for &(_, k) in &humps {
+        if !searches.iter().any(|(a, _, _)| *a == Along::Segment(k)) {
+            searches.push((Along::Segment(k), 0.0, 1.0));
+        }
+    }
     for (along, a, b) in searches {
         if let Some((m, r, f)) = refine(probe, model, criterion, along, a, b) {
             union = union.union(&r);
@@ -212,5 +242,71 @@ pub fn envelope(
         o23_mm: o23,
         worst_force_n: best.2,
         range: union,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sidenotch_model::{Instrument, PathSettings, Solver};
+
+    /// A design candidate whose lateral extent, traced with the exploration's long steps,
+    /// peaks between two stored points, above the exploration's refinement window while
+    /// every stored point lies below it: the segments' estimates bring it into the window,
+    /// and the envelope is the largest over the exact states of the path (as a dense
+    /// sample of every segment finds it), not the stored points' lower bound.
+    #[test]
+    fn the_envelope_finds_a_peak_between_stored_points() {
+        let inst = Instrument::from_toml_str(
+            include_str!("../tests/regressions/envelope-peaks-between-points.toml"),
+            "envelope-peaks-between-points.toml",
+            std::path::Path::new("."),
+            "envelope-peaks-between-points",
+        )
+        .unwrap();
+        let model = inst.model();
+        let target = std::f64::consts::PI;
+        let d = PathSettings::default();
+        let settings = PathSettings {
+            tol_moment_rel: 1e-8,
+            tol_force_rel: 1e-8,
+            max_turn_rad: 0.8,
+            step_max: 2.0 * d.step_max,
+            step_initial: 2.0 * d.step_initial,
+            force_ceiling_n: 7.5,
+            angle_ceiling_rad: target,
+            ..d
+        };
+        let mut solver = Solver::with_settings(model, settings).unwrap();
+        let reach = solver.force_to_reach(target).unwrap().unwrap().force_n;
+        let mut probe = solver.loading_probe().unwrap();
+        let end_theta = probe.theta_at(reach).unwrap();
+        let outline = EnvelopeCriterion::Outline;
+        // The exploration's window for a 12 mm lumen: the stored points alone lie below it.
+        let window = (crate::evaluate::EXPLORE_REFINE_SHARE * 12.0, 12.0);
+        let env = envelope(model, &mut probe, reach, &end_theta, outline, window);
+        let path = probe.path();
+        let last = match path.first_crossing(reach) {
+            Some(Crossing::Point(k)) | Some(Crossing::Segment(k)) => k,
+            _ => path.len() - 1,
+        };
+        let at = |theta: &[f64]| measure(&lateral_range(model, theta), outline);
+        let stored = (0..=last).map(|k| at(path.theta(k))).fold(0.0, f64::max);
+        let mut dense = stored;
+        for k in 0..last {
+            for i in 1..40 {
+                let (theta, _) = probe.on_segment(k, i as f64 / 40.0).unwrap();
+                dense = dense.max(at(&theta));
+            }
+        }
+        assert!(
+            stored < window.0 && dense > window.0,
+            "dense {dense} mm, stored {stored} mm"
+        );
+        assert!(
+            env.extent_mm >= dense - 1e-6,
+            "{} vs {dense}",
+            env.extent_mm
+        );
     }
 }

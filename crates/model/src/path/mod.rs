@@ -472,6 +472,26 @@ impl Path {
         &self.thetas[k * self.n..(k + 1) * self.n]
     }
 
+    /// The cubic Hermite interpolation of the angles θ_j \[rad\] of segment `k` (between
+    /// stored points k and k+1) at `w ∈ [0, 1]` of its arclength, from its end points and
+    /// tangents, into `out`: an estimate between two stored points, not an equilibrium
+    /// (for choosing where to search the path; [`crate::LoadingProbe::on_segment`] gives
+    /// the exact state).
+    pub fn interpolated_theta(&self, k: usize, w: f64, out: &mut [f64]) {
+        let (n, dim) = (self.n, self.n + 1);
+        let (ta, tb) = (
+            &self.tan_a[k * dim..(k + 1) * dim],
+            &self.tan_b[k * dim..(k + 1) * dim],
+        );
+        let h = self.segs[k].h;
+        let scale_b = locate::end_slope_scale(ta, tb);
+        let [h00, h10, h01, h11] = locate::hermite_weights(w.clamp(0.0, 1.0));
+        let (a, b) = (self.theta(k), self.theta(k + 1));
+        for i in 0..n {
+            out[i] = h00 * a[i] + h10 * h * ta[1 + i] + h01 * b[i] + h11 * h * tb[1 + i] * scale_b;
+        }
+    }
+
     /// Closed set leaving point k (that of segment k).
     pub fn closed_after(&self, k: usize) -> u64 {
         self.points[k].closed

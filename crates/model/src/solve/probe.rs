@@ -102,4 +102,43 @@ mod tests {
             }
         }
     }
+
+    /// The interpolated angles of a segment are its stored ends at w = 0 and 1, and
+    /// between them near the exact equilibrium (the cubic from the ends' tangents: on
+    /// sample 3's path within 10⁻³ rad of it at the segments' middles).
+    #[test]
+    fn interpolated_angles_meet_the_ends_and_stay_near_the_path() {
+        let model = crate::samples::instrument("sample-3")
+            .unwrap()
+            .model()
+            .clone();
+        let mut solver = Solver::new(&model);
+        let mut probe = solver.loading_probe().unwrap();
+        let path = probe.path();
+        let n = model.len();
+        let mut theta = vec![0.0; n];
+        let mut worst = 0.0f64;
+        for k in 0..path.len() - 1 {
+            path.interpolated_theta(k, 0.0, &mut theta);
+            assert!(
+                theta
+                    .iter()
+                    .zip(path.theta(k))
+                    .all(|(a, b)| (a - b).abs() < 1e-15)
+            );
+            path.interpolated_theta(k, 1.0, &mut theta);
+            assert!(
+                theta
+                    .iter()
+                    .zip(path.theta(k + 1))
+                    .all(|(a, b)| (a - b).abs() < 1e-12)
+            );
+            path.interpolated_theta(k, 0.5, &mut theta);
+            let (exact, _) = probe.on_segment(k, 0.5).unwrap();
+            for (a, b) in theta.iter().zip(&exact) {
+                worst = worst.max((a - b).abs());
+            }
+        }
+        assert!(worst < 1e-3 && worst > 0.0, "{worst}");
+    }
 }
