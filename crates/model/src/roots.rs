@@ -117,8 +117,67 @@ pub fn brent<E: From<ModelError>>(
     .into())
 }
 
+/// The largest value of `f` on `[lo, hi]` (assumed unimodal there) by golden-section
+/// search, until the bracket is at most `width` wide or a value evaluated satisfies
+/// `enough`: the point and its value, the one that satisfied `enough` if any (the first of
+/// the two interior points), else the larger of the two. An error of `f` ends the search.
+pub fn golden_max<E>(
+    mut f: impl FnMut(f64) -> Result<f64, E>,
+    (lo, hi): (f64, f64),
+    width: f64,
+    enough: impl Fn(f64) -> bool,
+) -> Result<(f64, f64), E> {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (lo, hi);
+    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+    let (mut fc, mut fd) = (f(c)?, f(d)?);
+    for _ in 0..60 {
+        if enough(fc) || enough(fd) || b - a <= width {
+            break;
+        }
+        if fc > fd {
+            (b, d, fd) = (d, c, fc);
+            c = b - g * (b - a);
+            fc = f(c)?;
+        } else {
+            (a, c, fc) = (c, d, fd);
+            d = a + g * (b - a);
+            fd = f(d)?;
+        }
+    }
+    Ok(if enough(fc) {
+        (c, fc)
+    } else if enough(fd) || !(fc > fd) {
+        (d, fd)
+    } else {
+        (c, fc)
+    })
+}
+
 #[cfg(test)]
 mod tests {
+
+    /// The golden-section search finds a parabola's top to its width, and stops at the
+    /// first value that is enough (searched no further) with that point.
+    #[test]
+    fn golden_max_finds_the_top_or_stops_at_enough() {
+        let top = |w: f64| Ok::<f64, ()>(1.0 - (w - 0.3) * (w - 0.3));
+        let (w, v) = golden_max(top, (0.0, 1.0), 1e-10, |_| false).unwrap();
+        // (Near the top the values differ by (w − 0.3)², so w is found to about √ε.)
+        assert!((w - 0.3).abs() < 1e-7 && (v - 1.0).abs() < 1e-15, "{w} {v}");
+        let mut calls = 0;
+        let counted = |w: f64| {
+            calls += 1;
+            top(w)
+        };
+        let (w, v) = golden_max(counted, (0.0, 1.0), 1e-10, |v| v > 0.9).unwrap();
+        assert!(v > 0.9 && (1.0 - v - (w - 0.3).powi(2)).abs() < 1e-15);
+        assert!(calls < 10, "{calls} evaluations");
+        assert_eq!(
+            golden_max(|_| Err::<f64, ()>(()), (0.0, 1.0), 1e-10, |_| false),
+            Err(())
+        );
+    }
     use super::*;
 
     #[test]

@@ -1,8 +1,9 @@
 //! The cost of the exploration's evaluations, for an instruction count that does not
 //! depend on the machine's speed: 200 exploration candidates of 4, 7 and 10 notches of the
 //! default design problem, each through [`Evaluator::evaluate`] (trace, force to the
-//! target, envelope), with the exploration's settings or, with the argument `long`, with
-//! twice their turn limit and steps (at the same tolerance).
+//! target, envelope), with the exploration's settings or, with the argument `long`, with a
+//! turn limit of 0.8 rad and steps twice the full evaluation's at the same tolerance (the
+//! fourth stop's trial of longer steps; the exploration's own since the sixth stop).
 //! `cargo build --release -p sidenotch-optimizer --example explorecost`, then
 //! `valgrind --tool=cachegrind --cache-sim=no target/release/examples/explorecost [long]`
 //! (docs/performance.md).
@@ -18,11 +19,11 @@ fn main() {
     let p = common::default_problem();
     let mut ev = Evaluator::new(&p).for_exploration();
     if long {
-        let s = ev.path_settings();
+        let (s, full) = (ev.path_settings(), PathSettings::default());
         ev = ev.with_path_settings(PathSettings {
-            max_turn_rad: 2.0 * s.max_turn_rad,
-            step_max: 2.0 * s.step_max,
-            step_initial: 2.0 * s.step_initial,
+            max_turn_rad: 0.8,
+            step_max: 2.0 * full.step_max,
+            step_initial: 2.0 * full.step_initial,
             ..s
         });
     }

@@ -5,12 +5,12 @@ use crate::error::{ModelError, Result};
 use crate::roots::{Bracket, brent};
 
 use super::PointKind;
-use super::locate::hermite_slope;
+use super::locate::hermite_stationary;
 use super::system::{Constraint, Continuation};
 use super::trace::{CORNER_STEP, Here, Step};
 
 /// Two events closer than this fraction of the step are the same point.
-const COINCIDENT: f64 = 1e-7;
+pub(super) const COINCIDENT: f64 = 1e-7;
 
 /// What the events inside one trial step call for.
 pub(super) enum Events {
@@ -361,23 +361,14 @@ fn fold_first_trial((f_a, ra): (f64, f64), (f_b, rb): (f64, f64), h: f64) -> f64
 }
 
 /// The extremum inside (0, 1) of the cubic Hermite polynomial with end values `a`, `b`
-/// and end slopes (per unit of the interval) `da`, `db` of opposite signs: the root of its
-/// derivative `A w² + B w + C` ([`hermite_slope`]) there (None where there is none inside).
+/// and end slopes (per unit of the interval) `da`, `db` of opposite signs (None where
+/// there is none inside): the derivative changes sign between the ends, so exactly one of
+/// its roots lies inside ([`hermite_stationary`]).
 fn hermite_extremum(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
-    let [qa, qb, qc] = hermite_slope(a, da, b, db);
-    let inside = |w: f64| (w > 0.0 && w < 1.0).then_some(w);
-    if qa.abs() <= 1e-12 * (qb.abs() + qc.abs()) {
-        return inside(-qc / qb);
-    }
-    let disc = qb * qb - 4.0 * qa * qc;
-    if !(disc >= 0.0) {
-        return None;
-    }
-    // The stable pair of roots: q = −(B + sign(B) √disc) / 2, w = q / A and C / q.
-    let q = -0.5 * (qb + disc.sqrt().copysign(qb));
-    let roots = [q / qa, if q != 0.0 { qc / q } else { f64::NAN }];
-    // The derivative changes sign between the ends: exactly one root lies inside.
-    roots.into_iter().find_map(inside)
+    hermite_stationary(a, da, b, db)
+        .into_iter()
+        .flatten()
+        .next()
 }
 
 /// Smallest value on [0, 1] of the cubic Hermite polynomial with end values `a`, `b` and
@@ -391,7 +382,9 @@ fn cubic_minimum(a: f64, da: f64, b: f64, db: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::path::locate::{hermite_cubic as cubic, hermite_slope_at, tension_inverse};
+    use crate::path::locate::{
+        hermite_cubic as cubic, hermite_slope, hermite_slope_at, tension_inverse,
+    };
 
     #[test]
     fn the_hermite_extremum_is_where_the_cubic_turns() {

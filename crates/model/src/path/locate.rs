@@ -282,32 +282,15 @@ impl Continuation<'_, '_> {
         let angle_at = |c: &mut Self, w: f64| -> Result<f64> {
             Ok(c.point_on_segment(path, k, w)?.theta.iter().sum::<f64>())
         };
-        let g = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut a, mut b) = (0.0, 1.0);
-        let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-        let (mut fc, mut fd) = (angle_at(self, c)?, angle_at(self, d)?);
-        let mut hit = None;
-        for _ in 0..60 {
-            if fc >= target_rad || fd >= target_rad {
-                hit = Some(if fc >= target_rad { (c, fc) } else { (d, fd) });
-                break;
-            }
-            if b - a <= HUMP_SEARCH {
-                break;
-            }
-            if fc > fd {
-                (b, d, fd) = (d, c, fc);
-                c = b - g * (b - a);
-                fc = angle_at(self, c)?;
-            } else {
-                (a, c, fc) = (c, d, fd);
-                d = a + g * (b - a);
-                fd = angle_at(self, d)?;
-            }
-        }
-        let Some((w_hit, angle_hit)) = hit else {
+        let (w_hit, angle_hit) = crate::roots::golden_max(
+            |w| angle_at(self, w),
+            (0.0, 1.0),
+            HUMP_SEARCH,
+            |angle| angle >= target_rad,
+        )?;
+        if angle_hit < target_rad {
             return Ok(None);
-        };
+        }
         let w = brent(
             |w| Ok::<f64, ModelError>(angle_at(self, w)? - target_rad),
             Bracket::new(0.0, pa - target_rad, w_hit, angle_hit - target_rad),
@@ -425,23 +408,12 @@ pub(super) fn tension_inverse((fa, da): (f64, f64), (fb, db): (f64, f64), target
 /// The largest value of the cubic Hermite of end values and slopes (per unit of the
 /// interval) `(a, da)`, `(b, db)` at a local maximum inside (0, 1); None without one.
 fn cubic_peak(a: f64, da: f64, b: f64, db: f64) -> Option<f64> {
-    let [p, q, r] = hermite_slope(a, da, b, db);
-    // Roots of p w² + q w + r with a falling slope there (2 p w + q < 0).
-    let roots = if p.abs() <= 1e-12 * (q.abs() + r.abs()) {
-        [(q != 0.0).then(|| -r / q), None]
-    } else {
-        let disc = q * q - 4.0 * p * r;
-        if disc < 0.0 {
-            return None;
-        }
-        // The numerically stable pair of roots.
-        let s = -0.5 * (q + q.signum() * disc.sqrt());
-        [Some(s / p), (s != 0.0).then(|| r / s)]
-    };
-    roots
+    let [p, q, _] = hermite_slope(a, da, b, db);
+    // A maximum where the slope falls through zero (2 p w + q < 0).
+    hermite_stationary(a, da, b, db)
         .into_iter()
         .flatten()
-        .filter(|&w| w > 0.0 && w < 1.0 && 2.0 * p * w + q < 0.0)
+        .filter(|&w| 2.0 * p * w + q < 0.0)
         .map(|w| hermite_cubic(a, da, b, db, w))
         .reduce(f64::max)
 }
@@ -480,6 +452,25 @@ pub(super) fn hermite_slope(a: f64, da: f64, b: f64, db: f64) -> [f64; 3] {
         -6.0 * (a - b) - 4.0 * da - 2.0 * db,
         da,
     ]
+}
+
+/// Where the cubic Hermite polynomial with end values `a`, `b` and end slopes (per unit of
+/// the interval) `da`, `db` is stationary inside (0, 1): the roots there of its derivative
+/// `A w² + B w + C` ([`hermite_slope`]), from the stable pair `q / A`, `C / q` with
+/// `q = −(B + sign(B) √disc) / 2` (the one root `−C / B` where `|A|` is below 10⁻¹² of
+/// `|B| + |C|`).
+pub(super) fn hermite_stationary(a: f64, da: f64, b: f64, db: f64) -> [Option<f64>; 2] {
+    let [qa, qb, qc] = hermite_slope(a, da, b, db);
+    let inside = |w: f64| (w > 0.0 && w < 1.0).then_some(w);
+    if qa.abs() <= 1e-12 * (qb.abs() + qc.abs()) {
+        return [inside(-qc / qb), None];
+    }
+    let disc = qb * qb - 4.0 * qa * qc;
+    if !(disc >= 0.0) {
+        return [None, None];
+    }
+    let q = -0.5 * (qb + disc.sqrt().copysign(qb));
+    [inside(q / qa), if q != 0.0 { inside(qc / q) } else { None }]
 }
 
 /// The derivative d/dw of [`hermite_cubic`] at `w` (the polynomial of

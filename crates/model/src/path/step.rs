@@ -3,6 +3,7 @@
 
 use crate::error::Result;
 
+use super::events::COINCIDENT;
 use super::locate::distance;
 use super::system::{Constraint, Continuation};
 use super::trace::CORNER_STEP;
@@ -140,32 +141,36 @@ fn predict(y: &[f64], t: &[f64], prev: Option<(&[f64], f64)>, sigma: f64, out: &
 /// How far the chord from `y` to `y_new` lies off the arc between the step's end tangents
 /// `t`, `t_new`: the chord's angles to each, summed, minus the angle between them \[rad\]
 /// (≥ 0; 0 for a plane arc whose chord lies between its end tangents). On the design
-/// candidates' steps it stays below 0.017 for 99.9 % of them and below 0.07 for all; two
+/// candidates' steps at 0.45 rad it stayed below 0.017 for 99.9 % of them and below 0.07
+/// for all (a log of `pathcount`'s steps, kept only for that count); two
 /// steps that converged onto another branch showed 0.09 and 0.21
 /// (`PathSettings::max_chord_excess_rad`).
 pub(super) fn chord_excess(y: &[f64], y_new: &[f64], t: &[f64], t_new: &[f64]) -> f64 {
-    let chord: Vec<f64> = y_new.iter().zip(y).map(|(b, a)| b - a).collect();
-    let length = chord.iter().map(|c| c * c).sum::<f64>().sqrt();
+    // The chord's length and its dot products with the two tangents, in one pass.
+    let (mut length2, mut along_t, mut along_new) = (0.0, 0.0, 0.0);
+    for i in 0..y.len() {
+        let c = y_new[i] - y[i];
+        length2 += c * c;
+        along_t += c * t[i];
+        along_new += c * t_new[i];
+    }
+    let length = f64::sqrt(length2);
     if !(length > 0.0) {
         return 0.0;
     }
-    let unit: Vec<f64> = chord.iter().map(|c| c / length).collect();
-    turn(&unit, t) + turn(&unit, t_new) - turn(t, t_new)
+    let angle = |dot: f64| (dot / length).clamp(-1.0, 1.0).acos();
+    angle(along_t) + angle(along_new) - turn(t, t_new)
 }
 
 /// The cubic Hermite of the tension along a step of arclength `h`, from its ends'
 /// tensions and rates `(F_t, dF_t/ds)`, has a maximum and a minimum inside the step: a
 /// fold pair (a snap-through) that the ends' rates, of one sign, do not show.
 pub(super) fn fold_pair_inside((fa, ra): (f64, f64), (fb, rb): (f64, f64), h: f64) -> bool {
-    let [a, b, c] = super::locate::hermite_slope(fa, ra * h, fb, rb * h);
-    let disc = b * b - 4.0 * a * c;
-    if !(a != 0.0 && disc > 0.0) {
-        return false;
-    }
-    let root = disc.sqrt();
-    [(-b - root) / (2.0 * a), (-b + root) / (2.0 * a)]
-        .iter()
-        .all(|w| *w > 0.0 && *w < 1.0)
+    // A stationary point within `COINCIDENT` of an end is that end (after a fold the
+    // start's rate is ±f64::MIN_POSITIVE, and the derivative vanishes there).
+    let strictly = |w: Option<f64>| w.is_some_and(|w| w > COINCIDENT && w < 1.0 - COINCIDENT);
+    let [first, second] = super::locate::hermite_stationary(fa, ra * h, fb, rb * h);
+    strictly(first) && strictly(second)
 }
 
 /// Angle between two unit tangents \[rad\].
@@ -221,6 +226,13 @@ mod tests {
         assert!(!fold_pair_inside((0.0, 1.0 / h), (1.0, 1.0 / h), h));
         // One fold (a maximum): rates of opposite signs.
         assert!(!fold_pair_inside((0.0, 1.0 / h), (0.2, -1.0 / h), h));
+        // After a fold the start's rate is f64::MIN_POSITIVE: F = w³ − 0.75 w² is
+        // stationary at the start itself and at w = 0.5, one fold inside, not a pair.
+        assert!(!fold_pair_inside(
+            (0.0, f64::MIN_POSITIVE),
+            (0.25, 1.5 / h),
+            h
+        ));
         // Extrema outside the step: F' roots at w = −0.5 and 1.5.
         let g = |w: f64| w * w * w - 1.5 * w * w - 2.25 * w;
         let dg = |w: f64| 3.0 * w * w - 3.0 * w - 2.25;

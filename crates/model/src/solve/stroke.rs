@@ -348,30 +348,13 @@ fn refine_peak(
     if !(hi > lo) {
         return None;
     }
-    let mut stroke_at = |w: f64| stroke_on_segment(cont, path, model, rest, seg, w).ok();
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (lo, hi);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (stroke_at(c)?, stroke_at(d)?);
-    for _ in 0..60 {
-        if b - a <= crate::tolerance::SEGMENT_SEARCH {
-            break;
-        }
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = stroke_at(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = stroke_at(d)?;
-        }
-    }
-    let (w, u) = if fc > fd { (c, fc) } else { (d, fd) };
+    let (w, u) = crate::roots::golden_max(
+        |w| stroke_on_segment(cont, path, model, rest, seg, w),
+        (lo, hi),
+        crate::tolerance::SEGMENT_SEARCH,
+        |_| false,
+    )
+    .ok()?;
     Some(Sample {
         segment: seg,
         w,
