@@ -34,7 +34,7 @@ pub struct Chain<'m> {
     /// `c_j = h_j/2 + s μ l'_j`: moment per unit normal force of tooth j.
     lever_sum: Vec<f64>,
     /// `(β, β', M_beam, M'_beam)` of every notch at θ_max (closed notches sit there).
-    at_closure: Vec<[f64; 4]>,
+    at_closure: Vec<[f64; 5]>,
     /// Unloading law only: for a notch that unloads from closure (ε_bu = ε_close), the
     /// unloading moment function continued straight beyond ε_bu, `(ε_bu, g, g')`: there the
     /// loading law would put a kink exactly at θ_max, where the notch closes anyway.
@@ -56,6 +56,9 @@ pub struct ChainEval {
     pub beam_moment: Vec<f64>,
     /// dM_beam,j/dθ_j \[N·mm/rad\].
     pub dbeam_moment: Vec<f64>,
+    /// The paper law's moment function `g(ε_j)` at the evaluated angle \[MPa\] (Eq. 24:
+    /// `E_eq = g/ε`, kept for the reported state); 0 for a notch on the fiber law.
+    pub moment_fn: Vec<f64>,
     /// Capstan factor up to tooth j, `E_j = e^{s μ Σ_{i≤j} β_i}`.
     pub capstan: Vec<f64>,
     /// `W_j = Σ_{k≤j} c_k β_k E_k`.
@@ -82,6 +85,7 @@ impl ChainEval {
             dbeta: vec![0.0; n],
             beam_moment: vec![0.0; n],
             dbeam_moment: vec![0.0; n],
+            moment_fn: vec![0.0; n],
             capstan: vec![0.0; n],
             wsum: vec![0.0; n],
             lever: vec![0.0; n],
@@ -206,8 +210,8 @@ impl<'m> Chain<'m> {
             .map(|j| {
                 let tm = model.notches[j].theta_max;
                 let (b, db) = chain.wrap(j, tm);
-                let (mb, dmb) = chain.beam_moment(j, tm);
-                [b, db, mb, dmb]
+                let (mb, dmb, g) = chain.beam_moment_and_g(j, tm);
+                [b, db, mb, dmb, g]
             })
             .collect();
         chain
@@ -246,13 +250,26 @@ impl<'m> Chain<'m> {
     /// `(M_beam,j(θ), dM_beam,j/dθ)` (Eq. 24 with the effects' terms, or the fiber law).
     #[inline]
     pub fn beam_moment(&self, j: usize, theta: f64) -> (f64, f64) {
+        let (m, dm, _) = self.beam_moment_and_g(j, theta);
+        (m, dm)
+    }
+
+    /// [`Chain::beam_moment`] and the paper law's moment function `g(ε)` it came from (0
+    /// on the fiber law).
+    #[inline]
+    fn beam_moment_and_g(&self, j: usize, theta: f64) -> (f64, f64, f64) {
         let nm = &self.model.notches[j];
         let law = &nm.law;
         match &nm.fiber {
-            None => law.moment(theta, self.moment_function(j, law.strain(theta))),
+            None => {
+                let g = self.moment_function(j, law.strain(theta));
+                let (m, dm) = law.moment(theta, g);
+                (m, dm, g.0)
+            }
             Some(loading) => {
                 let Law::Unloading(eps_bu) = &self.law else {
-                    return law.fiber_moment(theta, loading);
+                    let (m, dm) = law.fiber_moment(theta, loading);
+                    return (m, dm, 0.0);
                 };
                 let k = law.curvature(theta) - law.kappa0_per_mm;
                 let kappa_bu = eps_bu[j] / law.y_max_mm;
@@ -265,6 +282,7 @@ impl<'m> Chain<'m> {
                 (
                     m + law.insert_ei_nmm2 * kappa,
                     (dm + law.insert_ei_nmm2) / law.length_mm,
+                    0.0,
                 )
             }
         }
@@ -317,13 +335,13 @@ impl<'m> Chain<'m> {
         let mut sum_beta = 0.0;
         let mut w = 0.0;
         for j in 0..n {
-            let (b, db, mb, dmb) = if theta[j] == self.model.notches[j].theta_max {
+            let (b, db, mb, dmb, g) = if theta[j] == self.model.notches[j].theta_max {
                 let c = self.at_closure[j];
-                (c[0], c[1], c[2], c[3])
+                (c[0], c[1], c[2], c[3], c[4])
             } else {
                 let (b, db) = self.wrap(j, theta[j]);
-                let (mb, dmb) = self.beam_moment(j, theta[j]);
-                (b, db, mb, dmb)
+                let (mb, dmb, g) = self.beam_moment_and_g(j, theta[j]);
+                (b, db, mb, dmb, g)
             };
             sum_beta += b;
             let e = (self.sign_mu * sum_beta).exp();
@@ -332,6 +350,7 @@ impl<'m> Chain<'m> {
             ev.dbeta[j] = db;
             ev.beam_moment[j] = mb;
             ev.dbeam_moment[j] = dmb;
+            ev.moment_fn[j] = g;
             ev.capstan[j] = e;
             ev.wsum[j] = w;
             ev.lever[j] = first_lever + w;
@@ -410,7 +429,8 @@ impl<'m> Chain<'m> {
                     }
                 }
                 None => {
-                    let (g, _) = self.moment_function(j, eps);
+                    // g(ε) of the evaluation (the same strain of the same angle).
+                    let g = ev.moment_fn[j];
                     if eps == 0.0 {
                         model.spec.material.initial_modulus_mpa()
                     } else {
@@ -469,7 +489,7 @@ impl<'m> Chain<'m> {
             s.o1 = pose.apply(d);
             s.o2 = pose.apply(p2);
             s.o3 = pose.apply(p3);
-            pose = pose.then(&bend.next_frame(l, h, th));
+            pose = pose.then_by_products(&bend.next_frame(l, h, th));
         }
         res.force_scale_n = ev.tension().abs();
         res.moment_scale_nmm = ev.moment_scale();

@@ -155,6 +155,19 @@ impl Pose {
     pub fn then(&self, inner: &Pose) -> Pose {
         Pose::new(self.angle + inner.angle, self.apply(inner.origin))
     }
+
+    /// [`Pose::then`] with the rotation's sine and cosine from the two frames' by the
+    /// angle-sum identities instead of a `sin_cos` of the summed angle (they agree to a
+    /// few units in the last place per frame composed).
+    #[inline]
+    pub fn then_by_products(&self, inner: &Pose) -> Pose {
+        Pose {
+            angle: self.angle + inner.angle,
+            origin: self.apply(inner.origin),
+            cos: self.cos * inner.cos - self.sin * inner.sin,
+            sin: self.sin * inner.cos + self.cos * inner.sin,
+        }
+    }
 }
 
 /// Eq. (29): frame {0,j−1} (the base of the next distal beam) in frame {0,j}.

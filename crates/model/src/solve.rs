@@ -19,7 +19,7 @@ pub use stroke::{StrokeFold, StrokePoint, StrokeProfile};
 use unsolved::{HINT_REST, no_sequential_solution};
 pub(crate) use unsolved::{at_force, too_high, unsolved};
 
-use crate::path::{Continuation, Crossing, Fold, Path, PathSettings, PathState};
+use crate::path::{Continuation, Crossing, Fold, Path, PathSettings, PathState, Spare};
 use crate::sequential::{self, SequentialOutcome};
 use crate::state::State;
 use crate::unconverged::{FailedState, NoState};
@@ -149,6 +149,24 @@ impl<'m> Solver<'m> {
         let mut cont = Continuation::new(chain, settings);
         let mut ev = ChainEval::new(chain.len());
         Self::finish_with(&mut cont, &mut ev, path, c, target)
+    }
+
+    /// [`Solver::finish`] in the workspace of `spare` (left there for the next query, with
+    /// the queries it answered: a run of queries on one solver's paths, as a history's
+    /// unloading points, allocates one workspace and guesses from the queries before).
+    fn finish_reusing(
+        chain: &Chain<'_>,
+        settings: PathSettings,
+        path: &Path,
+        c: Crossing,
+        target: f64,
+        spare: &mut Option<Spare>,
+    ) -> Result<State> {
+        let (mut cont, mut ev) = Continuation::from_spare(chain, settings, spare.take());
+        cont.remember_queries();
+        let s = Self::finish_with(&mut cont, &mut ev, path, c, target);
+        *spare = Some(cont.into_spare(ev));
+        s
     }
 
     /// [`Solver::finish`] with a workspace reused across queries.
@@ -293,6 +311,7 @@ impl<'m> Solver<'m> {
         // fails (and its error).
         let block = |fs: &[f64]| -> (Vec<State>, Option<ModelError>) {
             let mut cont = Continuation::new(chain, settings);
+            cont.remember_queries();
             let mut ev = ChainEval::new(chain.len());
             let mut out = Vec::with_capacity(fs.len());
             for &f in fs {
@@ -459,17 +478,19 @@ impl<'m> Solver<'m> {
         } else {
             Vec::new()
         };
-        self.unload_from(peak, &peak_state, force, eps)?
+        self.unload_from(peak, &peak_state, force, eps, None)?
             .ok_or_else(|| no_sequential_solution(self.model, force, Phase::Unload))
     }
 
-    /// Unloading on the s = −1 curve of law(eps_bu) from `peak` (state `peak_state`).
+    /// Unloading on the s = −1 curve of law(eps_bu) from `peak` (state `peak_state`); in
+    /// the workspace kept in `spare` when given (a run of unloading points).
     fn unload_from(
         &mut self,
         peak: f64,
         peak_state: &State,
         force: f64,
         eps_bu: Vec<f64>,
+        spare: Option<&mut Option<Spare>>,
     ) -> Result<Option<State>> {
         let law = self.unloading_law(eps_bu);
         let mut state = if self.model.spec.options.solver == SolverKind::Sequential {
@@ -491,7 +512,10 @@ impl<'m> Solver<'m> {
                     number(peak)
                 ))
             })?;
-            let mut s = Self::finish(&curve.chain, self.settings, path, c, force)?;
+            let mut s = match spare {
+                Some(sp) => Self::finish_reusing(&curve.chain, self.settings, path, c, force, sp)?,
+                None => Self::finish(&curve.chain, self.settings, path, c, force)?,
+            };
             s.multiple_equilibria = path.exceeds_before(c, force);
             s
         };
@@ -571,6 +595,8 @@ impl<'m> Solver<'m> {
         let mut last: Option<usize> = None;
         let mut seq_eps: Vec<f64> = vec![f64::NEG_INFINITY; self.model.len()];
         let sequential = self.model.spec.options.solver == SolverKind::Sequential;
+        // One workspace for the unloading points (made at the first).
+        let mut spare: Option<Spare> = None;
         // The loading run before any unloading: solved along the one traced path with one
         // workspace (`loading_curve`), the same states as a `loading` per tension without
         // a workspace made for each. A run it cannot solve goes tension by tension, which
@@ -650,7 +676,7 @@ impl<'m> Solver<'m> {
                     } else {
                         self.strains_before_unloading(f_max.max(peak))?
                     };
-                    self.unload_from(peak, &peak_state, f, eps)?
+                    self.unload_from(peak, &peak_state, f, eps, Some(&mut spare))?
                 }
             };
             let point = LoadPoint {

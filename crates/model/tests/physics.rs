@@ -6,7 +6,9 @@ mod common;
 use common::{config, grid, instrument};
 
 use sidenotch_model::internals::{Chain, SequentialOutcome, sequential_solve};
-use sidenotch_model::{ContactMoment, Instrument, Phase, PointKind, Solver, State, samples};
+use sidenotch_model::{
+    ContactMoment, Instrument, PathSettings, Phase, PointKind, Solver, State, samples,
+};
 
 fn sample_states(name: &str, fmax_factor: f64, steps: usize) -> Vec<State> {
     let (_, _, fmax) = samples::SAMPLES.iter().find(|s| s.0 == name).unwrap();
@@ -335,10 +337,22 @@ fn snap_through_is_found_at_the_same_force_whatever_the_grid() {
             snaps.iter().any(|s| s.force_n > lo && s.force_n <= hi),
             "grid {step}: jump in ({lo}, {hi}]"
         );
-        // Every state depends on its force only.
-        for s in &states {
+        // Every state depends on its force only: to the corrector's tolerance along a
+        // curve (its queries guess from the ones before), to the last bit where each
+        // query starts from its own guess.
+        let mut own = Solver::with_settings(
+            &model,
+            PathSettings {
+                guess_from_recent_queries: false,
+                ..PathSettings::default()
+            },
+        )
+        .unwrap();
+        let own_states = own.loading_curve(&forces).unwrap();
+        for (s, o) in states.iter().zip(&own_states) {
             let again = solver.loading(s.force_n).unwrap();
-            assert_eq!(again.theta_rad.to_bits(), s.theta_rad.to_bits());
+            assert_eq!(again.theta_rad.to_bits(), o.theta_rad.to_bits());
+            assert!((again.theta_rad - s.theta_rad).abs() <= 1e-9);
         }
     }
 }

@@ -94,12 +94,34 @@ impl Continuation<'_, '_> {
         let w = tension_inverse((fa, h * ra), (fb, h * rb * end_slope_scale(ta, tb)), target);
         hermite(ya, ta, yb, tb, h, w, y);
         self.pin_closed(y);
+        // First from the guess corrected by the queries before it on this segment, then
+        // (none stored, or that failed) from the plain guess; either must come back inside
+        // the segment near the plain guess.
         natural.copy_from_slice(y);
-        let good = self
-            .correct(natural, Constraint::Tension { target })
-            .is_ok()
-            && inside_segment(ta, ya, y, natural, h);
+        let mut good = false;
+        if self
+            .recent
+            .as_ref()
+            .is_some_and(|r| r.correct_guess(path, k, w, natural))
+        {
+            self.pin_closed(natural);
+            good = self
+                .correct(natural, Constraint::Tension { target })
+                .is_ok()
+                && inside_segment(ta, ya, y, natural, h);
+            if !good {
+                natural.copy_from_slice(y);
+            }
+        }
+        good = good
+            || (self
+                .correct(natural, Constraint::Tension { target })
+                .is_ok()
+                && inside_segment(ta, ya, y, natural, h));
         if good {
+            if let Some(r) = self.recent.as_mut() {
+                r.record(path, k, w, y, natural);
+            }
             y.copy_from_slice(natural);
         } else {
             // Bracketed root of F_t(σ) − target on the monotone segment.

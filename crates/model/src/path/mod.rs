@@ -20,13 +20,16 @@ use crate::unconverged::{FailedState, Stop};
 use serde::Serialize;
 
 mod events;
+mod guess;
 mod locate;
 mod rest;
 mod retrace;
+mod spare;
 mod step;
 mod system;
 mod trace;
 
+pub use spare::Spare;
 pub use system::Continuation;
 
 /// Floor of the tension ceiling of the trace \[N\] (the fixed ceiling of earlier versions):
@@ -67,6 +70,12 @@ pub struct PathSettings {
     /// halved (docs/model.md §5). Default true; false halves only a step whose tension
     /// moved against its rates at both ends, as the tracer did before.
     pub fold_pairs_from_cubic: bool,
+    /// A force query along a curve starts from its Hermite guess corrected by the errors
+    /// of the queries before it on the same segment (extrapolated: docs/model.md §5), so
+    /// that Newton converges in one update where it needed two. Default true; false
+    /// starts every query from the plain guess, as before. The states found agree to the
+    /// corrector's tolerance either way.
+    pub guess_from_recent_queries: bool,
     /// Newton iterations per corrector. Default 10.
     pub newton_max_iter: usize,
     /// Moment residual the corrector reaches, absolute floor \[N·mm\]. Default 1e-11.
@@ -110,6 +119,7 @@ impl Default for PathSettings {
             aim_at_closures: true,
             max_chord_excess_rad: 0.04,
             fold_pairs_from_cubic: true,
+            guess_from_recent_queries: true,
             newton_max_iter: 10,
             tol_moment_nmm: 1e-11,
             tol_moment_rel: 1e-13,
@@ -304,7 +314,13 @@ pub struct Path {
     steps: usize,
     evaluations: usize,
     counts: TraceCounts,
+    /// Which finished path this is (each `finish` draws a new one; a clone keeps it): the
+    /// force queries' stored guesses ([`guess`]) belong to one path.
+    id: u64,
 }
+
+/// The last path id drawn ([`Path::id`]).
+static PATH_IDS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
 
 /// Where the tension first reaches a target along the path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -359,6 +375,7 @@ impl Path {
             steps: 0,
             evaluations: 0,
             counts: TraceCounts::default(),
+            id: 0,
         }
     }
 
@@ -386,6 +403,7 @@ impl Path {
 
     /// Running maximum and suffix minimum of the tension over the points.
     fn finish(&mut self) {
+        self.id = PATH_IDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         let np = self.points.len();
         self.runmax = Vec::with_capacity(np);
         let mut m = f64::NEG_INFINITY;

@@ -6,6 +6,7 @@ use crate::error::{ModelError, Result};
 use crate::linalg::{finish_bordered, solve_bordered_lower, solve_in_place};
 use crate::unconverged::FailedState;
 
+use super::guess::RecentQueries;
 use super::{PathSettings, PathState};
 use crate::state::State;
 
@@ -50,21 +51,25 @@ pub struct Continuation<'c, 'm> {
     pub(super) n: usize,
     pub(super) f_scale: f64,
     pub(super) ev: ChainEval,
-    theta: Vec<f64>,
+    pub(super) theta: Vec<f64>,
     /// The dense bordered matrix (row-major): filled for an external load, or for the
     /// LU fallback (see [`Continuation::solve`]).
-    mat: Vec<f64>,
+    pub(super) mat: Vec<f64>,
     /// The bordering row of the system (the constraint's gradient).
-    border: Vec<f64>,
-    rhs: Vec<f64>,
-    grad: Vec<f64>,
-    work: Vec<f64>,
+    pub(super) border: Vec<f64>,
+    pub(super) rhs: Vec<f64>,
+    pub(super) grad: Vec<f64>,
+    pub(super) work: Vec<f64>,
     /// Open notches of the current system (ascending).
     pub(super) open: Vec<usize>,
     /// Closed notches (bit j).
     pub(super) closed: u64,
     /// Scratch vectors of the force queries (ends of the segment, natural iterate).
     pub(super) query: [Vec<f64>; 4],
+    /// The last force queries on each segment of the path queried, for the next one's
+    /// guess: kept only in a workspace made for a curve of tensions
+    /// ([`Continuation::remember_queries`]).
+    pub(super) recent: Option<RecentQueries>,
 }
 
 impl<'c, 'm> Continuation<'c, 'm> {
@@ -92,9 +97,19 @@ impl<'c, 'm> Continuation<'c, 'm> {
                 vec![0.0; dim],
                 vec![0.0; dim],
             ],
+            recent: None,
         };
         c.set_closed(0);
         c
+    }
+
+    /// Keep the force queries this workspace answers, so that each next one on the same
+    /// segment of the same path starts from a guess corrected by them (when the settings'
+    /// `guess_from_recent_queries` allows it): for a curve of many tensions on one path.
+    pub fn remember_queries(&mut self) {
+        if self.settings.guess_from_recent_queries && self.recent.is_none() {
+            self.recent = Some(RecentQueries::new(self.n + 1));
+        }
     }
 
     /// Make `closed` the active set.
