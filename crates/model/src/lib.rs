@@ -66,6 +66,7 @@ mod state;
 pub mod stroke;
 mod tolerance;
 mod unconverged;
+mod uniqueness;
 
 /// The per-notch chain and the sequential solver (Algorithm 1), reachable for the crate's
 /// own cross-check tests, examples and benchmarks. Not part of the API: it may change in
@@ -74,6 +75,10 @@ mod unconverged;
 pub mod internals {
     pub use crate::chain::{Chain, ChainEval, Law};
     pub use crate::sequential::{SequentialOutcome, solve as sequential_solve};
+    pub use crate::uniqueness::{
+        MONOTONE_CHECK_POINTS, Proof, SAME_STATE_RAD, applies as uniqueness_applies, monotone_laws,
+        prove as prove_unique, prove_state as prove_unique_state,
+    };
 }
 
 /// `docs/adding-an-effect.md`: its Rust code is compiled and run as doc tests.

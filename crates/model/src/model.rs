@@ -280,7 +280,8 @@ impl NotchModel {
     }
 }
 
-/// A validated model, ready to solve.
+/// A validated model, ready to solve. Its fields are public to read: a model with other
+/// values must be built again (it keeps a check of its laws, made on first use).
 #[derive(Debug, Clone)]
 pub struct Model {
     /// The spec it was built from.
@@ -289,6 +290,10 @@ pub struct Model {
     pub notches: Vec<NotchModel>,
     /// Force scale: the largest frictionless tension that closes one notch alone \[N\].
     pub force_scale_n: f64,
+    /// Whether every notch's wrap angle and loading beam moment were found
+    /// non-decreasing on `[θ_rest, θ_max]` (checked on first use by a single loading
+    /// query, `uniqueness.rs`; a model's fields are not changed after it is built).
+    monotone_laws: std::sync::OnceLock<bool>,
 }
 
 /// Smallest force scale F_ref \[N\]: the unknown of the continuation is `F_app1 / F_ref`,
@@ -510,7 +515,16 @@ impl Model {
             spec,
             notches,
             force_scale_n,
+            monotone_laws: std::sync::OnceLock::new(),
         })
+    }
+
+    /// Every notch's wrap angle β_j(θ) and loading beam moment M_beam,j(θ) non-decreasing
+    /// on `[θ_rest, θ_max]` at the angles [`crate::uniqueness`] checks (once per model).
+    pub(crate) fn monotone_laws(&self) -> bool {
+        *self
+            .monotone_laws
+            .get_or_init(|| crate::uniqueness::monotone_laws(self))
     }
 
     /// Stretch of the pull wire per unit tension \[mm/N\] (0: inextensible).

@@ -11,6 +11,7 @@ use crate::friction::Phase;
 use crate::model::{Model, SolverKind};
 mod probe;
 mod reach;
+mod single;
 mod stroke;
 mod unsolved;
 pub use probe::LoadingProbe;
@@ -69,6 +70,27 @@ pub struct Solver<'m> {
     unload: Vec<Curve<'m>>,
     /// Strains before unloading of the last peak asked for (bits of the peak, ε_bu).
     eps_cache: Option<(u64, Vec<f64>)>,
+    /// A loading query was answered from a trace ended at it (`solve/single.rs`).
+    answered_before_closure: bool,
+}
+
+/// The loading path of `chain` from rest, shown to `watch` after every step
+/// ([`Continuation::trace_watching`]); a failure at rest names the config.
+fn trace_loading(
+    model: &Model,
+    chain: &Chain<'_>,
+    settings: PathSettings,
+    watch: &mut dyn FnMut(&mut Path) -> bool,
+) -> Result<Path> {
+    Continuation::new(chain, settings)
+        .trace_watching(watch)
+        .map_err(|e| {
+            e.unsolvable_at(
+                &model.spec.source,
+                || "the loading path from rest".into(),
+                || HINT_REST.to_string(),
+            )
+        })
 }
 
 fn check_force(f: f64) -> Result<()> {
@@ -109,6 +131,7 @@ impl<'m> Solver<'m> {
             },
             unload: Vec::new(),
             eps_cache: None,
+            answered_before_closure: false,
         }
     }
 
@@ -233,15 +256,7 @@ impl<'m> Solver<'m> {
     fn traced_loading_path(&mut self) -> Result<&Path> {
         let model = self.model;
         if self.load.path.is_none() {
-            let p = Continuation::new(&self.load.chain, self.settings)
-                .trace()
-                .map_err(|e| {
-                    e.unsolvable_at(
-                        &model.spec.source,
-                        || "the loading path from rest".into(),
-                        || HINT_REST.to_string(),
-                    )
-                })?;
+            let p = trace_loading(model, &self.load.chain, self.settings, &mut |_| false)?;
             self.load.path = Some(p);
         }
         Ok(self.load.path.as_ref().expect("traced above"))
@@ -265,6 +280,9 @@ impl<'m> Solver<'m> {
                 Some(s) => Ok(s),
                 None => Err(no_sequential_solution(self.model, force, Phase::Load)),
             };
+        }
+        if let Some(s) = self.loading_before_closure(force)? {
+            return Ok(s);
         }
         self.traced_loading_path()?;
         let path = self.load.path.as_ref().expect("traced");
@@ -301,6 +319,13 @@ impl<'m> Solver<'m> {
         }
         for &f in forces {
             check_force(f)?;
+        }
+        // A curve of one tension is a single query (it may end its trace at the tension).
+        if let [f] = forces
+            && self.load.path.is_none()
+        {
+            visit(self.loading(*f)?);
+            return Ok(());
         }
         let model = self.model;
         let settings = self.settings;

@@ -76,6 +76,12 @@ pub struct PathSettings {
     /// starts every query from the plain guess, as before. The states found agree to the
     /// corrector's tolerance either way.
     pub guess_from_recent_queries: bool,
+    /// A single loading query on a solver that has not traced its loading path
+    /// ([`crate::Solver::loading`]) ends the trace at the query's tension when the state
+    /// found there is proven the only equilibrium at that tension (docs/model.md §5):
+    /// the same state, bit for bit, and no multiple equilibria, without the rest of the
+    /// path. Default true; false always traces to full closure first.
+    pub prove_single_queries: bool,
     /// Newton iterations per corrector. Default 10.
     pub newton_max_iter: usize,
     /// Moment residual the corrector reaches, absolute floor \[N·mm\]. Default 1e-11.
@@ -120,6 +126,7 @@ impl Default for PathSettings {
             max_chord_excess_rad: 0.04,
             fold_pairs_from_cubic: true,
             guess_from_recent_queries: true,
+            prove_single_queries: true,
             newton_max_iter: 10,
             tol_moment_nmm: 1e-11,
             tol_moment_rel: 1e-13,
@@ -402,7 +409,7 @@ impl Path {
     }
 
     /// Running maximum and suffix minimum of the tension over the points.
-    fn finish(&mut self) {
+    pub(crate) fn finish(&mut self) {
         self.id = PATH_IDS.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
         let np = self.points.len();
         self.runmax = Vec::with_capacity(np);

@@ -19,6 +19,9 @@ pub(super) const CORNER_STEP: f64 = 1e-6;
 /// is larger (see [`Continuation::contact_noise`]).
 const CONTACT_NOISE_NMM: f64 = 1e-10;
 
+/// The end reason of a trace that a watching caller ended ([`Continuation::trace_watching`]).
+pub(crate) const ANSWERED: &str = "the force query it was traced for is answered";
+
 /// Contact noise in units of the corrector's moment tolerance at the point.
 const CONTACT_NOISE_PER_TOL: f64 = 10.0;
 
@@ -94,7 +97,23 @@ impl Continuation<'_, '_> {
     /// that one turns back or loops too, the first is kept, cut, and marked
     /// [stopped](Path::stopped) (`path/retrace.rs`).
     pub fn trace(&mut self) -> Result<Path> {
-        let first = self.trace_once()?;
+        self.trace_watching(&mut |_| false)
+    }
+
+    /// [`Continuation::trace`] that shows the path to `watch` after every step: where
+    /// `watch` returns true the trace ends there, its path marked
+    /// [ended](Path::ended) and not complete (a single force query answered before the
+    /// path closes: docs/model.md §5). `watch` may [finish](Path::finish) the path it is
+    /// shown, to query it; the trace goes on appending to it and finishes it again at
+    /// its end. A path that turns back or loops is traced again without `watch`.
+    pub(crate) fn trace_watching(
+        &mut self,
+        watch: &mut dyn FnMut(&mut Path) -> bool,
+    ) -> Result<Path> {
+        let first = self.trace_once(watch)?;
+        if first.ended.as_deref() == Some(ANSWERED) {
+            return Ok(first);
+        }
         // A bent state may hold at zero tension under an external load, or under an
         // unloading law (one read from a table may be negative near rest).
         let bent_at_zero =
@@ -105,14 +124,14 @@ impl Continuation<'_, '_> {
         let saved = self.settings;
         self.settings.step_max = saved.step_max.min(RETRACE_STEP_MAX);
         self.settings.step_initial = saved.step_initial.min(RETRACE_STEP_MAX);
-        let retry = self.trace_once();
+        let retry = self.trace_once(&mut |_| false);
         self.settings = saved;
         Ok(after_retry(first, retry, bent_at_zero, self.ev.evaluations))
     }
 
-    fn trace_once(&mut self) -> Result<Path> {
+    fn trace_once(&mut self, watch: &mut dyn FnMut(&mut Path) -> bool) -> Result<Path> {
         let mut path = Path::with_capacity(self.n, 128);
-        match self.trace_into(&mut path) {
+        match self.trace_into(&mut path, watch) {
             Ok(()) => Ok(path),
             Err(e @ ModelError::NonConvergence { .. }) if path.len() >= 2 => {
                 path.stopped = Some(Stop {
@@ -127,7 +146,11 @@ impl Continuation<'_, '_> {
         }
     }
 
-    fn trace_into(&mut self, path: &mut Path) -> Result<()> {
+    fn trace_into(
+        &mut self,
+        path: &mut Path,
+        watch: &mut dyn FnMut(&mut Path) -> bool,
+    ) -> Result<()> {
         let n = self.n;
         let dim = n + 1;
         let s = self.settings;
@@ -391,6 +414,10 @@ impl Continuation<'_, '_> {
             }
             if let Some(why) = self.end_reason(path, &mut record, &mut record_upto) {
                 path.ended = Some(why);
+                break;
+            }
+            if watch(path) {
+                path.ended = Some(ANSWERED.to_string());
                 break;
             }
         }

@@ -245,3 +245,40 @@ fn a_trace_counts_its_steps_and_evaluations_by_part() {
         );
     }
 }
+
+/// A single query on a new solver ends its trace at the query where the state there is
+/// proven the only equilibrium (solve/single.rs), and keeps no path; the next query
+/// traces the whole path. A query the proof cannot settle keeps the path it traced on,
+/// and its state carries the full path's flag. Every state is the full trace's.
+#[test]
+fn a_first_query_proven_unique_ends_its_trace_and_the_next_one_traces_in_full() {
+    let model = sample("sample-2");
+    let full = PathSettings {
+        prove_single_queries: false,
+        ..PathSettings::default()
+    };
+    let mut whole = Solver::with_settings(&model, full).unwrap();
+    let mut solver = Solver::new(&model);
+    let low = solver.loading(0.3).unwrap();
+    assert!(solver.answered_before_closure && solver.load.path.is_none());
+    assert_eq!(low, whole.loading(0.3).unwrap());
+    let high = solver.loading(0.9).unwrap();
+    assert!(solver.load.path.as_ref().unwrap().is_complete());
+    assert_eq!(high, whole.loading(0.9).unwrap());
+    // Tensions the whole path crosses again: never answered early, flagged all the same.
+    let flagged: Vec<f64> = (1..=120)
+        .map(|k| 1.2 * k as f64 / 120.0)
+        .filter(|&f| whole.loading(f).unwrap().multiple_equilibria)
+        .collect();
+    assert!(flagged.len() >= 5, "{flagged:?}");
+    for f in flagged {
+        let mut one = Solver::new(&model);
+        let s = one.loading(f).unwrap();
+        assert!(s.multiple_equilibria, "{f}");
+        assert!(
+            !one.answered_before_closure && one.load.path.is_some(),
+            "{f}"
+        );
+        assert_eq!(s, whole.loading(f).unwrap(), "{f}");
+    }
+}
