@@ -71,7 +71,8 @@ pub fn applies(chain: &Chain<'_>) -> bool {
 
 /// The order the proof rests on: at [`MONOTONE_CHECK_POINTS`] angles of every notch, β_j
 /// and M_beam,j (loading law) have non-negative derivatives and do not fall from one
-/// angle to the next. A wrap angle can fall: where the wire wraps a tooth corner by
+/// angle to the next (below θ_rest a beam law's moment lies below its moment at rest: a
+/// notch bent backwards). A wrap angle can fall: where the wire wraps a tooth corner by
 /// nearly 2 rad, bending further turns it less (a regression config of tall teeth,
 /// `tracer-stops-early.toml`, from 132° of its notch 2 on). Computed once per model
 /// ([`crate::Model`] keeps it).
@@ -230,6 +231,11 @@ impl Prover<'_, '_> {
         let p_hi = self.parts(hi);
         self.margin = ROUND_REL * (p_hi.wire_hi.abs() + p_hi.beam.abs());
         let m = self.margin;
+        // Below rest the wire's moment is at least M_j−1 (β ≥ 0) and the beam's at most
+        // its moment at rest: no equilibrium there.
+        if self.lo.moment - p_lo.beam <= m {
+            return None;
+        }
         // The narrowest window from WINDOW_RAD up whose end has the sign it needs.
         let end = |prover: &mut Self, dir: f64, ok: &dyn Fn(Parts) -> bool| {
             let mut w = WINDOW_RAD;
