@@ -263,6 +263,58 @@ pub fn solver_case(data: &[u8]) -> SolverCase {
     }
 }
 
+/// What [`check_single_queries`] saw on one instrument.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SingleQueries {
+    /// Queries asked.
+    pub queries: usize,
+    /// States proven the only equilibrium at their tension.
+    pub proven: usize,
+    /// Queries refused, alike with and without the early end.
+    pub refused: usize,
+}
+
+/// Single loading queries at 8 tensions of `case` (F_max/8 to F_max), each on a new
+/// solver, with the early end of docs/model.md §5 ("One force from rest") and without it:
+/// the same state to the last bit, or the same refusal; and no state proven the only
+/// equilibrium at its tension that the whole path crosses again.
+pub fn check_single_queries(case: &SolverCase) -> SingleQueries {
+    use sidenotch_model::internals::{Chain, prove_unique_state, uniqueness_applies};
+    let model = &case.model;
+    let full = sidenotch_model::PathSettings {
+        prove_single_queries: false,
+        ..Default::default()
+    };
+    let chain = Chain::loading(model, Phase::Load);
+    let f_max = case.series.iter().map(|p| p.1).fold(0.0, f64::max);
+    let mut seen = SingleQueries::default();
+    for k in 1..=8 {
+        let f = f_max * k as f64 / 8.0;
+        seen.queries += 1;
+        let early = Solver::new(model).loading(f);
+        let whole = Solver::with_settings(model, full).and_then(|mut s| s.loading(f));
+        match (early, whole) {
+            (Ok(a), Ok(b)) => {
+                if uniqueness_applies(&chain) && prove_unique_state(&chain, &b).unique {
+                    seen.proven += 1;
+                    assert!(
+                        !b.multiple_equilibria,
+                        "proven unique, crossed again at {f} N\n{}",
+                        case.toml
+                    );
+                }
+                assert_eq!(a, b, "at {f} N\n{}", case.toml);
+            }
+            (Err(a), Err(b)) => {
+                assert_eq!(a.to_string(), b.to_string(), "at {f} N\n{}", case.toml);
+                seen.refused += 1;
+            }
+            (a, b) => panic!("at {f} N: {a:?}\nagainst {b:?}\n{}", case.toml),
+        }
+    }
+    seen
+}
+
 /// The invariants of every solved state of a history: finite, θ_j ≤ θ_max,j, the
 /// residuals of docs/model.md §5.
 pub fn check_history(case: &SolverCase, points: &[LoadPoint]) {

@@ -111,6 +111,13 @@ proptest! {
     fn the_solver_meets_its_invariants_on_random_valid_instruments(data in proptest::collection::vec(any::<u8>(), 16..96)) {
         sidenotch_harness::solver(&data);
     }
+
+    /// One force from rest, with and without the early end of its trace: the same states
+    /// (`single_query_stats` runs the same check on many more).
+    #[test]
+    fn single_queries_end_their_trace_early_without_changing_a_state(data in proptest::collection::vec(any::<u8>(), 64..65)) {
+        sidenotch_harness::check_single_queries(&sidenotch_harness::solver_case(&data));
+    }
 }
 
 /// A wide table near the format: a mapping of the keys to columns by name or position,
