@@ -10,17 +10,8 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1000);
-    let mut state = 0x2545f4914f6cdd1du64;
     let mut total = sidenotch_harness::SingleQueries::default();
-    for _ in 0..n {
-        let data: Vec<u8> = (0..64)
-            .map(|_| {
-                state ^= state << 13;
-                state ^= state >> 7;
-                state ^= state << 17;
-                (state >> 24) as u8
-            })
-            .collect();
+    for data in sidenotch_harness::pseudo_random_inputs(0x2545f4914f6cdd1d, n) {
         let seen = sidenotch_harness::check_single_queries(&sidenotch_harness::solver_case(&data));
         total.queries += seen.queries;
         total.proven += seen.proven;

@@ -5,18 +5,9 @@ fn main() {
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(1000);
-    let mut state = 0x9e3779b97f4a7c15u64;
     let (mut ok, mut err, mut worst) = (0, 0, 0.0f64);
     let mut errors = std::collections::BTreeMap::new();
-    for _ in 0..n {
-        let data: Vec<u8> = (0..64)
-            .map(|_| {
-                state ^= state << 13;
-                state ^= state >> 7;
-                state ^= state << 17;
-                (state >> 24) as u8
-            })
-            .collect();
+    for data in sidenotch_harness::pseudo_random_inputs(0x9e3779b97f4a7c15, n) {
         let t = std::time::Instant::now();
         let case = sidenotch_harness::solver_case(&data);
         match Solver::new(&case.model).history_phased(&case.series) {

@@ -263,6 +263,22 @@ pub fn solver_case(data: &[u8]) -> SolverCase {
     }
 }
 
+/// `count` pseudo-random inputs of 64 bytes (xorshift from `seed`), for the examples that
+/// run a harness on many instruments without the fuzzer.
+pub fn pseudo_random_inputs(seed: u64, count: usize) -> impl Iterator<Item = Vec<u8>> {
+    let mut state = seed.max(1);
+    (0..count).map(move |_| {
+        (0..64)
+            .map(|_| {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 24) as u8
+            })
+            .collect()
+    })
+}
+
 /// What [`check_single_queries`] saw on one instrument.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct SingleQueries {
