@@ -33,7 +33,8 @@ pub struct Chain<'m> {
     sign_mu: f64,
     /// `c_j = h_j/2 + s μ l'_j`: moment per unit normal force of tooth j.
     lever_sum: Vec<f64>,
-    /// `(β, β', M_beam, M'_beam)` of every notch at θ_max (closed notches sit there).
+    /// `(β, β', M_beam, M'_beam, g)` of every notch at θ_max (closed notches sit there; g
+    /// the paper law's moment function, [`ChainEval::moment_fn`]).
     at_closure: Vec<[f64; 5]>,
     /// Unloading law only: for a notch that unloads from closure (ε_bu = ε_close), the
     /// unloading moment function continued straight beyond ε_bu, `(ε_bu, g, g')`: there the

@@ -76,8 +76,8 @@ pub mod internals {
     pub use crate::chain::{Chain, ChainEval, Law};
     pub use crate::sequential::{SequentialOutcome, solve as sequential_solve};
     pub use crate::uniqueness::{
-        MONOTONE_CHECK_POINTS, Proof, SAME_STATE_RAD, applies as uniqueness_applies, monotone_laws,
-        prove as prove_unique, prove_state as prove_unique_state,
+        Proof, SAME_STATE_RAD, applies as uniqueness_applies, monotone_laws,
+        prove_state as prove_unique_state,
     };
 }
 

@@ -156,6 +156,7 @@ pub fn golden_max<E>(
 
 #[cfg(test)]
 mod tests {
+    use super::*;
 
     /// The golden-section search finds a parabola's top to its width, and stops at the
     /// first value that is enough (searched no further) with that point.
@@ -178,7 +179,6 @@ mod tests {
             Err(())
         );
     }
-    use super::*;
 
     #[test]
     fn finds_roots_and_counts_few_evaluations() {

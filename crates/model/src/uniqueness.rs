@@ -72,10 +72,10 @@ pub fn applies(chain: &Chain<'_>) -> bool {
 /// The order the proof rests on: at [`MONOTONE_CHECK_POINTS`] angles of every notch, β_j
 /// and M_beam,j (loading law) have non-negative derivatives and do not fall from one
 /// angle to the next (below θ_rest a beam law's moment lies below its moment at rest: a
-/// notch bent backwards). A wrap angle can fall: where the wire wraps a tooth corner by
-/// nearly 2 rad, bending further turns it less (a regression config of tall teeth,
-/// `tracer-stops-early.toml`, from 132° of its notch 2 on). Computed once per model
-/// ([`crate::Model`] keeps it).
+/// notch bent backwards). A wrap angle can fall: where the wire wraps a tall tooth's
+/// corner far enough, bending further turns it less (the regression config
+/// `tracer-stops-early.toml`: its wrap angle peaks before its notch closes). Computed
+/// once per model ([`crate::Model`] keeps it).
 pub fn monotone_laws(model: &crate::Model) -> bool {
     let chain = Chain::loading(model, Phase::Load);
     let last = (MONOTONE_CHECK_POINTS - 1) as f64;
@@ -106,7 +106,7 @@ pub struct Proof {
 
 /// Prove that the equilibrium `(f_app1, theta, closed)` of `chain` is the only one at its
 /// tension (module doc). `chain` must satisfy [`applies`].
-pub fn prove(chain: &Chain<'_>, f_app1: f64, theta: &[f64], closed: u64) -> Proof {
+fn prove(chain: &Chain<'_>, f_app1: f64, theta: &[f64], closed: u64) -> Proof {
     let mut p = Prover {
         chain,
         j: 0,

@@ -3,9 +3,7 @@
 //! equilibrium at its tension. The state must be the full trace's, bit for bit, and the
 //! proof's assumptions must hold on every config the project ships.
 
-use sidenotch_model::internals::{
-    Chain, monotone_laws, prove_unique, prove_unique_state, uniqueness_applies,
-};
+use sidenotch_model::internals::{Chain, monotone_laws, prove_unique_state, uniqueness_applies};
 use sidenotch_model::{Instrument, Model, PathSettings, Phase, Solver, samples};
 
 /// The four samples, the regression configs and the example configs.
@@ -44,16 +42,18 @@ fn full_trace() -> PathSettings {
 }
 
 /// A query on a new solver, with the early end and without it: the same state to the last
-/// bit (or the same error), at tensions spread over each config's path.
+/// bit (or the same error), at tensions spread over each config's path; within the
+/// corrector's tolerance only where the whole path was traced again (a loop or a turn
+/// back further on, path/retrace.rs: its steps differ from the first trace's).
 #[test]
 fn a_single_query_gives_the_state_of_the_full_trace_bit_for_bit() {
     let mut proven = 0usize;
+    let mut tolerance_only = 0usize;
     for (name, model) in models() {
-        let top = Solver::with_settings(&model, full_trace())
-            .expect("settings")
-            .loading_path()
-            .expect("traces")
-            .max_tension();
+        let mut whole = Solver::with_settings(&model, full_trace()).expect("settings");
+        let path = whole.loading_path().expect("traces");
+        let (top, traced_again) = (path.max_tension(), path.counts().traced_twice);
+        let chain = Chain::loading(&model, Phase::Load);
         for k in 1..=24 {
             let f = top * k as f64 / 25.0;
             let early = Solver::new(&model).loading(f);
@@ -67,12 +67,10 @@ fn a_single_query_gives_the_state_of_the_full_trace_bit_for_bit() {
             let full = Solver::with_settings(&model, full_trace())
                 .expect("settings")
                 .loading(f);
-            match (early, full) {
-                // The same steps up to the query: the same state. Where the full trace
-                // is traced again (a loop or a turn back further on, path/retrace.rs),
-                // its steps differ, and so do the last bits.
-                (Ok(a), Ok(b)) if name.starts_with("sample") => assert_eq!(a, b, "{name} at {f} N"),
+            match (&early, &full) {
+                (Ok(a), Ok(b)) if !traced_again => assert_eq!(a, b, "{name} at {f} N"),
                 (Ok(a), Ok(b)) => {
+                    tolerance_only += 1;
                     assert_eq!(
                         a.multiple_equilibria, b.multiple_equilibria,
                         "{name} at {f} N"
@@ -85,13 +83,10 @@ fn a_single_query_gives_the_state_of_the_full_trace_bit_for_bit() {
                 (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string(), "{name} at {f} N"),
                 (a, b) => panic!("{name} at {f} N: {a:?} against {b:?}"),
             }
-            let chain = Chain::loading(&model, Phase::Load);
-            if let Ok(s) = Solver::with_settings(&model, full_trace())
-                .expect("settings")
-                .loading(f)
+            if let Ok(s) = &full
                 && uniqueness_applies(&chain)
             {
-                let p = prove_unique_state(&chain, &s);
+                let p = prove_unique_state(&chain, s);
                 // A state the full path sees crossed again is never proven unique.
                 assert!(!(p.unique && s.multiple_equilibria), "{name} at {f} N");
                 proven += usize::from(p.unique);
@@ -99,8 +94,10 @@ fn a_single_query_gives_the_state_of_the_full_trace_bit_for_bit() {
         }
     }
     // The early end is taken on many of these queries (the samples alone: 62, 30, 70
-    // and 89 % of their tensions, docs/performance.md).
+    // and 89 % of their tensions, docs/performance.md). Only a config traced twice may
+    // differ in the last bits: at the default steps one regression config (a loop) is.
     assert!(proven > 100, "{proven}");
+    assert!(tolerance_only <= 24, "{tolerance_only}");
 }
 
 /// The proof rests on β_j(θ) and M_beam,j(θ) not decreasing on [θ_rest, θ_max]; each
@@ -170,27 +167,22 @@ fn a_state_moved_off_its_equilibrium_is_not_proven() {
         .loading(1.0)
         .expect("solves");
     let p = prove_unique_state(&chain, &s);
-    let theta: Vec<f64> = s.notches.iter().map(|n| n.theta_rad).collect();
-    let closed = s
-        .notches
-        .iter()
-        .enumerate()
-        .fold(0u64, |m, (j, n)| m | (u64::from(n.closed) << j));
     assert!(p.unique, "{p:?}");
     assert!(p.window_rad <= sidenotch_model::internals::SAME_STATE_RAD);
-    let open = (0..theta.len())
-        .find(|&j| closed >> j & 1 == 0)
+    let open = s
+        .notches
+        .iter()
+        .position(|n| !n.closed)
         .expect("an open notch");
     for d in [1e-5, -1e-5] {
-        let mut moved = theta.clone();
-        moved[open] += d;
-        assert!(
-            !prove_unique(&chain, s.f_app1_n, &moved, closed).unique,
-            "{d}"
-        );
+        let mut moved = s.clone();
+        moved.notches[open].theta_rad += d;
+        assert!(!prove_unique_state(&chain, &moved).unique, "{d}");
     }
     // And at another tip tension.
-    assert!(!prove_unique(&chain, s.f_app1_n * (1.0 + 1e-4), &theta, closed).unique);
+    let mut pulled = s.clone();
+    pulled.f_app1_n *= 1.0 + 1e-4;
+    assert!(!prove_unique_state(&chain, &pulled).unique);
 }
 
 /// An independent look at the same question: φ_j of every section, with the state's own

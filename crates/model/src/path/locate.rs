@@ -98,26 +98,22 @@ impl Continuation<'_, '_> {
         // (none stored, or that failed) from the plain guess; either must come back inside
         // the segment near the plain guess.
         natural.copy_from_slice(y);
-        let mut good = false;
-        if self
+        let corrected = self
             .recent
             .as_ref()
-            .is_some_and(|r| r.correct_guess(path, k, w, natural))
-        {
+            .is_some_and(|r| r.correct_guess(path, k, w, natural));
+        if corrected {
             self.pin_closed(natural);
-            good = self
-                .correct(natural, Constraint::Tension { target })
-                .is_ok()
-                && inside_segment(ta, ya, y, natural, h);
-            if !good {
-                natural.copy_from_slice(y);
-            }
         }
-        good = good
-            || (self
-                .correct(natural, Constraint::Tension { target })
-                .is_ok()
-                && inside_segment(ta, ya, y, natural, h));
+        let converges = |c: &mut Self, from: &mut [f64]| {
+            c.correct(from, Constraint::Tension { target }).is_ok()
+                && inside_segment(ta, ya, y, from, h)
+        };
+        let mut good = converges(self, natural);
+        if !good && corrected {
+            natural.copy_from_slice(y);
+            good = converges(self, natural);
+        }
         if good {
             if let Some(r) = self.recent.as_mut() {
                 r.record(path, k, w, y, natural);
